@@ -1,0 +1,48 @@
+# Two commands do all set-up on a fresh machine: `make demo` and `make test`.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+OUT    ?= build/demo
+
+.PHONY: demo test bench install install-test samples clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+
+# Re-install only when the project's dependencies change.
+$(VENV)/.installed: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e .
+	touch $@
+
+$(VENV)/.installed-test: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[test]'
+	touch $@ $(VENV)/.installed
+
+install: $(VENV)/.installed
+install-test: $(VENV)/.installed-test
+
+## demo: the main job on the bundled sample data
+demo: install
+	@mkdir -p $(OUT)
+	$(VENV)/bin/mocaptk info sample_data/wave_figure8.c3d
+	$(VENV)/bin/mocaptk info sample_data/arm_head_exercise.mediapipe.json
+	$(VENV)/bin/mocaptk convert --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.parquet
+	$(VENV)/bin/mocaptk convert --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.trc
+	$(VENV)/bin/mocaptk convert --force sample_data/arm_head_exercise.mediapipe.json $(OUT)/arm_head_exercise.csv
+	@echo "demo outputs in $(OUT)/"
+
+## test: install what the tests need and run them
+test: install-test
+	$(PY) -m pytest -q
+
+## bench: print the speed figures
+bench: install-test
+	$(PY) tests/benchmarks/run.py
+
+## samples: regenerate sample_data/ (deterministic)
+samples: install
+	$(PY) sample_data/make_samples.py
+
+clean:
+	rm -rf build dist .pytest_cache .hypothesis
