@@ -346,7 +346,8 @@ def read_mediapipe(path: str | Path, *, space: str | None = None, fps: float | N
         notes.append(fr.unit_note)
     rate = fps or fr.fps
     if fr.times is not None and rate is None and len(fr.times) > 1:
-        rate = float(1.0 / np.median(np.diff(fr.times)))
+        # mean interval: robust to timestamps rounded to whole milliseconds
+        rate = float((len(fr.times) - 1) / (fr.times[-1] - fr.times[0]))
         notes.append(f"rate {rate:.3f} Hz from the file's timestamps")
     if rate is None:
         rate = DEFAULT_FPS
