@@ -98,9 +98,10 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
     labels = _numbered(point, "LABELS")[:n_pts]
     labels += [""] * (n_pts - len(labels))
     # exact (0, 0, 0) is how Vicon's real-time engine writes a missing marker
+    # (and some exporters write NaN coordinates beside a valid residual word)
     zero = np.all(xyz == 0.0, axis=2)
     xyz[zero] = np.nan
-    residual[zero] = np.nan
+    residual[zero | np.isnan(xyz).any(axis=2)] = np.nan
 
     output_of: dict[str, str] = {}
     for kind in OUTPUT_KINDS:
