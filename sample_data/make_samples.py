@@ -73,7 +73,7 @@ def mocap_angles(t):
     # wave: 2-9 s, arm raised to the side, forearm up, swinging about the elbow
     w = smoothstep(t, 2.0, 3.0) * (1 - smoothstep(t, 8.0, 9.0))
     a["L_sh_abd"] += w * 1.45
-    a["L_sh_rot"] += w * (-1.2 + 0.35 * np.sin(2 * np.pi * 1.2 * t))
+    a["L_sh_rot"] += w * (1.5 + 0.35 * np.sin(2 * np.pi * 1.2 * t))  # forearm up
     a["L_el_flex"] += w * (1.1 + 0.25 * np.sin(2 * np.pi * 1.2 * t + 0.6))
     a["L_wr_dev"] += w * 0.2 * np.sin(2 * np.pi * 1.2 * t)
     # figure eight: 10-19 s, 1:2 Lissajous of shoulder flexion and abduction
@@ -325,11 +325,14 @@ def write_mediapipe_sample(out: Path):
     return {"frames": t.size, "no_detection": len(lost)}
 
 
-def main():
-    print("wave_figure8.c3d:", write_mocap_sample(HERE / "wave_figure8.c3d"))
+def main(out_dir: Path = HERE):
+    out_dir = Path(out_dir)
+    print("wave_figure8.c3d:", write_mocap_sample(out_dir / "wave_figure8.c3d"))
     print("arm_head_exercise.mediapipe.json:",
-          write_mediapipe_sample(HERE / "arm_head_exercise.mediapipe.json"))
+          write_mediapipe_sample(out_dir / "arm_head_exercise.mediapipe.json"))
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    main(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE)
