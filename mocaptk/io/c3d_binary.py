@@ -250,25 +250,24 @@ def decode_frames(data: bytes, layout: C3DLayout, n_frames: int, path) -> FrameB
     if len(block) < per_frame * n_frames:
         n_frames = len(block) // per_frame
         block = block[: per_frame * n_frames]
-    if is_float:
-        flat = dec.floats(block).astype(np.float64)
-    else:
-        flat = dec.ints(block, "i2").astype(np.float64)
-    frames = flat.reshape(n_frames, 4 * n_pts + n_an)
+    raw = dec.floats(block) if is_float else dec.ints(block, "i2")
+    frames = raw.reshape(n_frames, 4 * n_pts + n_an)
     pts = frames[:, : 4 * n_pts].reshape(n_frames, n_pts, 4)
     word4 = pts[:, :, 3]
-    if is_float:
-        w = np.where(np.isfinite(word4), word4, -1).astype(np.int64)
-        xyz = pts[:, :, :3].copy()
+    if is_float:  # the 4th word holds the integer residual word as a float
+        w = np.nan_to_num(word4, nan=-1.0, posinf=-1.0, neginf=-1.0).astype(np.int32)
     else:
-        w = word4.astype(np.int64)
-        xyz = pts[:, :, :3] * abs(scale)
+        w = word4.astype(np.int32)
+    xyz = pts[:, :, :3].astype(np.float64)  # the one copy of the point data
+    if not is_float:
+        xyz *= abs(scale)
     invalid = w < 0
-    residual = (w & 0xFF).astype(np.float64) * abs(scale)
+    residual = (w & 0xFF).astype(np.float64)
+    residual *= abs(scale)
     camera = ((w >> 8) & 0x7F).astype(np.uint8)
-    xyz[invalid] = np.nan
+    np.copyto(xyz, np.nan, where=invalid[..., None])
     residual[invalid] = np.nan
-    analog = frames[:, 4 * n_pts :].reshape(-1) if n_an else np.empty(0)
+    analog = frames[:, 4 * n_pts :].reshape(-1).astype(np.float64) if n_an else np.empty(0)
     return FrameBlock(xyz=xyz, residual=residual, camera_mask=camera, analog=analog)
 
 

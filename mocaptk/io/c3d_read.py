@@ -99,9 +99,10 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
     labels += [""] * (n_pts - len(labels))
     # exact (0, 0, 0) is how Vicon's real-time engine writes a missing marker
     # (and some exporters write NaN coordinates beside a valid residual word)
-    zero = np.all(xyz == 0.0, axis=2)
-    xyz[zero] = np.nan
-    residual[zero | np.isnan(xyz).any(axis=2)] = np.nan
+    x, y, z = xyz[..., 0], xyz[..., 1], xyz[..., 2]
+    bad = ((x == 0.0) & (y == 0.0) & (z == 0.0)) | np.isnan(x + y + z)
+    np.copyto(xyz, np.nan, where=bad[..., None])
+    residual[bad] = np.nan
 
     output_of: dict[str, str] = {}
     for kind in OUTPUT_KINDS:
@@ -129,14 +130,21 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
     analog = _analog(layout, raw_analog, n_frames, rate, scaled=analog_scaled)
     layout_name = f"c3d-{layout.processor_name.split('/')[-1].lower()}-" + (
         "float" if cb._as_float(layout.get("POINT", "SCALE"), layout.header_scale) < 0 else "int")
+    if out_idx.size == 0:  # no model outputs: no fancy-indexing copies
+        pos, res = xyz, residual
+    else:
+        pos, res = xyz[:, mk], residual[:, mk]
+    if factor != 1.0:
+        pos *= factor
+        res *= factor
     return Markers(
-        positions=xyz[:, mk] * factor,
+        positions=pos,
         labels=tuple(mlabels),
         rate=rate,
         first_frame=first,
         units=units,
         subject=subject,
-        residuals=residual[:, mk] * factor,
+        residuals=res,
         events=tuple(_events(layout)),
         outputs=outputs,
         analog=analog,

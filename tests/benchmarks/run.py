@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""`make bench`: print mocaptk's speed figures (best of several runs, wall clock).
+
+Reading C3D: mocaptk's reader (numpy decoder) against ezc3d's own read of the same file,
+on a generated 60,000-frame x 40-marker file and on the largest real file in
+../shared/data. Parquet write and read of markers, in samples per second.
+"""
+
+from __future__ import annotations
+
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from mocaptk.io import read_markers, write_markers  # noqa: E402
+from mocaptk.io.c3d_read import read_c3d  # noqa: E402
+from mocaptk.markers import Markers  # noqa: E402
+
+DATA = ROOT.parent / "shared" / "data" / "c3d"
+
+
+def best(fn, repeat=3):
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def synthetic(T=60_000, M=40) -> Markers:
+    rng = np.random.default_rng(0)
+    t = np.arange(T) / 100.0
+    base = rng.uniform(-1, 1, (1, M, 3))
+    pos = base + 0.2 * np.sin(t[:, None, None] * rng.uniform(0.5, 3, (1, M, 3)))
+    pos[rng.random((T, M)) < 0.05] = np.nan
+    return Markers(pos, tuple(f"M{i:02d}" for i in range(M)), 100.0, units="mm")
+
+
+def bench_c3d(path: Path, label: str) -> None:
+    import ezc3d
+
+    ours = best(lambda: read_c3d(path))
+    theirs = best(lambda: ezc3d.c3d(str(path)))
+    m = read_c3d(path)
+    print(f"  {label:<34} {m.n_frames:>6} x {m.n_markers:<3}  mocaptk {1e3 * ours:8.1f} ms"
+          f"   ezc3d {1e3 * theirs:8.1f} ms   ezc3d/mocaptk {theirs / ours:6.1f}x")
+
+
+def main() -> None:
+    warnings.simplefilter("ignore")
+    print("C3D read (best of 3)")
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        big = synthetic()
+        path = write_markers(big, d / "big.c3d")
+        print(f"  generated file: {path.stat().st_size / 1e6:.1f} MB")
+        bench_c3d(path, "generated 60,000 x 40")
+        largest = max(DATA.glob("*.c3d"), key=lambda p: p.stat().st_size)
+        if largest.name.startswith("c3dorg_Eb015si"):  # ezc3d refuses MIPS files
+            largest = sorted(DATA.glob("*.c3d"), key=lambda p: p.stat().st_size)[-2]
+        bench_c3d(largest, f"largest real: {largest.name}")
+        n = big.n_frames * big.n_markers
+        pq = d / "big.parquet"
+        w = best(lambda: write_markers(big, pq, force=True))
+        r = best(lambda: read_markers(pq))
+        print("Parquet markers (60,000 x 40 = 2.4 M samples)")
+        print(f"  write {1e3 * w:8.1f} ms   {n / w / 1e6:6.1f} M samples/s")
+        print(f"  read  {1e3 * r:8.1f} ms   {n / r / 1e6:6.1f} M samples/s")
+        c = d / "big.csv"
+        w = best(lambda: write_markers(big, c, force=True), repeat=1)
+        r = best(lambda: read_markers(c), repeat=1)
+        print("CSV markers (same data, for comparison)")
+        print(f"  write {1e3 * w:8.1f} ms   {n / w / 1e6:6.2f} M samples/s")
+        print(f"  read  {1e3 * r:8.1f} ms   {n / r / 1e6:6.2f} M samples/s")
+
+
+if __name__ == "__main__":
+    main()
