@@ -21,7 +21,7 @@ from .units import canonical, to_metres
 
 OUTPUT_KINDS = ("ANGLES", "FORCES", "MOMENTS", "POWERS", "SCALARS", "REACTIONS",
                 "MODELED_MARKERS")
-_UNIT_PARAM = {"ANGLES": "ANGLE_UNITS", "FORCES": "FORCE_UNITS", "MOMENTS": "MOMENT_UNITS",
+UNIT_PARAM = {"ANGLES": "ANGLE_UNITS", "FORCES": "FORCE_UNITS", "MOMENTS": "MOMENT_UNITS",
                "POWERS": "POWER_UNITS", "SCALARS": "SCALAR_UNITS",
                "MODELED_MARKERS": "MODELED_MARKER_UNITS"}
 
@@ -122,8 +122,8 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
         olabels, more = make_unique(olabels, path=path)
         notes += more
         kinds = tuple(output_of[labels[i].strip()] for i in out_idx)
-        ounits = {k: (_strings(layout.get("POINT", _UNIT_PARAM[k])) or [""])[0]
-                  for k in set(kinds) if k in _UNIT_PARAM}
+        ounits = {k: (_strings(layout.get("POINT", UNIT_PARAM[k])) or [""])[0]
+                  for k in set(kinds) if k in UNIT_PARAM}
         outputs = PointChannels(values=xyz[:, out_idx].copy(), labels=tuple(olabels),
                                 kinds=kinds, units=ounits)
 

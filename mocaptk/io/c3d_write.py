@@ -14,11 +14,8 @@ import numpy as np
 
 from ..errors import DataError
 from ..markers import Markers
+from .c3d_read import UNIT_PARAM
 from .units import canonical, to_metres
-
-_UNIT_PARAM = {"ANGLES": "ANGLE_UNITS", "FORCES": "FORCE_UNITS", "MOMENTS": "MOMENT_UNITS",
-               "POWERS": "POWER_UNITS", "SCALARS": "SCALAR_UNITS",
-               "MODELED_MARKERS": "MODELED_MARKER_UNITS"}
 
 
 def write_c3d(markers: Markers, path: str | Path, *, units: str | None = None) -> None:
@@ -62,8 +59,8 @@ def write_c3d(markers: Markers, path: str | Path, *, units: str | None = None) -
         for kind in dict.fromkeys(out.kinds):
             names = [prefix + s for s, k in zip(out.labels, out.kinds) if k == kind]
             c.add_parameter("POINT", kind, names)
-            if kind in out.units and kind in _UNIT_PARAM and out.units[kind]:
-                c.add_parameter("POINT", _UNIT_PARAM[kind], [out.units[kind]])
+            if kind in out.units and kind in UNIT_PARAM and out.units[kind]:
+                c.add_parameter("POINT", UNIT_PARAM[kind], [out.units[kind]])
     if markers.subject:
         c.add_parameter("SUBJECTS", "NAMES", [markers.subject])
         c.add_parameter("SUBJECTS", "USED", [1])
