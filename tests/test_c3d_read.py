@@ -171,7 +171,8 @@ def test_header_promising_more_frames_than_stored(tmp_path):
     start = (11 - 1) * 512
     cut.write_bytes(data[: start + 100 * per_frame])
     full = read_markers(src)
-    m = read_markers(cut)
+    with pytest.warns(MocaptkWarning, match="declares 237 frames but the file holds 100"):
+        m = read_markers(cut)
     assert m.n_frames == 100
     np.testing.assert_array_equal(m.positions, full.positions[:100])
     assert any("declares 237 frames" in n for n in m.provenance["notes"])

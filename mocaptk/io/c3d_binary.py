@@ -15,11 +15,12 @@ decoder on every real file in the tests) decodes the point block value by value,
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import FormatError
+from ..errors import FormatError, MocaptkWarning
 
 INTEL, DEC, MIPS = 84, 85, 86
 _PROCESSORS = {INTEL: "Intel", DEC: "DEC", MIPS: "SGI/MIPS"}
@@ -219,9 +220,9 @@ def frame_count(layout: C3DLayout, available: int) -> tuple[int, int]:
         if pf > n:
             n = pf
     if n > available:
-        layout.notes.append(
-            f"header declares {n} frames but the file holds {available}; read {available}"
-        )
+        note = f"header declares {n} frames but the file holds {available}; read {available}"
+        layout.notes.append(note)
+        warnings.warn(f"{layout.source}: {note}", MocaptkWarning, stacklevel=3)
         n = available
     return first, max(n, 0)
 
