@@ -34,9 +34,9 @@ def _sniff_text(head: str) -> str:
     low = first.lower().replace(" ", "")
     if low.startswith("pose,landmark,") or ",x1,y1,z1,v1" in low:
         return "mediapipe"
-    import re
+    from .mediapipe import looks_like_pbtxt
 
-    if re.match(r"(#[^\n]*\n\s*)*\w+\s*\{", s):
+    if looks_like_pbtxt(s):
         return "mediapipe"
     return "csv"
 

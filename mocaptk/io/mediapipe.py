@@ -296,6 +296,14 @@ def _guess_space(frames: list) -> str:
     return "world" if centred else "image"
 
 
+_PBTXT_START = re.compile(r"(#[^\n]*\n\s*)*\w+\s*\{")
+
+
+def looks_like_pbtxt(text: str) -> bool:
+    """Protobuf text starts (after comments) with ``name {``."""
+    return bool(_PBTXT_START.match(text.lstrip()))
+
+
 def parse(path: Path) -> _Frames:
     """Detect the layout of a MediaPipe file or folder and gather its frames."""
     if path.is_dir():
@@ -310,7 +318,7 @@ def parse(path: Path) -> _Frames:
         except json.JSONDecodeError as exc:
             raise FormatError(f"not valid JSON: {exc.msg} at line {exc.lineno}", path=path) from None
         return _parse_json(obj, path)
-    if re.match(r"(#[^\n]*\n\s*)*\w+\s*\{", s):
+    if looks_like_pbtxt(s):
         return _parse_pbtxt(text, path)
     return _parse_csv(text, path)
 

@@ -82,8 +82,11 @@ def read_trc(path: str | Path) -> Markers:
     factor = to_metres(units, path=path)
     pos = data[:, 2:].reshape(len(rows), n_markers, 3) * factor
     first = int(data[0, 0]) if len(rows) and np.isfinite(data[0, 0]) else 1
+    labels = meta.get("labels") or names  # mocaptk's metadata keeps labels with any spaces
+    if len(labels) != n_markers:
+        labels = names
     return Markers(
-        positions=pos, labels=tuple(meta.get("labels", names)) if len(meta.get("labels", names)) == n_markers else tuple(names),
+        positions=pos, labels=tuple(labels),
         rate=rate, time=data[:, 1] if np.isfinite(data[:, 1]).all() else None,
         first_frame=first, units=canonical(units), subject=meta.get("subject", ""),
         events=metamod.events_from(meta), space=meta.get("space", "lab"),
