@@ -57,6 +57,11 @@ class C3DLayout:
         """Human name of the processor type that wrote the file."""
         return _PROCESSORS.get(self.processor, str(self.processor))
 
+    @property
+    def point_scale(self) -> float:
+        """POINT:SCALE (the header's copy when absent); negative means float storage."""
+        return _as_float(self.get("POINT", "SCALE"), self.header_scale)
+
     def get(self, group: str, name: str, default=None):
         """Value of GROUP:NAME, or ``default`` when absent."""
         p = self.parameters.get(group, {}).get(name)
@@ -239,7 +244,7 @@ class FrameBlock:
 
 def decode_frames(data: bytes, layout: C3DLayout, n_frames: int, path) -> FrameBlock:
     """Decode ``n_frames`` frames of points and analog samples with numpy."""
-    scale = _as_float(layout.get("POINT", "SCALE"), layout.header_scale)
+    scale = layout.point_scale
     is_float = scale < 0
     n_pts = layout.n_points
     n_an = layout.n_analog_per_frame
@@ -274,8 +279,7 @@ def decode_frames(data: bytes, layout: C3DLayout, n_frames: int, path) -> FrameB
 
 def available_frames(data: bytes, layout: C3DLayout) -> int:
     """How many whole frames the file's data block actually holds."""
-    scale = _as_float(layout.get("POINT", "SCALE"), layout.header_scale)
-    width = 4 if scale < 0 else 2
+    width = 4 if layout.point_scale < 0 else 2
     per_frame = (4 * layout.n_points + layout.n_analog_per_frame) * width
     start = (layout.data_start - 1) * 512
     if per_frame == 0:

@@ -124,12 +124,13 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
         kinds = tuple(output_of[labels[i].strip()] for i in out_idx)
         ounits = {k: (_strings(layout.get("POINT", UNIT_PARAM[k])) or [""])[0]
                   for k in set(kinds) if k in UNIT_PARAM}
-        outputs = PointChannels(values=xyz[:, out_idx].copy(), labels=tuple(olabels),
+        # xyz[:, out_idx] is already a copy (fancy indexing)
+        outputs = PointChannels(values=xyz[:, out_idx], labels=tuple(olabels),
                                 kinds=kinds, units=ounits)
 
     analog = _analog(layout, raw_analog, n_frames, rate, scaled=analog_scaled)
     layout_name = f"c3d-{layout.processor_name.split('/')[-1].lower()}-" + (
-        "float" if cb._as_float(layout.get("POINT", "SCALE"), layout.header_scale) < 0 else "int")
+        "float" if layout.point_scale < 0 else "int")
     if out_idx.size == 0:  # no model outputs: no fancy-indexing copies
         pos, res = xyz, residual
     else:
