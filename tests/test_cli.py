@@ -116,3 +116,29 @@ def test_never_overwrites_input(tmp_path):
 def test_unknown_output_extension(tmp_path):
     r = run("convert", C3D / "btk_shd01.c3d", tmp_path / "o.xlsx")
     assert r.returncode == 2 and ".c3d" in r.stderr and not (tmp_path / "o.xlsx").exists()
+
+
+def test_clean_writes_file_report_and_summary(tmp_path, capsys):
+    out, rep = tmp_path / "clean.parquet", tmp_path / "report.json"
+    assert main(["clean", str(ROOT / "sample_data" / "wave_figure8.c3d"), str(out),
+                 "--report", str(rep)]) == 0
+    err = capsys.readouterr().err
+    assert "marker set: plugin_gait_upper" in err and "filled by" in err
+    m = read_markers(out)
+    assert not m.missing.any() and (m.filled_by > 0).sum() == 970
+    report = json.loads(rep.read_text())
+    assert sum(report["filled_samples"].values()) == 970
+    assert report["params"]["max_gap"] == "0.5s"
+    # the same again needs --force, and nothing is changed meanwhile
+    before = out.read_bytes()
+    assert main(["clean", str(ROOT / "sample_data" / "wave_figure8.c3d"), str(out)]) == 2
+    assert out.read_bytes() == before
+
+
+def test_clean_bad_options_are_one_line_errors(tmp_path, capsys):
+    src = str(ROOT / "sample_data" / "wave_figure8.c3d")
+    assert main(["clean", src, str(tmp_path / "a.csv"), "--markerset", "nope"]) == 2
+    assert "built-in sets are" in capsys.readouterr().err
+    assert main(["clean", src, str(tmp_path / "a.csv"), "--max-gap", "soon"]) == 2
+    assert "cannot read the duration" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())

@@ -12,9 +12,9 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import convert, info
+from . import clean, convert, info
 
-COMMANDS = {"info": info, "convert": convert}
+COMMANDS = {"info": info, "convert": convert, "clean": clean}
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:

@@ -26,6 +26,7 @@ def markers_meta(m: Markers) -> dict:
         "source": m.provenance.get("source", ""),
         "layout": m.provenance.get("layout", ""),
         "format": m.provenance.get("format", ""),
+        "provenance": m.provenance,
     }
 
 

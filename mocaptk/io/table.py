@@ -3,7 +3,8 @@
 Markers in Parquet are a long table (``frame`` int32, ``time`` float64 s, ``marker``
 dictionary string, ``x``, ``y``, ``z`` float64 metres, NaN when missing; ``residual``,
 ``visibility`` and ``filled_by`` when present); in CSV a wide one (``frame, time,
-{label}_x, {label}_y, {label}_z``, empty cell when missing). Joint trajectories are wide
+{label}_x, {label}_y, {label}_z``, empty cell when missing, then ``{label}_filled``
+with the filling method's name, empty when measured, after a rebuild). Joint trajectories are wide
 in both: ``time``, then one column per joint in radians, ``{joint}.vel`` and
 ``{joint}.acc`` when present, and ``source_time``. The rest of the metadata is JSON:
 under the schema metadata key ``mocaptk`` in Parquet, on a first line ``# mocaptk: {...}``
@@ -142,6 +143,12 @@ def write_markers_csv(m: Markers, path: str | Path) -> None:
     df = pd.DataFrame(m.positions.reshape(T, 3 * M), columns=names)
     df.insert(0, "time", m.time)
     df.insert(0, "frame", m.first_frame + np.arange(T))
+    if m.filled_by is not None:  # one text column per marker: the filling method, or empty
+        names = np.array([m.fill_methods.get(int(c), f"method{c}") if c else ""
+                          for c in range(int(m.filled_by.max(initial=0)) + 1)], dtype=object)
+        filled = pd.DataFrame(names[m.filled_by.astype(np.int64)],
+                              columns=[f"{lab}_filled" for lab in m.labels])
+        df = pd.concat([df, filled], axis=1)
     with open(path, "w", newline="") as f:
         f.write(CSV_PREFIX + metamod.dumps(metamod.markers_meta(m)) + "\n")
         df.to_csv(f, index=False, na_rep="", lineterminator="\n")
@@ -208,11 +215,19 @@ def _markers_from_wide(df, meta: dict, path: Path, *, units, rate) -> Markers:
     if the_rate is None:
         raise FormatError("no rate: the table has no time column; pass --fps", path=path)
     first = int(df[lower["frame"]].iloc[0]) if "frame" in lower and T else meta.get("first_frame", 1)
+    filled_by, methods = None, {}
+    if all(f"{s}_filled" in df.columns for s in labels) and labels:
+        text = df[[f"{s}_filled" for s in labels]].fillna("").astype(str).to_numpy()
+        names = ["measured"] + sorted(set(text.ravel()) - {""})
+        code = {n: i for i, n in enumerate(names)}
+        code[""] = 0
+        filled_by = np.vectorize(code.__getitem__, otypes=[np.int8])(text) if T else None
+        methods = dict(enumerate(names))
     return Markers(
         positions=pos * factor, labels=tuple(labels), rate=float(the_rate), time=time,
         first_frame=int(meta.get("first_frame", first)), units=unit,
         subject=meta.get("subject", ""), events=metamod.events_from(meta),
-        space=meta.get("space", "lab"),
+        space=meta.get("space", "lab"), filled_by=filled_by, fill_methods=methods,
         provenance={"source": str(path), "format": "csv", "reader": "mocaptk.table",
                     "layout": "mocaptk-markers-wide" if meta else "generic-marker-table",
                     "origin": meta.get("source", ""), "notes": notes},

@@ -1,0 +1,184 @@
+"""Real-time gap filling (paper 001, on-line mode): only the past is known.
+
+:class:`CausalFiller` is fed one frame at a time. A marker that disappears is placed
+from the visible markers of its cluster when at least three are seen (their shape taken
+from the last frame where the whole cluster was seen), else extrapolated from its last
+samples with a velocity that decays, so a long dropout does not fly off. When the
+marker comes back, the output does not jump to it: the difference between the estimate
+and the measurement fades out over ``blend`` seconds. Nothing here looks ahead: the
+output for frame t depends on frames up to t only.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DataError
+from ..markers import Markers
+from .combine import frames_of, resolve_markerset
+from .report import FILL_CODES
+from .rigid import place
+
+_MEASURED, _CAUSAL, _RIGID = 0, FILL_CODES["causal"], FILL_CODES["rigid"]
+
+
+class CausalFiller:
+    """Stateful on-line filler for a fixed list of markers.
+
+    Args:
+        labels: The marker labels, in the order of the frames fed to :meth:`step`.
+        rate: Frame rate in [Hz].
+        markerset: Supplies the clusters used as rigid donors: ``"auto"``, a name, a
+            path, a :class:`~mocaptk.rebuild.markerset.MarkerSet`, or None.
+        blend: Time over which a returning marker's estimate fades onto the
+            measurement, in [s].
+        damping: Time constant of the decay of the extrapolation velocity, in [s].
+        max_gap: Longest extrapolation (without donors) before the output is NaN:
+            seconds or a string such as ``"0.5s"``; None for no limit.
+        smoothing: Weight of the newest frame in the velocity estimate, in (0, 1].
+    """
+
+    def __init__(self, labels, rate: float, *, markerset="auto", blend: float = 0.1,
+                 damping: float = 0.2, max_gap="0.5s", smoothing: float = 0.5) -> None:
+        self.labels = tuple(labels)
+        self.rate = float(rate)
+        M = len(self.labels)
+        ms = resolve_markerset(markerset, self.labels)
+        clusters = []
+        if ms is not None:
+            cols = ms.match(self.labels)
+            for cl in ms.clusters:
+                idx = [cols[s] for s in cl.markers if s in cols]
+                if len(idx) >= 4:  # a target plus at least three donors
+                    clusters.append(idx)
+        self._members = np.zeros((len(clusters), M), dtype=bool)
+        for c, idx in enumerate(clusters):
+            self._members[c, idx] = True
+        self._blend_frames = max(1, int(round(blend * self.rate)))
+        self._decay = float(np.exp(-1.0 / (damping * self.rate))) if damping > 0 else 0.0
+        self._max_gap = frames_of(max_gap, self.rate)
+        self._alpha = float(smoothing)
+        self.markerset = ms.name if ms else None
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the past (start of a new take)."""
+        M, C = len(self.labels), self._members.shape[0]
+        self._last = np.full((M, 3), np.nan)  # last output
+        self._prev = np.full((M, 3), np.nan)  # last measurement
+        self._prev_seen = np.zeros(M, dtype=bool)
+        self._vel = np.zeros((M, 3))
+        self._gap = np.zeros(M, dtype=np.int64)  # frames missing so far
+        self._offset = np.zeros((M, 3))
+        self._blend_left = np.zeros(M, dtype=np.int64)
+        self._ref = np.full((C, M, 3), np.nan)  # last frame each cluster was whole
+        self._rigid_offset = np.zeros((M, 3))
+        self.filled = np.zeros(M, dtype=np.int8)
+
+    def step(self, frame: np.ndarray) -> np.ndarray:
+        """Take one frame, shape (M, 3) in metres with NaN where missing; return it filled.
+
+        The codes of what filled each marker (see :data:`FILL_CODES`: 0 measured,
+        ``causal`` extrapolated or blending back, ``rigid`` from its cluster) are left
+        in :attr:`filled`. A marker never seen yet, or lost for longer than ``max_gap``
+        with no donors, stays NaN.
+        """
+        x = np.asarray(frame, dtype=np.float64)
+        if x.shape != self._last.shape:
+            raise DataError(f"frame must have shape {self._last.shape}, got {x.shape}")
+        seen = np.isfinite(x).all(axis=1)
+        out = x.copy()
+        codes = np.zeros(len(self.labels), dtype=np.int8)
+        both = seen & self._prev_seen
+        if both.any():
+            a = self._alpha
+            self._vel[both] = (1 - a) * self._vel[both] + a * (x[both] - self._prev[both])
+        miss = ~seen
+        if miss.any():
+            self._fill_missing(x, seen, miss, out, codes)
+        back = seen & (self._gap > 0)
+        if back.any():  # a marker returns: start fading this frame's estimate onto it
+            est = self._last[back] + self._vel[back] * self._decay
+            for k, i in enumerate(np.flatnonzero(back)):
+                if self.filled[i] == _RIGID and (found := self._rigid_estimate(i, x, seen)):
+                    est[k] = found[0] + self._rigid_offset[i]
+            self._offset[back] = np.where(np.isfinite(est), est - x[back], 0.0)
+            self._blend_left[back] = self._blend_frames
+            self._vel[back] = 0.0  # the next velocity comes from measurements only
+        fading = seen & (self._blend_left > 0)
+        if fading.any():
+            k = (self._blend_left[fading] / (self._blend_frames + 1))[:, None]
+            out[fading] = x[fading] + k * self._offset[fading]
+            codes[fading] = _CAUSAL
+            self._blend_left[fading] -= 1
+        if self._members.shape[0]:
+            whole = ~(self._members & miss[None, :]).any(axis=1)
+            if whole.any():
+                self._ref[whole] = x[None, :, :]
+        self._gap = np.where(seen, 0, self._gap + 1)
+        self._prev = np.where(seen[:, None], x, self._prev)
+        self._prev_seen = seen
+        self._last = out
+        self.filled = codes
+        return out
+
+    def _fill_missing(self, x, seen, miss, out, codes) -> None:
+        rigid = np.zeros(len(self.labels), dtype=bool)
+        for i in np.flatnonzero(miss):
+            found = self._rigid_estimate(i, x, seen)
+            if found is None:
+                continue
+            est, c, donors = found
+            if self.filled[i] != _RIGID:
+                # Carry the cluster's deformation at the last frame, so the switch does
+                # not jump: the same donors placed the marker there with this error.
+                last = self._last[donors]
+                off = np.zeros(3)
+                if np.isfinite(last).all() and np.isfinite(self._last[i]).all():
+                    off = self._last[i] - place(self._ref[c, donors], self._ref[c, i],
+                                                last[None])[0]
+                self._rigid_offset[i] = off
+            out[i] = est + self._rigid_offset[i]
+            codes[i] = _RIGID
+            rigid[i] = True
+        extra = miss & ~rigid
+        if extra.any():
+            self._vel[extra] *= self._decay
+            est = self._last[extra] + self._vel[extra]
+            if self._max_gap is not None:
+                est[self._gap[extra] >= self._max_gap] = np.nan
+            out[extra] = est
+            codes[extra] = np.where(np.isfinite(est).all(axis=1), _CAUSAL, 0)
+        self._blend_left[miss] = 0
+
+    def _rigid_estimate(self, i, x, seen):
+        best, best_n = None, 2
+        for c in np.flatnonzero(self._members[:, i]):
+            donors = np.flatnonzero(self._members[c] & seen)
+            if donors.size > best_n and np.isfinite(self._ref[c, i]).all():
+                best, best_n = (c, donors), donors.size
+        if best is None:
+            return None
+        c, donors = best
+        return place(self._ref[c, donors], self._ref[c, i], x[None, donors])[0], c, donors
+
+
+def fill_causal(markers: Markers, **options) -> Markers:
+    """Run a :class:`CausalFiller` over a recording, as a real-time system would see it.
+
+    Args:
+        markers: The recording.
+        **options: Passed to :class:`CausalFiller`.
+
+    Returns:
+        The filled markers, ``filled_by`` set from the filler's codes.
+    """
+    filler = CausalFiller(markers.labels, markers.rate, **options)
+    out = np.empty_like(markers.positions)
+    codes = np.zeros(markers.positions.shape[:2], dtype=np.int8)
+    for t in range(markers.n_frames):
+        out[t] = filler.step(markers.positions[t])
+        codes[t] = filler.filled
+    return markers.replace(
+        positions=out, filled_by=codes, fill_methods={v: k for k, v in FILL_CODES.items()},
+    ).with_provenance(rebuild={"method": "causal", "markerset": filler.markerset})

@@ -1,0 +1,369 @@
+"""Per-gap logic of the combined rebuilder (see :mod:`mocaptk.rebuild.combine`).
+
+One :class:`GapSolver` per recording holds what every gap reuses: donor rankings, the
+low-rank models, cluster shapes and the cross-validation results. Cross-validation
+hides measured stretches of the marker; the low-rank models it uses were learned on the
+other half of the trial, so a hidden stretch never took part in training its filler.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..gaps import gap_runs
+from .continuity import end_correction, fill_linear, fill_spline
+from .lowrank import fill_lowrank, fit_lowrank
+from .report import GapFill
+from .rigid import MAX_DONOR_SD, cluster_shape, donor_ranking, fill_parallelogram, fill_rigid
+
+#: Typical error in [m] of each donor method, used to weigh candidates when no measured
+#: stretch of the marker can serve for cross-validation (continuity: 0.5 mm per frame).
+PRIOR_RMSE = {"rigid:ends": 0.002, "rigid:mean": 0.004, "parallelogram": 0.003,
+              "lowrank": 0.004}
+_SPLINES = (("spline:smooth", None, True), ("spline:cubic", 3, False),
+            ("spline:quintic", 5, False))
+
+
+class GapSolver:
+    """Candidates, weights and the final fill of each gap of one recording."""
+
+    def __init__(self, markers, ms, *, wanted, degree, extrapolate, max_gap,
+                 max_donor_gap, cv_windows):
+        self.pos = markers.positions
+        self.seen = ~markers.missing
+        self.labels = markers.labels
+        self.T, self.M = self.seen.shape
+        self.wanted, self.degree, self.extrapolate = set(wanted), degree, extrapolate
+        self.max_gap, self.max_donor_gap, self.cv_windows = (
+            max_gap, max_donor_gap, cv_windows)
+        self.mates: dict[int, list[int]] = {}
+        self.parallelograms: dict[int, tuple] = {}
+        if ms is not None:
+            cols = ms.match(self.labels)
+            for cl in ms.clusters:
+                idx = [cols[s] for s in cl.markers if s in cols]
+                for i in idx:
+                    self.mates.setdefault(i, [])
+                    self.mates[i] += [j for j in idx if j != i and j not in self.mates[i]]
+                if cl.parallelogram and all(s in cols for s in cl.markers):
+                    diag = tuple(tuple(cols[s] for s in pair) for pair in cl.parallelogram)
+                    for i in idx:
+                        self.parallelograms[i] = diag
+        self.half = self.T // 2
+        self._cache: dict[tuple, object] = {}
+
+    def _cached(self, key, make):
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
+
+    # ------------------------------------------------------------ donors and models
+    def ranking(self, m):
+        return self._cached(("rank", m), lambda: donor_ranking(self.pos, self.seen, m))
+
+    def donor_order(self, m) -> list[int]:
+        """Usable donors of ``m``, declared cluster mates first, then by data."""
+        def make():
+            order, sd = self.ranking(m)
+            good = [int(c) for c, v in zip(order, sd) if v <= MAX_DONOR_SD]
+            mates = [c for c in good if c in self.mates.get(m, ())]
+            return mates + [c for c in good if c not in mates]
+        return self._cached(("donors", m), make)
+
+    def lowrank(self, m, part=None):
+        """The model of ``m``: from all frames (``part`` None), or from the half of the
+        trial that does not contain half ``part`` (0 or 1), for cross-validation."""
+        def make():
+            seen = self.seen
+            if part is not None:
+                seen = seen.copy()  # train on the other half only
+                seen[slice(None, self.half) if part == 0 else slice(self.half, None)] = False
+            return fit_lowrank(self.pos, seen, m, ranking=self.ranking(m))
+        return self._cached(("lowrank", m, part), make)
+
+    def relevant(self, m) -> set[int]:
+        """Markers whose absence changes ``m``'s fills most: its first donors."""
+        def make():
+            return set(self.donor_order(m)[:5]) | set(self.mates.get(m, ()))
+        return self._cached(("relevant", m), make)
+
+    # ------------------------------------------------------------ candidates
+    def candidates(self, m, s, e, seen, *, part=None) -> tuple[dict, tuple]:
+        """Candidate name -> fill (shape (e - s, 3), NaN rows where it cannot) of
+        frames [s, e) of marker ``m`` under the visibility ``seen``; ``part`` selects
+        the cross-validation models."""
+        pos, T, n, want = self.pos, self.T, e - s, self.wanted
+        out, donors = {}, ()
+        interior = s > 0 and e < T
+        spline_ok = self.max_gap is None or n <= self.max_gap
+        if spline_ok and (interior or self.extrapolate):
+            for name, degree, smooth in _SPLINES:
+                if name in want:
+                    f = fill_spline(pos[:, m], seen[:, m], s, e, degree=degree or self.degree,
+                                    smooth=smooth, extrapolate=self.extrapolate)
+                    if f is not None:
+                        out[name] = f
+        if "linear" in want and spline_ok:
+            f = fill_linear(pos[:, m], seen[:, m], s, e)
+            if f is not None:
+                out["linear"] = f
+        if self.max_donor_gap is not None and n > self.max_donor_gap:
+            return out, donors
+        if "rigid:ends" in want or "rigid:mean" in want:
+            span = slice(max(s - 1, 0), min(e + 1, T))
+            order = self.donor_order(m)
+            # Donors seen at a reference frame and in most of the gap.
+            usable = [c for c in order if seen[span, c].mean() >= 0.5]
+            mates = [c for c in usable if c in self.mates.get(m, ())]
+            # A declared cluster is used alone when it can be; others only make up numbers.
+            picked = (mates if len(mates) >= 3 else usable)[:5]
+            for name in ("rigid:ends", "rigid:mean"):
+                # One average shape only pays on long gaps, where the ends are far apart.
+                if name in want and len(picked) >= 3 and (name == "rigid:ends" or n >= 30):
+                    shape = None
+                    if name == "rigid:mean":
+                        members = (m, *picked)
+                        shape = self._cached(("shape", members),
+                                             lambda: cluster_shape(pos, self.seen, members))
+                    if name == "rigid:ends":  # exact at both ends already
+                        f = fill_rigid(pos, seen, m, picked, s, e)
+                    else:
+                        f = self._meet(m, s, e, seen, lambda a, b: fill_rigid(
+                            pos, seen, m, picked, a, b, reference="mean", shape=shape))
+                    if f is not None:
+                        out[name] = f
+                        donors = tuple(self.labels[c] for c in picked)
+        if "parallelogram" in want and m in self.parallelograms and not donors:
+            diag = self.parallelograms[m]
+            f = self._meet(m, s, e, seen,
+                           lambda a, b: fill_parallelogram(pos, seen, m, diag, a, b))
+            if f is not None:
+                out["parallelogram"] = f
+                donors = tuple(self.labels[c] for c in sum(diag, ()) if c != m)
+        if "lowrank" in want:
+            model = self.lowrank(m, part)
+            if model is not None:
+                f = self._meet(m, s, e, seen, lambda a, b: fill_lowrank(model, pos, seen, a, b))
+                if f is not None:
+                    out["lowrank"] = f
+                    if not donors:
+                        donors = tuple(self.labels[c] for c in model.columns[1:])
+        return out, donors
+
+    def _meet(self, m, s, e, seen, method):
+        """``method(a, b)`` over the gap, shifted to meet the measured samples beside it.
+
+        The method is run one frame wider on each side, where the marker was measured;
+        its error there is the offset taken out (linearly across the gap), so the fill
+        has no step. A side where the method cannot run is left uncorrected.
+        """
+        n, T = e - s, self.T
+        a, b = max(s - 1, 0), min(e + 1, T)
+        ends = np.full((2, 3), np.nan)
+        f = None
+        wide = method(a, b) if (a, b) != (s, e) else None
+        if wide is not None:
+            f = wide[s - a:s - a + n]
+            ends[0] = wide[0] if a < s else np.nan
+            ends[1] = wide[-1] if b > e else np.nan
+        else:
+            if a < s and (left := method(a, e)) is not None:
+                f, ends[0] = left[1:], left[0]
+            if b > e and (right := method(s, b)) is not None:
+                ends[1] = right[-1]
+                f = right[:-1] if f is None else f
+            if f is None:
+                f = method(s, e)
+        if f is None:
+            return None
+        ok = np.isfinite(f).all(axis=1)
+        if not ok.any():
+            return None
+        seen_m = seen[:, m].copy()
+        if s > 0 and not (ok[0] and np.isfinite(ends[0]).all()):
+            seen_m[s - 1] = False  # the fill does not reach this end: leave it alone
+        if e < T and not (ok[-1] and np.isfinite(ends[1]).all()):
+            seen_m[e] = False
+        return f + end_correction(self.pos[:, m], seen_m, s, e, np.nan_to_num(ends))
+
+    # ------------------------------------------------------------ one gap
+    def fill(self, m, s, e) -> tuple[GapFill, np.ndarray | None]:
+        """The report entry and the values (NaN rows left missing) of one real gap."""
+        label, n = self.labels[m], e - s
+        if n == self.T:
+            return GapFill(label, s, n, reason="never measured"), None
+        cands, donors = self.candidates(m, s, e, self.seen)
+        if not cands:
+            return GapFill(label, s, n, reason=self._why_not(s, e)), None
+        names = sorted(cands)
+        weights, rmse = self.weigh(m, s, e, names)
+        values = combine(cands, weights)
+        unfilled = int(np.isnan(values).any(axis=1).sum())
+        if unfilled == n:
+            return GapFill(label, s, n, reason="too few donors in any frame"), None
+        families = {k.split(":")[0] for k, w in weights.items() if w > 1e-3}
+        method = families.pop() if len(families) == 1 else "combined"
+        return GapFill(label, s, n, method,
+                       {k: round(float(v), 4) for k, v in weights.items()},
+                       rmse, donors, unfilled=unfilled,
+                       reason="too few donors in some frames" if unfilled else ""), values
+
+    def _why_not(self, s, e) -> str:
+        n = e - s
+        if (s == 0 or e == self.T) and not self.extrapolate:
+            return "at a trial end, no donors"
+        if self.max_gap is not None and n > self.max_gap:
+            return "longer than max_gap, no donors"
+        if self.max_donor_gap is not None and n > self.max_donor_gap:
+            return "longer than max_donor_gap"
+        return "no donors, too few samples around"
+
+    # ------------------------------------------------------------ weights
+    def weigh(self, m, s, e, names) -> tuple[dict, float | None]:
+        """Non-negative weights (sum 1) minimising the error on hidden measured stretches."""
+        n = e - s
+        if n <= 2 and any(k.startswith("spline") for k in names):
+            # One or two frames: the splines are within the noise; not worth a test.
+            spl = [k for k in names if k.startswith("spline")]
+            return {k: (1.0 / len(spl) if k in spl else 0.0) for k in names}, None
+        co = np.flatnonzero(~self.seen[s:e].all(axis=0))
+        co = tuple(int(c) for c in co if c in self.relevant(m))
+        key = (m, _bucket(n), co)
+        pattern = self.seen[s:e, list(co)]
+        cv = self._cached(("cv", key), lambda: self._cross_validate(m, n, co, pattern))
+        errors = None
+        if cv is not None and all(k in cv for k in names):
+            errors = np.stack([cv[k] for k in names], axis=1)
+            errors = errors[np.isfinite(errors).all(axis=1)]
+            errors = errors if errors.size else None
+        if errors is None:
+            if len(names) == 1:
+                return {names[0]: 1.0}, None
+            inv = {k: 1.0 / PRIOR_RMSE.get(k, 0.0005 * n) ** 2 for k in names}
+            total = sum(inv.values())
+            return {k: v / total for k, v in inv.items()}, None
+        w, mse = best_weights(errors)
+        return dict(zip(names, w)), float(np.sqrt(mse))
+
+    def _cross_validate(self, m, n, co, pattern) -> dict | None:
+        """Errors of every candidate on hidden stretches: name -> shape (samples,), NaN
+        where that candidate had no value.
+
+        In each stretch the marker is hidden, and the relevant markers ``co`` that are
+        missing during the real gap are hidden in the same frames (``pattern``, shape
+        (n, len(co)), True where seen).
+        """
+        errs: dict[str, list] = {}
+        count = 0
+        # Stretches where the donors that are there during the real gap are there too.
+        present = [c for c in self.relevant(m) if c not in co]
+        starts = windows(self.seen[:, m], n, self.cv_windows, self.half,
+                         also=self.seen[:, present].all(axis=1) if present else None)
+        for w in starts:
+            seen = self.seen.copy()
+            seen[w:w + n, list(co)] &= pattern
+            seen[w:w + n, m] = False
+            cands, _ = self.candidates(m, w, w + n, seen, part=0 if w < self.half else 1)
+            truth = self.pos[w:w + n, m]
+            for k in set(errs) | set(cands):
+                e = (cands[k] - truth).ravel() if k in cands else np.full(3 * n, np.nan)
+                errs.setdefault(k, [np.full(3 * n * count, np.nan)] if count else []).append(e)
+            count += 1
+        return {k: np.concatenate(v) for k, v in errs.items()} if errs else None
+
+
+def combine(cands: dict, weights: dict) -> np.ndarray:
+    """Weighted mean of the candidates, without steps where some of them stop.
+
+    A candidate may be NaN in frames (a rigid fill where too few donors are seen). In
+    the frames where every candidate has a value the weighted mean is used; elsewhere
+    the mean of the candidates complete over the whole gap, shifted linearly to meet
+    the first on each side, so the result stays continuous. NaN remains only in frames
+    that no candidate reaches (when none is complete).
+    """
+    names = list(cands)
+    stack = np.stack([cands[k] for k in names])  # (K, n, 3)
+    w = np.array([max(weights[k], 1e-6) for k in names])
+    have = np.isfinite(stack).all(axis=2)  # (K, n)
+    every = have.all(axis=0)
+    out = np.einsum("k,knc->nc", w, np.where(have[..., None], stack, 0.0))
+    out /= np.where(have, w[:, None], 0.0).sum(axis=0)[:, None]
+    if every.all():
+        return out
+    full = have.all(axis=1)
+    if not full.any():
+        out[~have.any(axis=0)] = np.nan
+        return out
+    wf = w * full
+    backup = np.einsum("k,knc->nc", wf, np.nan_to_num(stack)) / wf.sum()
+    out[~every] = np.nan
+    for _, a, length in gap_runs(~every[:, None]):
+        b = a + length
+        d0 = out[a - 1] - backup[a - 1] if a > 0 else None
+        d1 = out[b] - backup[b] if b < every.size else None
+        if d0 is None and d1 is None:
+            d0 = d1 = np.zeros(3)
+        d0 = d1 if d0 is None else d0
+        d1 = d0 if d1 is None else d1
+        t = (np.arange(1, length + 1) / (length + 1))[:, None]
+        out[a:b] = backup[a:b] + (1 - t) * d0 + t * d1
+    return out
+
+
+def _bucket(n: int) -> int:
+    """Gap lengths within a factor of about 4 share their cross-validation."""
+    return int(round(np.log2(max(n, 1)) / 2))
+
+
+def windows(seen_m: np.ndarray, n: int, k: int, half: int,
+            also: np.ndarray | None = None) -> np.ndarray:
+    """Up to ``k`` evenly spread starts of measured stretches of ``n`` frames, each with a
+    measured frame on both sides and entirely within one half of the trial; where
+    possible also within frames where ``also`` (shape (T,)) holds."""
+    T = seen_m.shape[0]
+
+    def starts_in(mask):
+        ok = np.zeros(T, dtype=bool)
+        for _, a, length in gap_runs(mask[:, None]):
+            lo, hi = a + 1, a + length - n - 1  # inclusive range of valid starts
+            if hi >= lo:
+                ok[lo:hi + 1] = True
+        idx = np.arange(T)
+        return ok & ((idx + n <= half) | (idx >= half))
+
+    ok = starts_in(seen_m)
+    if also is not None and (ok & starts_in(seen_m & also)).any():
+        ok &= starts_in(seen_m & also)
+    valid = np.flatnonzero(ok)
+    if valid.size == 0:
+        return valid
+    pick = np.linspace(0, valid.size - 1, min(k, valid.size) + 2)[1:-1]
+    return np.unique(valid[np.round(pick).astype(int)])
+
+
+def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
+    """Non-negative weights summing to one that minimise the mean squared combined error.
+
+    Solved as non-negative least squares (``scipy.optimize.nnls``) on the Cholesky
+    factor of the error covariance, with the sum-to-one condition as a heavily
+    weighted extra row.
+
+    Args:
+        errors: Shape (samples, candidates).
+
+    Returns:
+        The weights and the mean squared error they reach on ``errors``.
+    """
+    from scipy.optimize import nnls
+
+    k = errors.shape[1]
+    C = errors.T @ errors / errors.shape[0]
+    scale = np.trace(C) / k
+    if not scale > 0:
+        return np.full(k, 1.0 / k), 0.0
+    L = np.linalg.cholesky(C / scale + 1e-9 * np.eye(k))
+    A = np.vstack([L.T, 1e3 * np.ones((1, k))])
+    b = np.r_[np.zeros(k), 1e3]
+    w, _ = nnls(A, b)
+    w = w / w.sum() if w.sum() > 0 else np.eye(k)[int(np.argmin(np.diag(C)))]
+    return w, float(w @ C @ w)
