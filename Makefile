@@ -30,13 +30,14 @@ demo: install
 	$(VENV)/bin/mocaptk convert --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.parquet
 	$(VENV)/bin/mocaptk convert --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.trc
 	$(VENV)/bin/mocaptk convert --force sample_data/arm_head_exercise.mediapipe.json $(OUT)/arm_head_exercise.csv
+	$(VENV)/bin/mocaptk clean --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.clean.parquet --report $(OUT)/wave_figure8.clean.json
 	@echo "demo outputs in $(OUT)/"
 
 ## test: install what the tests need and run them
 test: install-test
 	$(PY) -m pytest -q
 
-## bench: print the speed figures
+## bench: print the speed and gap-filling accuracy figures
 bench: install-test
 	$(PY) tests/benchmarks/run.py
 

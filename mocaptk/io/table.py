@@ -217,7 +217,7 @@ def _markers_from_wide(df, meta: dict, path: Path, *, units, rate) -> Markers:
     first = int(df[lower["frame"]].iloc[0]) if "frame" in lower and T else meta.get("first_frame", 1)
     filled_by, methods = None, {}
     if all(f"{s}_filled" in df.columns for s in labels) and labels:
-        text = df[[f"{s}_filled" for s in labels]].fillna("").astype(str).to_numpy()
+        text = df[[f"{s}_filled" for s in labels]].astype(object).fillna("").astype(str).to_numpy()
         names = ["measured"] + sorted(set(text.ravel()) - {""})
         code = {n: i for i, n in enumerate(names)}
         code[""] = 0

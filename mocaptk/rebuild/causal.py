@@ -17,7 +17,7 @@ from ..errors import DataError
 from ..markers import Markers
 from .combine import frames_of, resolve_markerset
 from .report import FILL_CODES
-from .rigid import place
+from .rigid import kabsch
 
 _MEASURED, _CAUSAL, _RIGID = 0, FILL_CODES["causal"], FILL_CODES["rigid"]
 
@@ -72,6 +72,7 @@ class CausalFiller:
         self._offset = np.zeros((M, 3))
         self._blend_left = np.zeros(M, dtype=np.int64)
         self._ref = np.full((C, M, 3), np.nan)  # last frame each cluster was whole
+        self._ref_age = np.zeros(C, dtype=np.int64)  # frames since then
         self._rigid_offset = np.zeros((M, 3))
         self.filled = np.zeros(M, dtype=np.int8)
 
@@ -99,9 +100,12 @@ class CausalFiller:
         back = seen & (self._gap > 0)
         if back.any():  # a marker returns: start fading this frame's estimate onto it
             est = self._last[back] + self._vel[back] * self._decay
-            for k, i in enumerate(np.flatnonzero(back)):
-                if self.filled[i] == _RIGID and (found := self._rigid_estimate(i, x, seen)):
-                    est[k] = found[0] + self._rigid_offset[i]
+            was_rigid = self.filled[back] == _RIGID
+            if was_rigid.any():
+                i = np.flatnonzero(back)[was_rigid]
+                r, _ = self._rigid(i, x, seen & ~back)
+                fine = np.isfinite(r).all(axis=1)
+                est[np.flatnonzero(was_rigid)[fine]] = r[fine] + self._rigid_offset[i[fine]]
             self._offset[back] = np.where(np.isfinite(est), est - x[back], 0.0)
             self._blend_left[back] = self._blend_frames
             self._vel[back] = 0.0  # the next velocity comes from measurements only
@@ -113,8 +117,10 @@ class CausalFiller:
             self._blend_left[fading] -= 1
         if self._members.shape[0]:
             whole = ~(self._members & miss[None, :]).any(axis=1)
+            self._ref_age += 1
             if whole.any():
                 self._ref[whole] = x[None, :, :]
+                self._ref_age[whole] = 0
         self._gap = np.where(seen, 0, self._gap + 1)
         self._prev = np.where(seen[:, None], x, self._prev)
         self._prev_seen = seen
@@ -123,44 +129,70 @@ class CausalFiller:
         return out
 
     def _fill_missing(self, x, seen, miss, out, codes) -> None:
+        idx = np.flatnonzero(miss)
+        est, clusters = self._rigid(idx, x, seen)
         rigid = np.zeros(len(self.labels), dtype=bool)
-        for i in np.flatnonzero(miss):
-            found = self._rigid_estimate(i, x, seen)
-            if found is None:
-                continue
-            est, c, donors = found
-            if self.filled[i] != _RIGID:
+        ok = np.isfinite(est).all(axis=1)
+        if ok.any():
+            i, c = idx[ok], clusters[ok]
+            # A cluster whole in the previous frame has that frame as its shape: no offset.
+            new = (self.filled[i] != _RIGID) & (self._ref_age[c] > 0)
+            self._rigid_offset[i[self.filled[i] != _RIGID]] = 0.0
+            if new.any():
                 # Carry the cluster's deformation at the last frame, so the switch does
-                # not jump: the same donors placed the marker there with this error.
-                last = self._last[donors]
-                off = np.zeros(3)
-                if np.isfinite(last).all() and np.isfinite(self._last[i]).all():
-                    off = self._last[i] - place(self._ref[c, donors], self._ref[c, i],
-                                                last[None])[0]
-                self._rigid_offset[i] = off
-            out[i] = est + self._rigid_offset[i]
+                # not jump: the same cluster placed the marker there with this error.
+                last = self._last
+                prev, _ = self._rigid(i[new], last, np.isfinite(last).all(axis=1),
+                                      clusters=c[new])
+                off = last[i[new]] - prev
+                self._rigid_offset[i[new]] = np.where(np.isfinite(off), off, 0.0)
+            out[i] = est[ok] + self._rigid_offset[i]
             codes[i] = _RIGID
             rigid[i] = True
         extra = miss & ~rigid
         if extra.any():
             self._vel[extra] *= self._decay
-            est = self._last[extra] + self._vel[extra]
+            e = self._last[extra] + self._vel[extra]
             if self._max_gap is not None:
-                est[self._gap[extra] >= self._max_gap] = np.nan
-            out[extra] = est
-            codes[extra] = np.where(np.isfinite(est).all(axis=1), _CAUSAL, 0)
+                e[self._gap[extra] >= self._max_gap] = np.nan
+            out[extra] = e
+            codes[extra] = np.where(np.isfinite(e).all(axis=1), _CAUSAL, 0)
         self._blend_left[miss] = 0
 
-    def _rigid_estimate(self, i, x, seen):
-        best, best_n = None, 2
-        for c in np.flatnonzero(self._members[:, i]):
-            donors = np.flatnonzero(self._members[c] & seen)
-            if donors.size > best_n and np.isfinite(self._ref[c, i]).all():
-                best, best_n = (c, donors), donors.size
-        if best is None:
-            return None
-        c, donors = best
-        return place(self._ref[c, donors], self._ref[c, i], x[None, donors])[0], c, donors
+    def _rigid(self, idx, x, seen, clusters=None):
+        """Rigid estimates of markers ``idx`` in frame ``x``, all in one batched fit.
+
+        Each marker uses its cluster with the most visible donors (at least three), or
+        the given ``clusters``. Returns (K, 3) estimates, NaN where none is possible,
+        and the clusters used (-1 for none).
+        """
+        K = idx.size
+        est = np.full((K, 3), np.nan)
+        if self._members.shape[0] == 0 or K == 0:
+            return est, np.full(K, -1)
+        if clusters is None:
+            have = self._members & seen[None, :]  # (C, M)
+            count = have.sum(axis=1)
+            usable = self._members[:, idx] & np.isfinite(self._ref[:, idx, 0])  # (C, K)
+            score = np.where(usable, count[:, None], -1)
+            clusters = np.argmax(score, axis=0)
+            clusters[score[clusters, np.arange(K)] < 3] = -1
+        good = clusters >= 0
+        if not good.any():
+            return est, clusters
+        i, c = idx[good], clusters[good]
+        w = (self._members[c] & seen[None, :]).astype(float)  # (k, M)
+        w[np.arange(i.size), i] = 0.0
+        enough = w.sum(axis=1) >= 3
+        if not enough.any():
+            clusters[good] = -1
+            return est, clusters
+        ref = self._ref[c]
+        R, t = kabsch(ref, np.broadcast_to(x, ref.shape), w)
+        got = np.einsum("kij,kj->ki", R, ref[np.arange(i.size), i]) + t
+        got[~enough] = np.nan
+        est[good] = got
+        return est, clusters
 
 
 def fill_causal(markers: Markers, **options) -> Markers:

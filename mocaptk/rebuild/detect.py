@@ -82,8 +82,10 @@ def rigidity_flags(markers: Markers, markerset: MarkerSet | None, *,
         a, b = np.triu_indices(len(idx), 1)
         p = markers.positions[:, idx]
         d = np.linalg.norm(p[:, a] - p[:, b], axis=-1)  # (T, pairs)
-        with np.errstate(all="ignore"):
-            dev = np.abs(d - np.nanmedian(d, axis=0)) if np.isfinite(d).any() else d
+        ok = np.isfinite(d).any(axis=0)
+        dev = np.zeros_like(d)
+        if ok.any():
+            dev[:, ok] = np.abs(d[:, ok] - np.nanmedian(d[:, ok], axis=0))
         dev = np.where(np.isfinite(dev), dev, 0.0)
         bad = (dev > tolerance).any(axis=1)
         for _, s, n in gap_runs(bad[:, None]):

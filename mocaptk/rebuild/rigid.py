@@ -34,15 +34,16 @@ def kabsch(ref: np.ndarray, cur: np.ndarray,
     Returns:
         ``R`` shape (T, 3, 3) and ``t`` shape (T, 3) with ``cur ≈ ref @ R.T + t``.
     """
-    ref = np.broadcast_to(ref, cur.shape)
     if weights is not None and (weights > 0).all():
         weights = None
     if weights is None:
+        ref = np.broadcast_to(ref, cur.shape)
         rc, cc = ref.mean(axis=-2), cur.mean(axis=-2)
         A, B = ref - rc[..., None, :], cur - cc[..., None, :]
     else:
         w = weights[..., None] / np.maximum(weights.sum(axis=-1), 1e-300)[..., None, None]
-        ref, cur = np.where(w > 0, ref, 0.0), np.where(w > 0, cur, 0.0)
+        use = w > 0
+        ref, cur = np.where(use, ref, 0.0), np.where(use, cur, 0.0)
         rc, cc = (w * ref).sum(axis=-2), (w * cur).sum(axis=-2)
         A, B = w * (ref - rc[..., None, :]), cur - cc[..., None, :]
     H = np.swapaxes(A, -1, -2) @ B

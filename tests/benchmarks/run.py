@@ -3,7 +3,10 @@
 
 Reading C3D: mocaptk's reader (numpy decoder) against ezc3d's own read of the same file,
 on a generated 60,000-frame x 40-marker file and on the largest real file in
-../shared/data. Parquet write and read of markers, in samples per second.
+../shared/data. Parquet write and read of markers, in samples per second. Gap
+rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
+the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py).
+Pass ``--quick`` for fewer accuracy cuts.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ sys.path.insert(0, str(ROOT))
 from mocaptk.io import read_markers, write_markers  # noqa: E402
 from mocaptk.io.c3d_read import read_c3d  # noqa: E402
 from mocaptk.markers import Markers  # noqa: E402
+from mocaptk.rebuild import CausalFiller, rebuild  # noqa: E402
 
 DATA = ROOT.parent / "shared" / "data" / "c3d"
 
@@ -82,5 +86,37 @@ def main() -> None:
         print(f"  read  {1e3 * r:8.1f} ms   {n / r / 1e6:6.2f} M samples/s")
 
 
+def bench_rebuild() -> None:
+    sys.path.insert(0, str(Path(__file__).parent))
+    import rebuild_accuracy
+    from synthetic import rigid_clusters
+
+    m, truth = rigid_clusters()
+    hole = m.missing
+    print(f"Gap rebuilding ({m.n_frames} frames x {m.n_markers} markers, "
+          f"{100 * hole.mean():.1f} % missing)")
+    for method in ("spline", "rigid", "auto"):
+        t = best(lambda: rebuild(m, method=method, max_gap=None), repeat=2)
+        out, report = rebuild(m, method=method, max_gap=None)
+        ok = hole & ~out.missing
+        err = np.linalg.norm(out.positions[ok] - truth[ok], axis=1)
+        print(f"  {method:<7} {1e3 * t:8.0f} ms   {len(report.fills)} gaps   "
+              f"filled {ok.sum() / hole.sum():6.1%}   RMSE {1e3 * np.sqrt(np.mean(err ** 2)):6.2f} mm")
+    sample = read_markers(ROOT / "sample_data" / "wave_figure8.c3d")
+    M = sample.n_markers
+    rng = np.random.default_rng(0)
+    frames = sample.positions.copy()
+    frames[rng.random(frames.shape[:2]) < 0.05] = np.nan
+    filler = CausalFiller(sample.labels, sample.rate)
+    t0 = time.perf_counter()
+    for f in frames:
+        filler.step(f)
+    per = (time.perf_counter() - t0) / len(frames)
+    print(f"  causal filler: {1e6 * per:6.1f} us per frame ({M} markers, 5 % missing "
+          f"at random, plug-in gait clusters)")
+    rebuild_accuracy.main(sys.argv[1:])
+
+
 if __name__ == "__main__":
     main()
+    bench_rebuild()
