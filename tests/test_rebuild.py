@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 from conftest import C3D, SAMPLES
 from test_rebuild_methods import head_parallelogram, rigid_motion
 

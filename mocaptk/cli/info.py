@@ -7,7 +7,7 @@ import json
 
 
 from ..gaps import longest_gaps
-from ..io import detect, read
+from ..io import read
 from ..markers import Markers
 
 HELP = "show format, rate, markers, gaps and events of a file"
