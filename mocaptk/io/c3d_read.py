@@ -200,7 +200,7 @@ def _analog(layout: cb.C3DLayout, raw: np.ndarray, n_frames: int, rate: float, *
     labels += [f"A{i + 1:03d}" for i in range(len(labels), used)]
     units = _numbered(group, "UNITS")[:used]
     arate = cb._as_float(group["RATE"].value if "RATE" in group else None, rate * per_frame)
-    labels, _ = make_unique(labels, path=layout.source)
+    labels, _ = make_unique(labels, path=layout.source, what="analog channel")
     return Analog(values=values, labels=tuple(labels),
                   rate=arate, units=tuple(units))
 

@@ -23,9 +23,11 @@ def split_subject(labels: list[str]) -> tuple[list[str], str]:
     return stripped, subject
 
 
-def make_unique(labels: list[str], *, path=None) -> tuple[list[str], list[str]]:
+def make_unique(labels: list[str], *, path=None,
+                what: str = "point") -> tuple[list[str], list[str]]:
     """Make labels unique by suffixing ``_2``, ``_3``...; blank labels become ``M001``...
 
+    ``what`` names the kind of channel in the notes ("point", "analog channel").
     Returns the labels and one note per change (also issued as a warning).
     """
     out: list[str] = []
@@ -37,7 +39,7 @@ def make_unique(labels: list[str], *, path=None) -> tuple[list[str], list[str]]:
             k = 2
             while f"{lab}_{k}" in seen:
                 k += 1
-            notes.append(f"duplicate label {lab!r} (point {i + 1}) renamed {lab}_{k}")
+            notes.append(f"duplicate label {lab!r} ({what} {i + 1}) renamed {lab}_{k}")
             lab = f"{lab}_{k}"
         seen.add(lab)
         out.append(lab)
