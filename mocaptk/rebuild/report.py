@@ -86,18 +86,13 @@ class RebuildReport:
         lines = [f"marker set: {self.markerset or 'none (donors chosen from the data)'}",
                  f"gaps: {len(self.fills)} in {sum(1 for m in self.markers if m.gaps)} "
                  f"markers, {total} missing samples"]
-        done = self.filled_samples()
-        if done:
-            lines.append(f"  {'filled by':<24}{'gaps':>6}{'samples':>9}")
-        for method, n in sorted(done.items(), key=lambda kv: -kv[1]):
-            gaps = sum(1 for f in self.fills if f.method == method)
-            lines.append(f"  {method:<24}{gaps:>6}{n:>9}")
-        left = self.left_missing()
-        if left:
-            lines.append(f"  {'left missing':<24}{'gaps':>6}{'samples':>9}")
-        for reason, n in sorted(left.items(), key=lambda kv: -kv[1]):
-            gaps = sum(1 for f in self.fills if f.reason == reason)
-            lines.append(f"  {reason:<24}{gaps:>6}{n:>9}")
+        for title, counts, key in (("filled by", self.filled_samples(), "method"),
+                                   ("left missing", self.left_missing(), "reason")):
+            if counts:
+                lines.append(f"  {title:<24}{'gaps':>6}{'samples':>9}")
+            for name, n in sorted(counts.items(), key=lambda kv: -kv[1]):
+                gaps = sum(1 for f in self.fills if getattr(f, key) == name)
+                lines.append(f"  {name:<24}{gaps:>6}{n:>9}")
         rm = [f.expected_rmse for f in self.fills if f.method and f.expected_rmse is not None]
         if rm:
             lines.append(f"expected error of the fills (cross-validated RMSE): median "

@@ -297,16 +297,11 @@ def combine(cands: dict, weights: dict) -> np.ndarray:
     wf = w * full
     backup = np.einsum("k,knc->nc", wf, np.nan_to_num(stack)) / wf.sum()
     out[~every] = np.nan
+    last = every.size - 1
     for _, a, length in gap_runs(~every[:, None]):
         b = a + length
-        d0 = out[a - 1] - backup[a - 1] if a > 0 else None
-        d1 = out[b] - backup[b] if b < every.size else None
-        if d0 is None and d1 is None:
-            d0 = d1 = np.zeros(3)
-        d0 = d1 if d0 is None else d0
-        d1 = d0 if d1 is None else d1
-        t = (np.arange(1, length + 1) / (length + 1))[:, None]
-        out[a:b] = backup[a:b] + (1 - t) * d0 + t * d1
+        ends = backup[[max(a - 1, 0), min(b, last)]]
+        out[a:b] = backup[a:b] + end_correction(out, every, a, b, ends)
     return out
 
 
