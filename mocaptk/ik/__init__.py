@@ -1,0 +1,10 @@
+"""Joint angles from markers: frame-chain analytic IK for 7-DoF arms (iCub or any URDF
+arm), a Pinocchio numerical solver to check it, and the vector-angle methods for Pepper
+and NAO."""
+
+from .arm import SOLVERS, arm_angles
+from .arm7 import ArmChain, arm_chain, solve_arm
+from .segments import ArmVectors, arm_vectors, thorax_frame
+
+__all__ = ["SOLVERS", "ArmChain", "ArmVectors", "arm_angles", "arm_chain", "arm_vectors",
+           "solve_arm", "thorax_frame"]

@@ -1,0 +1,94 @@
+"""Markers -> arm joint angles of a robot (iCub, or any 7-joint arm of a URDF).
+
+>>> from mocaptk.io import read_markers                      # doctest: +SKIP
+>>> traj = arm_angles(read_markers("trial.c3d"), "icub")    # doctest: +SKIP
+>>> traj.joint("l_elbow")                                   # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import MocaptkError
+from ..markers import Markers
+from ..trajectory import JointTrajectory
+from .arm7 import SINGULAR_DEG, ArmChain, arm_chain, solve_arm
+from .segments import arm_vectors
+
+SOLVERS = ("analytic", "numerical")
+
+
+def _sides(arm: str) -> tuple[str, ...]:
+    if arm == "both":
+        return ("left", "right")
+    if arm in ("left", "right"):
+        return (arm,)
+    raise MocaptkError(f"arm must be left, right or both, not {arm!r}")
+
+
+def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
+               solver: str = "analytic", shoulder_offset: float = 0.0,
+               elbow_width: float = 0.0, position_limits: str | None = None,
+               singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
+    """Arm joint angles of ``robot`` from Plug-in Gait upper-body markers.
+
+    Args:
+        markers: Needs LSHO, RSHO, T10, STRN and, per arm, SHO, ELB, WRA, WRB, FIN.
+        robot: A :class:`~mocaptk.robot.Robot` or a name/path for
+            :func:`~mocaptk.robot.load_robot`.
+        arm: ``"left"``, ``"right"`` or ``"both"``.
+        solver: ``"analytic"`` (frame chain, vectorised) or ``"numerical"`` (Pinocchio
+            task-priority least squares, frame by frame).
+        shoulder_offset, elbow_width: Plug-in Gait subject measurements, [m]; 0 uses
+            the markers themselves as joint centres (paper 001).
+        position_limits: Position-limit profile for the range flags and branch choice.
+        singular_deg: Angle [deg] below which a pose counts as singular.
+
+    Returns:
+        The trajectory (joint angles in radians, not clamped) with flags ``singular``
+        (an angle was taken from the neighbouring frames) and ``out_of_range`` (some
+        joint outside the robot's range), one per frame, and per-arm flags.
+    """
+    from ..robot import load_robot
+
+    if solver not in SOLVERS:
+        raise MocaptkError(f"solver must be one of {', '.join(SOLVERS)}, not {solver!r}")
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    limits = rob.limits(position=position_limits)
+    cols, names, flags = [], [], {}
+    for side in _sides(arm):
+        chain = arm_chain(rob, side, limits=limits)
+        vec = arm_vectors(markers, side, shoulder_offset=shoulder_offset,
+                          elbow_width=elbow_width)
+        q, f = solve_chain(rob, chain, vec.upper, vec.fore, vec.bar, vec.hand,
+                           solver=solver, singular_deg=singular_deg)
+        cols.append(q)
+        names += chain.joints
+        for k, v in f.items():
+            flags[f"{side}_{k}"] = v
+    q = np.concatenate(cols, axis=1)
+    lim = limits.select(names)
+    finite = np.isfinite(q).all(1)
+    flags["singular"] = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
+    flags["out_of_range"] = np.where(finite, lim.outside(np.nan_to_num(q)).any(1), False)
+    flags["missing"] = ~finite
+    prov = dict(markers.provenance)
+    stages = list(prov.get("stages", []))
+    stages.append({"ik": {"robot": rob.name, "arm": arm, "solver": solver,
+                          "shoulder_offset": shoulder_offset, "elbow_width": elbow_width,
+                          "position_limits": lim.sources["position"][0],
+                          "singular_deg": singular_deg}})
+    prov["stages"] = stages
+    return JointTrajectory(q, tuple(names), markers.time, rob.name, flags=flags,
+                           provenance=prov)
+
+
+def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="analytic",
+                singular_deg: float = SINGULAR_DEG):
+    """(q (T, 7), flags) from thorax-frame directions with the chosen solver."""
+    qa, flags = solve_arm(chain, upper, fore, bar, hand, singular_deg=singular_deg)
+    if solver == "analytic":
+        return qa, flags
+    from .numerical import ArmSolver
+
+    return ArmSolver(rob, chain).solve(upper, fore, bar, hand), flags

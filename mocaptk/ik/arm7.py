@@ -1,0 +1,294 @@
+"""Frame-chain analytic IK for 7-DoF arms (SPEC section 3, paper 001 eq. 4-23).
+
+The arm's joints come as shoulder (3), elbow (1), forearm rotation (1), wrist (2). The
+robot model, not the printed equations, gives every axis and sign: with all joints at
+zero, joint k turns about the unit axis ``w_k`` (root axes), and the chain's rotation is
+the product of exponentials ``R1(q1) ... R7(q7)``. Four link-fixed directions carry the
+human segments (root axes, zero pose):
+
+* upper arm: the shoulder's third axis, pointing from shoulder to elbow;
+* forearm: the forearm-rotation axis, pointing from elbow to wrist;
+* wrist bar: ``bar.sign`` times the first wrist axis (``retarget.toml``);
+* hand: from the wrist centre to the hand frame named in ``retarget.toml``.
+
+Angles follow in turn, each a Paden-Kahan subproblem, rotating the frame after each:
+elbow from the angle between upper arm and forearm; the upper-arm frame from both
+vectors, then shoulder angles 1-2 (subproblem 2 on the upper-arm axis) and 3
+(subproblem 1); forearm rotation from the wrist bar (subproblem 1); the two wrist angles
+from the hand vector (subproblem 2). Each subproblem 2 has two solutions: the one inside
+(or least outside) the joint ranges is kept.
+
+Singular poses: a straight arm leaves the humeral rotation undefined, an upper arm along
+the first shoulder axis leaves that angle undefined, a hand along the first wrist axis the
+same for that angle. Such frames take the angle interpolated from the neighbouring
+well-defined frames (continuity), the rest of the chain follows exactly from it, and the
+frames are flagged.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import MocaptkError
+from .subproblems import dot, rotate, sub1, sub2, sub_angle, unit, wrap_near
+
+SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
+
+
+@dataclass(frozen=True)
+class ArmChain:
+    """A 7-DoF arm's zero-pose geometry, root axes.
+
+    Attributes:
+        joints: 7 joint names, shoulder to wrist.
+        axes: Shape (7, 3), unit joint axes with every joint at zero.
+        upper, fore, bar, hand: Link-fixed unit directions at zero, shape (3,).
+        lower, upper_limit: Position limits, [rad], shape (7,).
+        thorax_to_root: 3x3, columns the thorax axes (left, back, up) in root axes.
+        shoulder, wrist: Zero-pose root positions [m] of the shoulder and wrist centres.
+        lengths: Upper-arm, forearm and hand lengths of the robot, [m].
+    """
+
+    joints: tuple[str, ...]
+    axes: np.ndarray
+    upper: np.ndarray
+    fore: np.ndarray
+    bar: np.ndarray
+    hand: np.ndarray
+    lower: np.ndarray
+    upper_limit: np.ndarray
+    thorax_to_root: np.ndarray
+    shoulder: np.ndarray
+    wrist: np.ndarray
+    lengths: tuple[float, float, float]
+
+
+def _meet(points: np.ndarray, dirs: np.ndarray) -> np.ndarray:
+    """Least-squares point nearest to lines ``points + t dirs``."""
+    A, b = np.zeros((3, 3)), np.zeros(3)
+    for p, d in zip(points, dirs):
+        P = np.eye(3) - np.outer(d, d)
+        A += P
+        b += P @ p
+    return np.linalg.lstsq(A, b, rcond=None)[0]
+
+
+_AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+def axes_matrix(spec: dict, where: str) -> np.ndarray:
+    """Columns from ``{x = "-y", y = "+x", z = "+z"}``: each human axis in robot axes."""
+    M = np.zeros((3, 3))
+    for col, key in enumerate("xyz"):
+        s = str(spec.get(key, "")).strip().lower()
+        if len(s) not in (1, 2) or s[-1] not in _AXIS or (len(s) == 2 and s[0] not in "+-"):
+            raise MocaptkError(f"{where}: {key} must be one of +x, -x, +y, -y, +z, -z")
+        M[_AXIS[s[-1]], col] = -1.0 if s[0] == "-" else 1.0
+    if abs(np.linalg.det(M) - 1.0) > 1e-9:
+        raise MocaptkError(f"{where}: the axes {spec} do not form a right-handed frame")
+    return M
+
+
+def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
+    """The :class:`ArmChain` of ``robot``'s ``"left"`` or ``"right"`` arm (retarget.toml)."""
+    import pinocchio as pin
+
+    arms = robot.retarget.get("arms", {})
+    if side not in arms:
+        raise MocaptkError(f"robot {robot.name!r} has no {side} arm in its retarget map; "
+                           f"arms: {', '.join(arms) or 'none'}")
+    spec = arms[side]
+    joints = tuple(spec["joints"])
+    if len(joints) != 7:
+        raise MocaptkError(f"robot {robot.name!r} {side} arm: the analytic solver needs 7 "
+                           f"joints, the retarget map lists {len(joints)}")
+    m = robot.pin_model
+    d = m.createData()
+    pin.framesForwardKinematics(m, d, pin.neutral(m))
+    axes, origins = [], []
+    for j in joints:
+        jid = m.getJointId(j)
+        if jid >= m.njoints:
+            raise MocaptkError(f"robot {robot.name!r} has no joint {j!r}")
+        axis = np.asarray(m.joints[jid].extract().axis) if hasattr(
+            m.joints[jid].extract(), "axis") else None
+        if axis is None:
+            axis = np.eye(3)[{"X": 0, "Y": 1, "Z": 2}[m.joints[jid].shortname()[-1]]]
+        axes.append(d.oMi[jid].rotation @ axis)
+        origins.append(d.oMi[jid].translation.copy())
+    axes, origins = np.array(axes), np.array(origins)
+    S = _meet(origins[:3], axes[:3])
+    W = _meet(origins[4:], axes[4:])
+    # elbow: the point on the elbow axis nearest the upper-arm axis
+    E = _meet(np.array([origins[3], S]), np.array([axes[3], axes[2]]))
+    hand_frame = spec.get("hand")
+    if not hand_frame or not m.existFrame(hand_frame):
+        raise MocaptkError(f"robot {robot.name!r} {side} arm: hand frame {hand_frame!r} is "
+                           "not in the model")
+    H = d.oMf[m.getFrameId(hand_frame)].translation
+    up = axes[2] * np.sign(dot(axes[2], E - S) or 1.0)
+    fo = axes[4] * np.sign(dot(axes[4], W - E) or 1.0)
+    bar_spec = spec.get("bar", {})
+    bar = axes[joints.index(bar_spec.get("axis", joints[5]))] * float(bar_spec.get("sign", 1))
+    lim = limits if limits is not None else robot.limits(joints=joints)
+    if lim.joint_names != joints:
+        lim = lim.select(joints)
+    R_tr = axes_matrix(robot.retarget.get("thorax", {}).get("axes", {}),
+                       f"robot {robot.name!r} retarget.toml [thorax] axes")
+    return ArmChain(joints, axes, up, fo, bar, unit(H - W), lim.lower.copy(),
+                    lim.upper.copy(), R_tr, S, W,
+                    (float(np.linalg.norm(E - S)), float(np.linalg.norm(W - E)),
+                     float(np.linalg.norm(H - W))))
+
+
+def _violation(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Sum over the last axis of the distance outside [lo, hi], plus a small pull to the
+    middle so that ties go to the solution nearer the range centre."""
+    out = np.clip(lo - q, 0, None) + np.clip(q - hi, 0, None)
+    mid = np.abs(q - 0.5 * (lo + hi)) / np.maximum(hi - lo, 1e-9)
+    return out.sum(-1) + 1e-3 * mid.sum(-1)
+
+
+def _fill(angle: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """Angles at ``bad`` frames interpolated (on the unwrapped angle) from the others."""
+    if not bad.any():
+        return angle
+    good = ~bad & np.isfinite(angle)
+    if not good.any():
+        return np.where(bad, 0.0, angle)
+    idx = np.arange(angle.size)
+    un = np.unwrap(angle[good])
+    out = angle.copy()
+    out[bad] = np.interp(idx[bad], idx[good], un)
+    return out
+
+
+def _perp(w: np.ndarray) -> np.ndarray:
+    a = np.eye(3)[np.argmin(np.abs(w))]
+    return unit(np.cross(w, a))
+
+
+def _triad(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Rotation frames (T, 3, 3) with columns a, n, a x n, n = unit(a x b)."""
+    n = unit(np.cross(a, b))
+    return np.stack([a, n, np.cross(a, n)], axis=-1)
+
+
+def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_DEG):
+    """Joint angles (T, 7) from segment directions (T, 3) in the thorax frame.
+
+    Returns:
+        (q, flags): q in radians (NaN where a direction is missing), flags a dict of
+        (T,) bool: ``singular`` (any angle filled for continuity), ``straight_arm``,
+        ``shoulder_singular``, ``wrist_singular``.
+    """
+    R = chain.thorax_to_root
+    u, f, b, h = (unit(np.asarray(v, dtype=float) @ R.T) for v in (upper, fore, bar, hand))
+    w = chain.axes
+    lo, hi = chain.lower, chain.upper_limit
+    mid = 0.5 * (lo + hi)
+    T = u.shape[0]
+    s_thr = np.sin(np.radians(singular_deg))
+    valid = np.isfinite(u).all(1) & np.isfinite(f).all(1)
+
+    # elbow: the angle between upper arm and forearm (two solutions)
+    q4s = wrap_near(sub_angle(w[3], chain.upper, chain.fore, dot(u, f)), mid[3])
+    straight = np.linalg.norm(np.cross(u, f), axis=1) < s_thr
+    best = None
+    for k in range(2):
+        q4 = q4s[:, k]
+        f0 = rotate(w[3], q4, np.broadcast_to(chain.fore, (T, 3)))
+        Rua = _triad(u, f) @ np.swapaxes(_triad(np.broadcast_to(chain.upper, (T, 3)), f0), 1, 2)
+        a3 = np.einsum("tij,j->ti", Rua, w[2])
+        q1s, q2s, _ = sub2(w[0], w[1], np.broadcast_to(w[2], (T, 3)), a3)
+        v = _perp(w[2])
+        for j in range(2):
+            q1, q2 = q1s[:, j], q2s[:, j]
+            target = np.einsum("tij,j->ti", Rua, v)
+            back = rotate(w[1], -q2, rotate(w[0], -q1, target))
+            q3, _ = sub1(w[2], np.broadcast_to(v, (T, 3)), back)
+            cand = wrap_near(np.stack([q1, q2, q3, q4], 1), mid[:4])
+            cost = _violation(cand, lo[:4], hi[:4])
+            if best is None:
+                best, best_cost = cand, cost
+            else:
+                take = cost < best_cost
+                best = np.where(take[:, None], cand, best)
+                best_cost = np.where(take, cost, best_cost)
+    q = np.full((T, 7), np.nan)
+    q[:, :4] = best
+
+    # straight arm: humeral rotation from the neighbours, shoulder 1-2 from the upper arm
+    if straight.any():
+        q[:, 2] = _fill(q[:, 2], straight | ~valid)
+        p = rotate(w[2], q[:, 2], np.broadcast_to(chain.upper, (T, 3)))
+        q1s, q2s, _ = sub2(w[0], w[1], p, u)
+        q[straight, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[straight]
+
+    # shoulder singular: the upper-arm axis along the first shoulder axis
+    a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
+    sh_sing = np.linalg.norm(np.cross(a3, w[0]), axis=1) < s_thr
+    if sh_sing.any():
+        q[:, 0] = _fill(q[:, 0], sh_sing | ~valid)
+        q[sh_sing] = _shoulder_given_q1(chain, q, u, f, straight)[sh_sing]
+
+    # forearm rotation from the wrist bar
+    fr = _back(w, q, 4, b)
+    q5, c5 = sub1(w[4], np.broadcast_to(chain.bar, (T, 3)), fr)
+    bar_sing = c5 < s_thr
+    q[:, 4] = _fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5))
+
+    # wrist from the hand vector
+    hr = _back(w, q, 5, h)
+    q6s, q7s, c6 = sub2(w[5], w[6], np.broadcast_to(chain.hand, (T, 3)), hr)
+    q[:, 5:7] = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:])
+    wr_sing = c6 < s_thr
+    if wr_sing.any():
+        q[:, 5] = _fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]))
+        back6 = rotate(w[5], -q[:, 5], hr)
+        q7, _ = sub1(w[6], np.broadcast_to(chain.hand, (T, 3)), back6)
+        q[wr_sing, 6] = wrap_near(q7, mid[6])[wr_sing]
+
+    q[~(valid & np.isfinite(b).all(1) & np.isfinite(h).all(1))] = np.nan
+    flags = {"straight_arm": straight & valid, "shoulder_singular": sh_sing & valid,
+             "wrist_singular": (wr_sing | bar_sing) & valid}
+    flags["singular"] = flags["straight_arm"] | flags["shoulder_singular"] | flags[
+        "wrist_singular"]
+    return q, flags
+
+
+def _pick(a1s, a2s, lo, hi, mid):
+    """The (a1, a2) solution pair inside (or least outside) the ranges, shape (T, 2)."""
+    c0 = wrap_near(np.stack([a1s[:, 0], a2s[:, 0]], 1), mid)
+    c1 = wrap_near(np.stack([a1s[:, 1], a2s[:, 1]], 1), mid)
+    take = _violation(c1, lo, hi) < _violation(c0, lo, hi)
+    return np.where(take[:, None], c1, c0)
+
+
+def _back(w, q, n: int, v: np.ndarray) -> np.ndarray:
+    """``(R1 ... Rn)^T v``: a root-axes direction in the zero-pose frame of link n."""
+    out = v
+    for k in range(n):
+        out = rotate(w[k], -q[:, k], out)
+    return out
+
+
+def _shoulder_given_q1(chain: ArmChain, q, u, f, straight):
+    """Shoulder angles 2-3 (and the elbow kept) when q1 is fixed by continuity."""
+    w, T = chain.axes, q.shape[0]
+    out = q.copy()
+    mid = 0.5 * (chain.lower + chain.upper_limit)
+    ub = rotate(w[0], -q[:, 0], u)
+    # upper-arm axis direction after q1: from the upper-arm vector and forearm (or q3)
+    q3 = q[:, 2]
+    p = rotate(w[2], q3, np.broadcast_to(chain.upper, (T, 3)))
+    q2, _ = sub1(w[1], p, ub)
+    out[:, 1] = wrap_near(q2, mid[1])
+    if (~straight).any():
+        fb = rotate(w[1], -out[:, 1], rotate(w[0], -q[:, 0], f))
+        f0 = rotate(w[3], q[:, 3], np.broadcast_to(chain.fore, (T, 3)))
+        q3n, _ = sub1(w[2], f0, fb)
+        out[~straight, 2] = wrap_near(q3n, mid[2])[~straight]
+    return out

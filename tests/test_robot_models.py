@@ -1,0 +1,117 @@
+"""Robot models: mocaptk's iCub against iCub's own URDF, limits files, any-URDF robots."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from mocaptk.errors import MocaptkError
+from mocaptk.resources import data_dir
+from mocaptk.robot import builtin_robots, load_robot, write_urdf
+
+
+def erd(path: str) -> Path:
+    """A file of the example-robot-data package (it has no Python module)."""
+    dist = importlib.metadata.distribution("example-robot-data")
+    for f in dist.files:
+        if str(f).endswith(path):
+            return Path(dist.locate_file(f))
+    raise FileNotFoundError(path)
+
+
+def axis_of(model, data, jid):
+    j = model.joints[jid].extract()
+    ax = np.asarray(j.axis) if hasattr(j, "axis") else np.eye(3)["XYZ".index(
+        model.joints[jid].shortname()[-1])]
+    return data.oMi[jid].translation, data.oMi[jid].rotation @ ax
+
+
+@pytest.mark.parametrize("name", ["icub"])
+def test_committed_urdf_is_what_the_description_gives(name):
+    folder = data_dir("robots") / name
+    assert (folder / f"{name}.urdf").read_text() == write_urdf(folder)
+
+
+def test_icub_matches_example_robot_data():
+    ours = load_robot("icub")
+    m, d = ours.pin_model, ours.pin_model.createData()
+    ref = pin.buildModelFromUrdf(str(erd("icub_description/robots/icub.urdf")))
+    rd = ref.createData()
+    rng = np.random.default_rng(0)
+    worst_line, worst_dot, worst_frame, worst_rot = 0.0, 1.0, 0.0, 0.0
+    for _ in range(30):
+        q, qr = pin.neutral(m), pin.neutral(ref)
+        for n in ours.joint_names:
+            jm = m.joints[m.getJointId(n)]
+            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+            q[jm.idx_q] = v
+            qr[ref.joints[ref.getJointId(n)].idx_q] = v
+        pin.framesForwardKinematics(m, d, q)
+        pin.framesForwardKinematics(ref, rd, qr)
+        root = rd.oMf[ref.getFrameId("root_link")].inverse()
+        for n in ours.joint_names:  # same joint names, axes on the same lines, same signs
+            pa, aa = axis_of(m, d, m.getJointId(n))
+            pb, ab = axis_of(ref, rd, ref.getJointId(n))
+            pb, ab = root.act(pb), root.rotation @ ab
+            worst_line = max(worst_line, np.linalg.norm(np.cross(pa - pb, ab)))
+            worst_dot = min(worst_dot, float(aa @ ab))
+        for side in "lr":
+            for frame in ("upper_arm_dh_frame", "forearm_dh_frame", "hand_dh_frame"):
+                ref_f = f"{side}_{frame}"
+                A, B = d.oMf[m.getFrameId(ref_f)], root * rd.oMf[ref.getFrameId(ref_f)]
+                worst_frame = max(worst_frame, np.linalg.norm(A.translation - B.translation))
+                worst_rot = max(worst_rot, np.abs(A.rotation - B.rotation).max())
+    assert worst_line < 1e-3          # every joint axis within 1 mm of the reference's
+    assert worst_dot > 1 - 1e-8       # and pointing the same way
+    assert worst_frame < 1e-3 and worst_rot < 1e-4  # the reference rounds its rpy
+    # the DH table and the reference differ by 0.16 mm (SPEC section 3): a real check
+    assert worst_frame > 1e-5
+
+
+def test_icub_limit_profiles():
+    r = load_robot("icub")
+    lim = r.limits()
+    i = lim.index("l_shoulder_roll")
+    assert lim.upper[i] == pytest.approx(math.radians(160.8))
+    assert np.allclose(lim.velocity, math.radians(100))
+    paper = r.limits(position="paper", velocity="paper")
+    assert paper.upper[i] == pytest.approx(math.radians(160.5))
+    assert paper.velocity[paper.index("l_shoulder_pitch")] == 0.35
+    assert paper.velocity[paper.index("l_elbow")] == 0.53
+    assert lim.sources["position"][0] == "model" and "URDF" in lim.sources["position"][1]
+    # the URDF was written from the default profile: Pinocchio reads the same ranges
+    m = r.pin_model
+    for n in r.joint_names:
+        jm = m.joints[m.getJointId(n)]
+        k = lim.index(n)
+        assert m.lowerPositionLimit[jm.idx_q] == pytest.approx(lim.lower[k], abs=1e-11)
+        assert m.upperPositionLimit[jm.idx_q] == pytest.approx(lim.upper[k], abs=1e-11)
+    # the reference model's ranges (software limits of iCub's own URDF)
+    ref = pin.buildModelFromUrdf(str(erd("icub_description/robots/icub.urdf")))
+    for n in r.joint_names:
+        jm = ref.joints[ref.getJointId(n)]
+        assert ref.upperPositionLimit[jm.idx_q] == pytest.approx(lim.upper[lim.index(n)],
+                                                                 abs=1e-5)
+
+
+def test_unknown_robot_and_profile_are_clear_errors():
+    with pytest.raises(MocaptkError, match="built-in robots are .*icub"):
+        load_robot("asimo")
+    with pytest.raises(MocaptkError, match="profiles are: model, paper"):
+        load_robot("icub").limits(position="fast")
+    assert "icub" in builtin_robots()
+
+
+def test_any_urdf_robot_takes_its_limits_from_the_urdf():
+    path = erd("panda_description/urdf/panda.urdf")
+    r = load_robot(str(path))
+    assert r.joint_names[:7] == tuple(f"panda_joint{i}" for i in range(1, 8))
+    lim = r.limits(joints=r.joint_names[:7])
+    assert lim.upper[3] == pytest.approx(-0.0698)
+    assert lim.velocity[0] == pytest.approx(2.175)
+    assert "URDF" in lim.sources["acceleration"][1]
