@@ -31,7 +31,7 @@ def axis_of(model, data, jid):
     return data.oMi[jid].translation, data.oMi[jid].rotation @ ax
 
 
-@pytest.mark.parametrize("name", ["icub"])
+@pytest.mark.parametrize("name", ["icub", "pepper", "nao"])
 def test_committed_urdf_is_what_the_description_gives(name):
     folder = data_dir("robots") / name
     assert (folder / f"{name}.urdf").read_text() == write_urdf(folder)
@@ -115,3 +115,81 @@ def test_any_urdf_robot_takes_its_limits_from_the_urdf():
     assert lim.upper[3] == pytest.approx(-0.0698)
     assert lim.velocity[0] == pytest.approx(2.175)
     assert "URDF" in lim.sources["acceleration"][1]
+
+
+@pytest.mark.parametrize("name, ref", [("pepper", "pepper_reference.urdf"),
+                                       ("nao", "nao_v5_reference.urdf")])
+def test_pepper_and_nao_match_the_manufacturers_models(name, ref):
+    from conftest import DATA
+
+    ours = load_robot(name)
+    m, d = ours.pin_model, ours.pin_model.createData()
+    rm = pin.buildModelFromUrdf(str(DATA / "robots" / ref))  # no mimic: it fails there
+    rd = rm.createData()
+    assert set(ours.joint_names) <= {rm.names[i] for i in range(1, rm.njoints)}
+    rng = np.random.default_rng(1)
+    links = [f.name for f in m.frames if f.type == pin.FrameType.BODY]
+    assert len(links) > 15
+    worst, worst_axis = 0.0, 1.0
+    for _ in range(30):
+        q, qr = pin.neutral(m), pin.neutral(rm)
+        for n in ours.joint_names:
+            jm = m.joints[m.getJointId(n)]
+            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+            q[jm.idx_q] = v
+            qr[rm.joints[rm.getJointId(n)].idx_q] = v
+        pin.framesForwardKinematics(m, d, q)
+        pin.framesForwardKinematics(rm, rd, qr)
+        for link in links:
+            body = pin.FrameType.BODY
+            a, b = d.oMf[m.getFrameId(link, body)], rd.oMf[rm.getFrameId(link, body)]
+            worst = max(worst, np.linalg.norm(a.translation - b.translation))
+            worst_axis = min(worst_axis, np.trace(a.rotation.T @ b.rotation) / 3)
+    assert worst < 1e-3 and worst_axis > 1 - 1e-9
+    # same ranges as the manufacturer's model (profile "model")
+    lim = ours.limits(position="model")
+    for n in ours.joint_names:
+        jm = rm.joints[rm.getJointId(n)]
+        assert lim.lower[lim.index(n)] == pytest.approx(rm.lowerPositionLimit[jm.idx_q], abs=1e-5)
+        assert lim.upper[lim.index(n)] == pytest.approx(rm.upperPositionLimit[jm.idx_q], abs=1e-5)
+
+
+def test_nao_masses_and_centre_of_mass_match_the_reference():
+    from conftest import DATA
+
+    ours = load_robot("nao")
+    m = ours.pin_model
+    rm = pin.buildModelFromUrdf(str(DATA / "robots" / "nao_v5_reference.urdf"))
+    assert sum(i.mass for i in m.inertias) == pytest.approx(sum(i.mass for i in rm.inertias),
+                                                           abs=1e-4)  # fingers: 2 mg each
+    rng = np.random.default_rng(2)
+    d, rd = m.createData(), rm.createData()
+    for _ in range(10):
+        q, qr = pin.neutral(m), pin.neutral(rm)
+        for n in ours.joint_names:
+            jm = m.joints[m.getJointId(n)]
+            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+            q[jm.idx_q] = v
+            qr[rm.joints[rm.getJointId(n)].idx_q] = v
+        c = pin.centerOfMass(m, d, q)
+        cr = pin.centerOfMass(rm, rd, qr)
+        assert np.linalg.norm(c - cr) < 1e-4  # 0.1 mm
+
+
+def test_pepper_limits_follow_table_one_with_the_right_arm_mirrored():
+    lim = load_robot("pepper").limits()
+    assert lim.sources["position"][0] == "table1"
+    assert lim.upper[lim.index("LShoulderRoll")] == pytest.approx(1.5620)
+    assert lim.lower[lim.index("RShoulderRoll")] == pytest.approx(-1.5620)
+    assert lim.upper[lim.index("RElbowRoll")] == pytest.approx(1.5620)
+    assert lim.velocity[lim.index("HipRoll")] == pytest.approx(2.270)
+    assert lim.velocity[lim.index("RShoulderRoll")] == pytest.approx(9.228)
+
+
+def test_nao_default_speeds_are_nominal_not_no_load():
+    r = load_robot("nao")
+    nominal, no_load = r.limits(), r.limits(velocity="no_load")
+    ratio = nominal.velocity / no_load.velocity
+    assert np.all((ratio > 0.73) & (ratio < 0.80))
+    assert math.degrees(nominal.velocity[nominal.index("HeadYaw")]) == pytest.approx(351.77,
+                                                                                   abs=0.01)

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import MocaptkError
-from .subproblems import dot, rotate, sub1, sub2, sub_angle, unit, wrap_near
+from .subproblems import cross, dot, norm, rotate, sub1, sub2, sub_angle, unit, wrap_near
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
 
@@ -193,30 +193,30 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     s_thr = np.sin(np.radians(singular_deg))
     valid = np.isfinite(u).all(1) & np.isfinite(f).all(1)
 
-    # elbow: the angle between upper arm and forearm (two solutions)
+    # elbow: the angle between upper arm and forearm (two solutions, +-; the one in
+    # or nearer the elbow's range)
     q4s = wrap_near(sub_angle(w[3], chain.upper, chain.fore, dot(u, f)), mid[3])
-    straight = np.linalg.norm(np.cross(u, f), axis=1) < s_thr
+    take = _violation(q4s[:, 1:], lo[3], hi[3]) < _violation(q4s[:, :1], lo[3], hi[3])
+    q4 = np.where(take, q4s[:, 1], q4s[:, 0])
+    straight = norm(np.cross(u, f)) < s_thr
+    # the upper-arm frame from both segments, then shoulder 1-2 from its long axis
+    f0 = rotate(w[3], q4, np.broadcast_to(chain.fore, (T, 3)))
+    Rua = _triad(u, f) @ np.swapaxes(_triad(np.broadcast_to(chain.upper, (T, 3)), f0), 1, 2)
+    a3 = np.einsum("tij,j->ti", Rua, w[2])
+    q1s, q2s, _ = sub2(w[0], w[1], np.broadcast_to(w[2], (T, 3)), a3)
+    v = _perp(w[2])
+    target = np.einsum("tij,j->ti", Rua, v)
     best = None
-    for k in range(2):
-        q4 = q4s[:, k]
-        f0 = rotate(w[3], q4, np.broadcast_to(chain.fore, (T, 3)))
-        Rua = _triad(u, f) @ np.swapaxes(_triad(np.broadcast_to(chain.upper, (T, 3)), f0), 1, 2)
-        a3 = np.einsum("tij,j->ti", Rua, w[2])
-        q1s, q2s, _ = sub2(w[0], w[1], np.broadcast_to(w[2], (T, 3)), a3)
-        v = _perp(w[2])
-        for j in range(2):
-            q1, q2 = q1s[:, j], q2s[:, j]
-            target = np.einsum("tij,j->ti", Rua, v)
-            back = rotate(w[1], -q2, rotate(w[0], -q1, target))
-            q3, _ = sub1(w[2], np.broadcast_to(v, (T, 3)), back)
-            cand = wrap_near(np.stack([q1, q2, q3, q4], 1), mid[:4])
-            cost = _violation(cand, lo[:4], hi[:4])
-            if best is None:
-                best, best_cost = cand, cost
-            else:
-                take = cost < best_cost
-                best = np.where(take[:, None], cand, best)
-                best_cost = np.where(take, cost, best_cost)
+    for j in range(2):
+        q1, q2 = q1s[:, j], q2s[:, j]
+        back = rotate(w[1], -q2, rotate(w[0], -q1, target))
+        q3, _ = sub1(w[2], np.broadcast_to(v, (T, 3)), back)
+        cand = wrap_near(np.stack([q1, q2, q3, q4], 1), mid[:4])
+        cost = _violation(cand[:, :3], lo[:3], hi[:3])
+        if best is None:
+            best, best_cost = cand, cost
+        else:
+            best = np.where((cost < best_cost)[:, None], cand, best)
     q = np.full((T, 7), np.nan)
     q[:, :4] = best
 
@@ -229,7 +229,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
 
     # shoulder singular: the upper-arm axis along the first shoulder axis
     a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
-    sh_sing = np.linalg.norm(np.cross(a3, w[0]), axis=1) < s_thr
+    sh_sing = norm(cross(w[0], a3)) < s_thr
     if sh_sing.any():
         q[:, 0] = _fill(q[:, 0], sh_sing | ~valid)
         q[sh_sing] = _shoulder_given_q1(chain, q, u, f, straight)[sh_sing]

@@ -18,22 +18,47 @@ _EPS = 1e-12
 
 
 def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise dot product."""
+    """Row-wise dot product (a (3,) axis against (T, 3) rows is one matrix product)."""
+    if np.ndim(a) == 1 and np.ndim(b) == 2:
+        return b @ a
+    if np.ndim(b) == 1 and np.ndim(a) == 2:
+        return a @ b
     return np.einsum("...i,...i->...", a, b)
 
 
 def unit(v: np.ndarray) -> np.ndarray:
     """Row-wise unit vectors (NaN rows stay NaN; zero rows become NaN)."""
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
+    n = norm(v)[..., None]
     with np.errstate(invalid="ignore", divide="ignore"):
         return v / np.where(n > _EPS, n, np.nan)
+
+
+def skew(w: np.ndarray) -> np.ndarray:
+    """The 3x3 matrix of ``w x``."""
+    return np.array([[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]])
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product; a (3,) axis times (T, 3) rows is one matrix product."""
+    if np.ndim(a) == 1 and np.ndim(b) == 2:
+        return b @ skew(a).T
+    return np.cross(a, b)
+
+
+def norm(v: np.ndarray) -> np.ndarray:
+    """Row-wise length."""
+    return np.sqrt(dot(v, v))
 
 
 def rotate(w: np.ndarray, a: np.ndarray, v: np.ndarray) -> np.ndarray:
     """``R(w, a) v`` row-wise (Rodrigues); ``a`` shape (T,)."""
     a = np.asarray(a, dtype=float)[..., None]
     par = dot(w, v)[..., None] * w
-    return par + np.cos(a) * (v - par) + np.sin(a) * np.cross(w, v)
+    out = v - par
+    out *= np.cos(a)
+    out += par
+    out += np.sin(a) * cross(w, v)
+    return out
 
 
 def rotation(w: np.ndarray, a: np.ndarray) -> np.ndarray:
@@ -56,8 +81,8 @@ def sub1(w: np.ndarray, p: np.ndarray, q: np.ndarray) -> tuple[np.ndarray, np.nd
     """
     pp = p - dot(w, p)[..., None] * w
     qp = q - dot(w, q)[..., None] * w
-    a = np.arctan2(dot(w, np.cross(pp, qp)), dot(pp, qp))
-    cond = np.minimum(np.linalg.norm(pp, axis=-1), np.linalg.norm(qp, axis=-1))
+    a = np.arctan2(dot(cross(w, pp), qp), dot(pp, qp))  # w . (pp x qp) = (w x pp) . qp
+    cond = np.minimum(norm(pp), norm(qp))
     return a, cond
 
 
@@ -86,7 +111,7 @@ def sub2(w1: np.ndarray, w2: np.ndarray, p: np.ndarray, q: np.ndarray):
         t1, _ = sub1(w1, c, q)
         a1.append(t1)
         a2.append(t2)
-    cond = np.linalg.norm(np.cross(np.broadcast_to(w1, np.shape(q)), q), axis=-1)
+    cond = norm(cross(w1, q))
     return np.stack(a1, -1), np.stack(a2, -1), cond
 
 
@@ -100,7 +125,7 @@ def sub_angle(w: np.ndarray, p: np.ndarray, v: np.ndarray, target: np.ndarray):
     par = dot(w, v)[..., None] * w
     C = dot(p, par)
     A = dot(p, v - par)
-    B = dot(p, np.cross(w, v))
+    B = dot(p, cross(w, v))
     r = np.hypot(A, B)
     phi = np.arctan2(B, A)
     with np.errstate(invalid="ignore", divide="ignore"):
