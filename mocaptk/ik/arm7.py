@@ -151,17 +151,18 @@ def _violation(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return out.sum(-1) + 1e-3 * mid.sum(-1)
 
 
-def _fill(angle: np.ndarray, bad: np.ndarray) -> np.ndarray:
-    """Angles at ``bad`` frames interpolated (on the unwrapped angle) from the others."""
+def _fill(angle: np.ndarray, bad: np.ndarray, centre: float) -> np.ndarray:
+    """Angles at ``bad`` frames interpolated (on the unwrapped angle) from the others,
+    then brought back within pi of ``centre`` (the middle of the joint's range)."""
     if not bad.any():
         return angle
     good = ~bad & np.isfinite(angle)
     if not good.any():
-        return np.where(bad, 0.0, angle)
+        return np.where(bad, centre, angle)
     idx = np.arange(angle.size)
     un = np.unwrap(angle[good])
     out = angle.copy()
-    out[bad] = np.interp(idx[bad], idx[good], un)
+    out[bad] = wrap_near(np.interp(idx[bad], idx[good], un), centre)
     return out
 
 
@@ -222,7 +223,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
 
     # straight arm: humeral rotation from the neighbours, shoulder 1-2 from the upper arm
     if straight.any():
-        q[:, 2] = _fill(q[:, 2], straight | ~valid)
+        q[:, 2] = _fill(q[:, 2], straight | ~valid, mid[2])
         p = rotate(w[2], q[:, 2], np.broadcast_to(chain.upper, (T, 3)))
         q1s, q2s, _ = sub2(w[0], w[1], p, u)
         q[straight, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[straight]
@@ -231,14 +232,14 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
     sh_sing = norm(cross(w[0], a3)) < s_thr
     if sh_sing.any():
-        q[:, 0] = _fill(q[:, 0], sh_sing | ~valid)
+        q[:, 0] = _fill(q[:, 0], sh_sing | ~valid, mid[0])
         q[sh_sing] = _shoulder_given_q1(chain, q, u, f, straight)[sh_sing]
 
     # forearm rotation from the wrist bar
     fr = _back(w, q, 4, b)
     q5, c5 = sub1(w[4], np.broadcast_to(chain.bar, (T, 3)), fr)
     bar_sing = c5 < s_thr
-    q[:, 4] = _fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5))
+    q[:, 4] = _fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5), mid[4])
 
     # wrist from the hand vector
     hr = _back(w, q, 5, h)
@@ -246,7 +247,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     q[:, 5:7] = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:])
     wr_sing = c6 < s_thr
     if wr_sing.any():
-        q[:, 5] = _fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]))
+        q[:, 5] = _fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]), mid[5])
         back6 = rotate(w[5], -q[:, 5], hr)
         q7, _ = sub1(w[6], np.broadcast_to(chain.hand, (T, 3)), back6)
         q[wr_sing, 6] = wrap_near(q7, mid[6])[wr_sing]

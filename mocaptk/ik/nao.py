@@ -1,0 +1,147 @@
+"""NAO's whole-body joint angles from a 3D skeleton (SPEC section 8, paper 002).
+
+The skeleton comes from MediaPipe world landmarks or from full-body Plug-in Gait (its
+bone outputs give the joint centres: LFEP hip, LFEO knee, LTIO ankle). Angles between
+direction vectors, 20 human DoF onto NAO's 24 body joints:
+
+* torso frame: y = unit(left shoulder - right shoulder), z = shoulder centre minus hip
+  centre made normal to y, x = y cross z (NAO's torso axes);
+* arms: shoulder pitch and roll from the upper arm, elbow yaw and roll from the forearm,
+  exactly inverting NAO's own arm (Paden-Kahan subproblems on the model's axes);
+* head: yaw of the nose seen from the ears' midpoint, and pitch relative to the first
+  half second (3D), or of the head markers' front-back line (Plug-in Gait);
+* legs, in the torso frame, NAO's order HipRoll (x) -> HipPitch (y) -> KneePitch (y) ->
+  AnklePitch (y) -> AnkleRoll (x): the thigh ``Rx(roll) Ry(pitch) (0, 0, -1)`` gives
+  hip roll and pitch, the shank in the thigh's frame the knee, the foot (heel -> toe) in
+  the shank's frame the ankle pitch; ankle roll keeps the sole parallel to the torso's
+  transverse plane (minus the hip roll): one foot line cannot show the foot's roll;
+* LHipYawPitch = RHipYawPitch = 0 (one motor for both), LWristYaw = RWristYaw = 0.
+
+Support-leg detection and the balance projection of paper 002 act on these angles and
+belong to the adaptation stage.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DataError, MocaptkError
+from ..markers import Markers
+from ..trajectory import JointTrajectory
+from .arm7 import SINGULAR_DEG, axes_matrix
+from .pepper import _WORLD_TO_BODY, _local, _template, arm4_geometry, body_frame, solve_arm4
+from .subproblems import unit
+
+_MP = {"nose": "nose", "lear": "left_ear", "rear": "right_ear"}
+for _s, _n in (("l", "left"), ("r", "right")):
+    _MP.update({f"{_s}sho": f"{_n}_shoulder", f"{_s}elb": f"{_n}_elbow",
+                f"{_s}wri": f"{_n}_wrist", f"{_s}hip": f"{_n}_hip", f"{_s}kne": f"{_n}_knee",
+                f"{_s}ank": f"{_n}_ankle", f"{_s}hee": f"{_n}_heel",
+                f"{_s}toe": f"{_n}_foot_index"})
+
+
+def _skeleton(markers: Markers) -> tuple[dict, str]:
+    """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) and the input."""
+    column = {s.upper(): i for i, s in enumerate(markers.labels)}
+    src = markers.provenance.get("source", "the markers")
+
+    def get(names):
+        missing = [n for n in names if n.upper() not in column]
+        if missing:
+            raise DataError(f"{src}: NAO's angles need {', '.join(missing)}")
+        return {n: markers.positions[:, column[n.upper()]] for n in names}
+
+    if markers.space == "world":
+        raw = get(list(_MP.values()))
+        return {k: raw[v] @ _WORLD_TO_BODY.T for k, v in _MP.items()}, "world"
+    if markers.space != "lab":
+        raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
+                           f"Plug-in Gait markers), not space {markers.space!r}")
+    pig = get(["LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "RFHD",
+               "LBHD", "RBHD", "LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO", "LHEE", "RHEE",
+               "LTOE", "RTOE"])
+    p = {"lear": 0.5 * (pig["LBHD"] + pig["LFHD"]), "rear": 0.5 * (pig["RBHD"] + pig["RFHD"]),
+         "nose": 0.5 * (pig["LFHD"] + pig["RFHD"])}
+    for s in ("L", "R"):
+        k = s.lower()
+        p.update({k + "sho": pig[s + "SHO"], k + "elb": pig[s + "ELB"],
+                  k + "wri": 0.5 * (pig[s + "WRA"] + pig[s + "WRB"]), k + "hip": pig[s + "FEP"],
+                  k + "kne": pig[s + "FEO"], k + "ank": pig[s + "TIO"], k + "hee": pig[s + "HEE"],
+                  k + "toe": pig[s + "TOE"]})
+    return p, "markers"
+
+
+def _leg(F, hip, knee, ankle, heel, toe):
+    """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll), each (T,), torso frame F."""
+    t = unit(_local(F, knee - hip))
+    s = unit(_local(F, ankle - knee))
+    f = unit(_local(F, toe - heel))
+    roll = np.arctan2(t[:, 1], -t[:, 2])
+    pitch = np.arctan2(-t[:, 0], np.hypot(t[:, 1], t[:, 2]))
+
+    def ry_t(a, v):  # Ry(a)^T v
+        c, sn = np.cos(a), np.sin(a)
+        return np.stack([c * v[:, 0] - sn * v[:, 2], v[:, 1], sn * v[:, 0] + c * v[:, 2]], 1)
+
+    def rx_t(a, v):  # Rx(a)^T v
+        c, sn = np.cos(a), np.sin(a)
+        return np.stack([v[:, 0], c * v[:, 1] + sn * v[:, 2], -sn * v[:, 1] + c * v[:, 2]], 1)
+
+    s1 = ry_t(pitch, rx_t(roll, s))           # shank in the thigh's frame
+    knee_a = np.arctan2(-s1[:, 0], -s1[:, 2])
+    f1 = ry_t(knee_a, ry_t(pitch, rx_t(roll, f)))   # foot in the shank's frame
+    ankle = np.arctan2(-f1[:, 2], f1[:, 0])
+    return np.stack([roll, pitch, knee_a, ankle, -roll], axis=1)
+
+
+def nao_angles(markers: Markers, robot="nao", *,
+               singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
+    """NAO's 24 body joint angles (radians, not clamped; hands left out).
+
+    Returns:
+        Joints in NAO's order (``HeadYaw`` ... ``RElbowRoll``, ``*HipYawPitch`` and
+        ``*WristYaw`` at 0), flags ``singular`` and ``out_of_range``.
+    """
+    from ..robot import load_robot
+
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    R_bt = axes_matrix(rob.retarget.get("body", {}).get("axes", {}),
+                       f"robot {rob.name!r} retarget.toml [body] axes")
+    p, space = _skeleton(markers)
+    T = markers.n_frames
+    F = body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))
+    lim = rob.limits()
+    q = {}
+    singular = np.zeros(T, dtype=bool)
+    for side, k in (("left", "l"), ("right", "r")):
+        joints, axes, p_u, p_f = arm4_geometry(rob, side)
+        sel = lim.select(joints)
+        u = unit(_local(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
+        f = unit(_local(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
+        qa, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
+                              singular_deg=singular_deg)
+        singular |= sing
+        q.update(zip(joints, qa.T))
+        legs = _leg(F, p[k + "hip"], p[k + "kne"], p[k + "ank"], p[k + "hee"], p[k + "toe"])
+        q.update(zip(rob.retarget["legs"][side]["joints"], legs.T))
+    n = unit(_local(F, p["nose"] - 0.5 * (p["lear"] + p["rear"])))
+    elev = np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
+    base = _template(elev[:, None], markers.rate)[0] if space == "world" else 0.0
+    q["HeadYaw"], q["HeadPitch"] = np.arctan2(n[:, 1], n[:, 0]), base - elev
+    for j in rob.retarget["zero"]["joints"]:
+        q[j] = np.zeros(T)
+    for j, src in rob.retarget.get("tied", {}).items():
+        q[j] = q[src]
+    names = [j for j in rob.joint_names if j in q]
+    Q = np.stack([q[j] for j in names], axis=1)
+    finite = np.isfinite(Q).all(1)
+    sel = lim.select(names)
+    flags = {"singular": singular & finite,
+             "out_of_range": np.where(finite, sel.outside(np.nan_to_num(Q)).any(1), False),
+             "missing": ~finite}
+    prov = dict(markers.provenance)
+    prov["stages"] = list(prov.get("stages", [])) + [
+        {"ik": {"robot": rob.name, "method": "vector angles (paper 002)", "input": space,
+                "singular_deg": singular_deg}}]
+    return JointTrajectory(Q, tuple(names), markers.time, rob.name, flags=flags,
+                           provenance=prov)

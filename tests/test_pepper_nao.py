@@ -1,0 +1,213 @@
+"""Pepper and NAO joint angles: round trips through the robots' own forward kinematics,
+the MediaPipe sample's ground truth, and real recordings."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pandas as pd
+import pinocchio as pin
+import pytest
+from conftest import C3D, MP, SAMPLES
+
+from mocaptk.errors import DataError
+from mocaptk.ik.nao import nao_angles
+from mocaptk.ik.pepper import pepper_angles
+from mocaptk.io import read_markers
+from mocaptk.io.mediapipe import landmark_labels
+from mocaptk.markers import Markers
+from mocaptk.robot import load_robot
+
+# MediaPipe world axes (x subject's left, y down, z away from the camera) from body axes
+BODY_TO_WORLD = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
+
+
+def smooth_angles(robot, joints, n, seed, hold=20, scale=0.8):
+    """Smooth motion within (a share of) each range; the first ``hold`` frames keep
+    every angle at the value of frame 0 with head and hips at 0 (the template pose)."""
+    lim = robot.limits(joints=joints)
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0, 1, n)[:, None]
+    x = np.sin(2 * np.pi * (rng.uniform(0.3, 1.2, len(joints)) * t + rng.uniform(0, 1, len(joints))))
+    mid, half = 0.5 * (lim.lower + lim.upper), 0.5 * (lim.upper - lim.lower)
+    q = mid + scale * half * x
+    q[:hold] = q[hold]
+    return q
+
+
+def world_landmarks(robot, q_by_joint, points):
+    """MediaPipe world landmarks from FK: ``points`` maps a landmark to (link frame,
+    offset in that frame)."""
+    m, d = robot.pin_model, robot.pin_model.createData()
+    T = len(next(iter(q_by_joint.values())))
+    labels = landmark_labels()
+    pos = np.full((T, len(labels), 3), np.nan)
+    for t in range(T):
+        q = pin.neutral(m)
+        for n, v in q_by_joint.items():
+            q[m.joints[m.getJointId(n)].idx_q] = v[t]
+        pin.framesForwardKinematics(m, d, q)
+        for name, (frame, off) in points.items():
+            M = d.oMf[m.getFrameId(frame, pin.FrameType.BODY)]
+            pos[t, labels.index(name)] = BODY_TO_WORLD @ (M.translation + M.rotation @ off)
+    return Markers(pos, labels, 30.0, space="world")
+
+
+def joint_point(robot, joint):
+    """(child link, zero offset): the origin of a joint is its child link's origin."""
+    m = robot.pin_model
+    return m.frames[m.getFrameId(joint, pin.FrameType.JOINT)].name, np.zeros(3)
+
+
+def arm_points(robot, prefix):
+    pts = {}
+    for side, s in (("left", "L"), ("right", "R")):
+        for lm, j in (("shoulder", "ShoulderPitch"), ("elbow", "ElbowYaw"),
+                      ("wrist", "WristYaw")):
+            pts[f"{side}_{lm}"] = (_child(robot, s + j), np.zeros(3))
+    pts["nose"] = ("Head", np.array([0.08, 0.0, 0.05]))
+    pts["left_ear"] = ("Head", np.array([0.0, 0.06, 0.06]))
+    pts["right_ear"] = ("Head", np.array([0.0, -0.06, 0.06]))
+    return pts
+
+
+def _child(robot, joint):
+    m = robot.pin_model
+    jid = m.getJointId(joint)
+    for f in m.frames:
+        if f.type == pin.FrameType.BODY and f.parentJoint == jid and np.allclose(
+                f.placement.translation, 0) and np.allclose(f.placement.rotation, np.eye(3)):
+            return f.name
+    raise KeyError(joint)
+
+
+def err(a, b):
+    return np.abs((a - b + np.pi) % (2 * np.pi) - np.pi)
+
+
+def test_pepper_model_method_inverts_peppers_arm_and_head():
+    pepper = load_robot("pepper")
+    arms = list(pepper.retarget["arms"]["left"]["joints"] + pepper.retarget["arms"]["right"]["joints"])
+    head = ["HeadYaw", "HeadPitch"]
+    q = smooth_angles(pepper, arms + head, 150, seed=1)
+    q[:20, -2:] = 0.0
+    pts = arm_points(pepper, "")
+    pts["left_hip"] = ("torso", np.array([-0.057, 0.1, -0.5]))  # below the shoulders
+    pts["right_hip"] = ("torso", np.array([-0.057, -0.1, -0.5]))
+    mk = world_landmarks(pepper, dict(zip(arms + head, q.T)), pts)
+    tr = pepper_angles(mk)
+    ok = ~tr.flags["singular"]
+    assert ok.mean() > 0.5
+    got = np.stack([tr.joint(j) for j in arms + head], 1)
+    assert err(got, q)[ok].max() < 1e-6
+    # the torso did not lean: hips read zero
+    assert np.abs(tr.joint("HipRoll")).max() < 1e-9 and np.abs(tr.joint("HipPitch")).max() < 1e-9
+
+
+def test_pepper_hip_lean_from_world_landmarks():
+    pepper = load_robot("pepper")
+    n = 60
+    q = {"HipRoll": np.r_[np.zeros(20), np.linspace(0, 0.4, 40)],
+         "HipPitch": np.r_[np.zeros(20), np.linspace(0, -0.3, 40)]}
+    pts = arm_points(pepper, "")
+    # hips stay on the base, the shoulders lean with the torso
+    pts["left_hip"] = ("Tibia", np.array([0.0, 0.1, 0.0]))
+    pts["right_hip"] = ("Tibia", np.array([0.0, -0.1, 0.0]))
+    mk = world_landmarks(pepper, q, pts)
+    tr = pepper_angles(mk)
+    # the shoulder-to-hip line leans with HipRoll and HipPitch (the hips sit below the
+    # pitch joint, so the line's lean differs a little from the joint angle)
+    assert np.sign(tr.joint("HipRoll")[-1]) == 1 and np.sign(tr.joint("HipPitch")[-1]) == -1
+    assert np.abs(tr.joint("HipRoll")[:20]).max() < 1e-9
+    assert tr.n_frames == n
+
+
+PAPER_TABLE_II = {  # paper 000, mean absolute error (rad), Exercise 1 and 2
+    "LShoulderPitch": (0.21, 0.08), "LShoulderRoll": (0.18, 0.23), "LElbowRoll": (0.09, 0.64),
+    "LElbowYaw": (0.80, 0.23), "RShoulderPitch": (0.22, 0.07), "RShoulderRoll": (0.19, 0.24),
+    "RElbowRoll": (0.12, 0.64), "RElbowYaw": (0.80, 0.33), "HeadYaw": (0.04, 0.13),
+    "HeadPitch": (0.04, 0.04)}
+
+
+def sample_errors(space, method):
+    truth = pd.read_parquet(SAMPLES / "arm_head_exercise.truth.parquet")
+    mk = read_markers(SAMPLES / "arm_head_exercise.mediapipe.json", space=space)
+    tr = pepper_angles(mk, method=method, image_size=(1280, 720))
+    idx = np.clip(np.searchsorted(truth.time.values, tr.time - 1e-3), 0, len(truth) - 1)
+    ok = np.isfinite(tr.positions).all(1)
+    return {j: float(np.mean(np.abs(tr.joint(j)[ok] - truth[j].values[idx[ok]])))
+            for j in PAPER_TABLE_II}
+
+
+@pytest.mark.parametrize("space", ["world", "image"])
+def test_pepper_paper_method_on_the_mediapipe_sample(space):
+    """The sample's forward model follows the paper's (idealised) Pepper: the paper's
+    method recovers it within the landmark noise, better than paper 000's own Table II
+    except where the paper's approximations bite."""
+    mae = sample_errors(space, "paper")
+    limit = 0.06 if space == "world" else 0.3
+    assert np.median(list(mae.values())) < limit
+    assert mae["HeadPitch"] < 0.06 and mae["RShoulderRoll"] < 0.15
+
+
+def test_pepper_needs_image_size_for_normalised_landmarks():
+    mk = read_markers(SAMPLES / "arm_head_exercise.mediapipe.json", space="image")
+    with pytest.raises(DataError, match="image_size"):
+        pepper_angles(mk)
+
+
+def test_pepper_from_c3d_markers_has_all_joints():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        mk = read_markers(C3D / "btk_shd01.c3d")
+    tr = pepper_angles(mk)
+    assert tr.joint_names[:4] == ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll")
+    assert np.isfinite(tr.positions).all()
+    # arms hang: shoulder pitch near +pi/2 (Pepper: positive pitch lowers the arm)
+    assert 0.8 < np.median(tr.joint("LShoulderPitch")) < 1.9
+
+
+def test_nao_round_trip_through_naos_kinematics():
+    nao = load_robot("nao")
+    arms = list(nao.retarget["arms"]["left"]["joints"] + nao.retarget["arms"]["right"]["joints"])
+    legs = ["LHipRoll", "LHipPitch", "LKneePitch", "LAnklePitch", "RHipRoll", "RHipPitch",
+            "RKneePitch", "RAnklePitch"]
+    head = ["HeadYaw", "HeadPitch"]
+    names = arms + legs + head
+    q = smooth_angles(nao, names, 120, seed=3, scale=0.6)
+    q[:20, -2:] = 0.0
+    qd = dict(zip(names, q.T))
+    qd["LAnkleRoll"], qd["RAnkleRoll"] = -qd["LHipRoll"], -qd["RHipRoll"]
+    pts = arm_points(nao, "")
+    for side, s in (("left", "L"), ("right", "R")):
+        pts[f"{side}_hip"] = (_child(nao, s + "HipPitch"), np.zeros(3))
+        pts[f"{side}_knee"] = (_child(nao, s + "KneePitch"), np.zeros(3))
+        pts[f"{side}_ankle"] = (_child(nao, s + "AnklePitch"), np.zeros(3))
+        foot = _child(nao, s + "AnkleRoll")
+        pts[f"{side}_heel"] = (foot, np.array([-0.05, 0.0, -0.046]))
+        pts[f"{side}_foot_index"] = (foot, np.array([0.1, 0.0, -0.046]))
+    mk = world_landmarks(nao, qd, pts)
+    tr = nao_angles(mk)
+    assert tr.n_joints == 24
+    ok = ~tr.flags["singular"]
+    assert ok.mean() > 0.7
+    for j in names + ["LAnkleRoll", "RAnkleRoll"]:
+        assert err(tr.joint(j), qd[j])[ok].max() < 1e-6, j
+    assert np.array_equal(tr.joint("RHipYawPitch"), tr.joint("LHipYawPitch"))
+    assert not tr.joint("LWristYaw").any()
+
+
+def test_nao_from_real_recordings():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        walk = read_markers(C3D / "pycgm_Movement_trial.c3d")
+        mp = read_markers(MP / "2dto3d_pose_world_data.json")
+    for mk in (walk, mp):
+        tr = nao_angles(mk)
+        good = ~tr.flags["missing"]
+        assert good.mean() > 0.9
+        # standing or walking: arms hang (NAO's shoulder pitch +pi/2 is arm down), knees
+        # bend forward
+        assert 0.7 < np.median(tr.joint("LShoulderPitch")[good]) < 2.0
+        assert np.median(tr.joint("LKneePitch")[good]) > 0.0
