@@ -31,6 +31,9 @@ demo: install
 	$(VENV)/bin/mocaptk convert --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.trc
 	$(VENV)/bin/mocaptk convert --force sample_data/arm_head_exercise.mediapipe.json $(OUT)/arm_head_exercise.csv
 	$(VENV)/bin/mocaptk clean --force sample_data/wave_figure8.c3d $(OUT)/wave_figure8.clean.parquet --report $(OUT)/wave_figure8.clean.json
+	$(VENV)/bin/mocaptk ik --force $(OUT)/wave_figure8.clean.parquet --robot icub --shoulder-offset 0.04 --elbow-width 0.07 -o $(OUT)/wave_figure8.icub.parquet
+	$(VENV)/bin/mocaptk ik --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o $(OUT)/arm_head_exercise.pepper.csv
+	$(VENV)/bin/mocaptk ik --force sample_data/arm_head_exercise.mediapipe.json --robot nao -o $(OUT)/arm_head_exercise.nao.csv
 	@echo "demo outputs in $(OUT)/"
 
 ## test: install what the tests need and run them

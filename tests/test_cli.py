@@ -142,3 +142,53 @@ def test_clean_bad_options_are_one_line_errors(tmp_path, capsys):
     assert main(["clean", src, str(tmp_path / "a.csv"), "--max-gap", "soon"]) == 2
     assert "cannot read the duration" in capsys.readouterr().err
     assert not list(tmp_path.iterdir())
+
+
+def test_ik_writes_a_trajectory_that_matches_the_library(tmp_path, capsys):
+    from mocaptk.ik import arm_angles
+    from mocaptk.io import read
+
+    out = tmp_path / "shd.parquet"
+    assert main(["ik", str(C3D / "btk_shd01.c3d"), "--robot", "icub", "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "singular:" in err and "out of range:" in err and "14 joints of icub" in err
+    traj = read(out)
+    expect = arm_angles(read_markers(C3D / "btk_shd01.c3d"), "icub")
+    assert traj.joint_names == expect.joint_names and traj.robot == "icub"
+    np.testing.assert_array_equal(traj.positions, expect.positions)
+    np.testing.assert_array_equal(traj.flags["singular"], expect.flags["singular"])
+    assert traj.provenance["stages"][-1]["ik"]["solver"] == "analytic"
+    # an existing output is kept unless --force
+    assert main(["ik", str(C3D / "btk_shd01.c3d"), "-o", str(out)]) == 2
+
+
+def test_ik_pepper_csv_and_nao(tmp_path):
+    import pandas as pd
+
+    out = tmp_path / "pepper.csv"
+    assert main(["ik", str(ROOT / "sample_data" / "arm_head_exercise.mediapipe.json"),
+                 "--robot", "pepper", "--method", "paper", "-o", str(out)]) == 0
+    df = pd.read_csv(out, comment="#")
+    assert list(df.columns[:3]) == ["time", "LShoulderPitch", "LShoulderRoll"]
+    assert "flag.out_of_range" in df.columns
+    out2 = tmp_path / "nao.parquet"
+    assert main(["ik", str(MP / "2dto3d_pose_world_data.json"), "--robot", "nao",
+                 "-o", str(out2)]) == 0
+
+
+def test_ik_errors_are_one_line(tmp_path):
+    r = run("ik", C3D / "btk_shd01.c3d", "--robot", "asimo", "-o", tmp_path / "x.csv")
+    assert r.returncode == 2 and "unknown robot 'asimo'" in r.stderr
+    assert "Traceback" not in r.stderr
+    r = run("ik", MP / "dance_pose_data.json", "--robot", "icub", "-o", tmp_path / "x.csv")
+    assert r.returncode == 2 and "need markers" in r.stderr
+    assert not (tmp_path / "x.csv").exists()
+
+
+def test_robots_lists_and_shows_limits(capsys):
+    assert main(["robots"]) == 0
+    out = capsys.readouterr().out
+    assert "icub" in out and "pepper" in out and "nao" in out
+    assert main(["robots", "nao", "--velocity", "no_load"]) == 0
+    out = capsys.readouterr().out
+    assert "LKneePitch" in out and "no-load" in out

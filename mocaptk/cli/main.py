@@ -12,9 +12,9 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import clean, convert, info
+from . import clean, convert, ik, info, robots
 
-COMMANDS = {"info": info, "convert": convert, "clean": clean}
+COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots}
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:

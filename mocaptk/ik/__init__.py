@@ -2,9 +2,12 @@
 arm), a Pinocchio numerical solver to check it, and the vector-angle methods for Pepper
 and NAO."""
 
+from .angles import joint_angles
 from .arm import SOLVERS, arm_angles
 from .arm7 import ArmChain, arm_chain, solve_arm
+from .nao import nao_angles
+from .pepper import pepper_angles
 from .segments import ArmVectors, arm_vectors, thorax_frame
 
 __all__ = ["SOLVERS", "ArmChain", "ArmVectors", "arm_angles", "arm_chain", "arm_vectors",
-           "solve_arm", "thorax_frame"]
+           "joint_angles", "nao_angles", "pepper_angles", "solve_arm", "thorax_frame"]

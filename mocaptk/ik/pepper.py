@@ -67,7 +67,7 @@ def _landmarks(markers: Markers, names):
 
 def _template(x: np.ndarray, rate: float) -> np.ndarray:
     """Median over the first TEMPLATE_SECONDS of frames where ``x`` is finite."""
-    n = max(1, int(round(TEMPLATE_SECONDS * rate)))
+    n = max(1, round(TEMPLATE_SECONDS * rate))
     finite = np.isfinite(x).all(axis=tuple(range(1, x.ndim)))
     idx = np.flatnonzero(finite)[:n]
     if idx.size == 0:

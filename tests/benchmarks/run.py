@@ -5,7 +5,8 @@ Reading C3D: mocaptk's reader (numpy decoder) against ezc3d's own read of the sa
 on a generated 60,000-frame x 40-marker file and on the largest real file in
 ../shared/data. Parquet write and read of markers, in samples per second. Gap
 rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
-the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py).
+the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); then
+the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -120,3 +121,7 @@ def bench_rebuild() -> None:
 if __name__ == "__main__":
     main()
     bench_rebuild()
+    print()
+    import ik
+
+    ik.main()

@@ -1,0 +1,84 @@
+"""``mocaptk ik IN --robot R -o OUT``: joint angles of a robot from markers or landmarks."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+
+from ..errors import DataError
+from ..io import output_format, read, write_trajectory
+from ..io.atomic import check_output
+from ..markers import Markers
+
+HELP = "joint angles of a robot (icub, pepper, nao or a URDF arm) from markers or landmarks"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", help="marker or landmark file (C3D, TRC, CSV, Parquet, MediaPipe)")
+    p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
+                   help="a built-in robot, a robot folder or a URDF file (default icub)")
+    p.add_argument("-o", "--output", required=True,
+                   help="output joint trajectory: .csv or .parquet (time, then one column "
+                        "per joint in radians, then flag.* columns)")
+    p.add_argument("--arm", default="both", choices=("left", "right", "both"),
+                   help="arms to solve, iCub or URDF arm (default both)")
+    p.add_argument("--solver", default="analytic", choices=("analytic", "numerical"),
+                   help="arm solver: analytic frame chain (default) or Pinocchio numerical")
+    p.add_argument("--method", default="model", choices=("model", "paper"),
+                   help="Pepper: exact inverse of the robot model (default) or paper 000's "
+                        "vector angles with the three-valued elbow yaw")
+    p.add_argument("--base", metavar="LINK", help="URDF arm: the link the arm hangs from")
+    p.add_argument("--tip", metavar="LINK", help="URDF arm: the hand link")
+    p.add_argument("--shoulder-offset", type=float, default=0.0, metavar="M",
+                   help="Plug-in Gait shoulder offset in metres (default 0: SJC = LSHO)")
+    p.add_argument("--elbow-width", type=float, default=0.0, metavar="M",
+                   help="Plug-in Gait elbow width in metres (default 0: EJC = LELB)")
+    p.add_argument("--limits", metavar="PROFILE",
+                   help="position-limit profile for the out-of-range flags (mocaptk robots "
+                        "NAME lists them)")
+    p.add_argument("--force", action="store_true", help="overwrite an existing output")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..ik import joint_angles
+    from .main import reader_kwargs
+
+    output_format(args.output, None)
+    check_output(args.output, inputs=[args.input], force=args.force)
+    data = read(args.input, **reader_kwargs(args))
+    if not isinstance(data, Markers):
+        raise DataError("ik needs marker or landmark data; this file holds a joint "
+                        "trajectory", path=args.input)
+    traj = joint_angles(data, args.robot, arm=args.arm, solver=args.solver,
+                        method=args.method, base=args.base, tip=args.tip,
+                        image_size=tuple(args.image_size) if args.image_size else None,
+                        shoulder_offset=args.shoulder_offset, elbow_width=args.elbow_width,
+                        position_limits=args.limits)
+    out = write_trajectory(traj, args.output, force=args.force)
+    print(summary(traj), file=sys.stderr)
+    print(f"wrote {out} ({traj.n_frames} frames x {traj.n_joints} joints of {traj.robot}, "
+          "radians)", file=sys.stderr)
+    return 0
+
+
+def summary(traj) -> str:
+    """Frames flagged, and the joints most often outside the robot's range."""
+    from ..robot import load_robot
+
+    n = traj.n_frames
+    lines = []
+    for key in ("missing", "singular", "out_of_range"):
+        k = int(np.count_nonzero(traj.flags.get(key, [])))
+        lines.append(f"{key.replace('_', ' ')}: {k} of {n} frames ({100.0 * k / max(n, 1):.1f} %)")
+    try:
+        lim = load_robot(traj.robot).limits(joints=traj.joint_names)
+    except Exception:  # noqa: BLE001 - a URDF robot named only in the file: no table
+        return "\n".join(lines)
+    outside = lim.outside(np.nan_to_num(traj.positions)).mean(axis=0)
+    worst = [(traj.joint_names[j], outside[j]) for j in np.argsort(-outside)[:3] if outside[j]]
+    if worst:
+        lines.append("most often outside the range: " + ", ".join(
+            f"{name} {100 * share:.0f} %" for name, share in worst))
+    return "\n".join(lines)

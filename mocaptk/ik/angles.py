@@ -1,0 +1,43 @@
+"""One entry point: markers -> joint trajectory for any supported robot."""
+
+from __future__ import annotations
+
+from ..markers import Markers
+from ..trajectory import JointTrajectory
+
+
+def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
+                 solver: str = "analytic", method: str = "model", base: str | None = None,
+                 tip: str | None = None, image_size=None, shoulder_offset: float = 0.0,
+                 elbow_width: float = 0.0, position_limits: str | None = None,
+                 ) -> JointTrajectory:
+    """Joint angles of ``robot`` (a name, a robot folder, a URDF path or a Robot).
+
+    Pepper: :func:`~mocaptk.ik.pepper.pepper_angles` (``method``, ``image_size``);
+    NAO: :func:`~mocaptk.ik.nao.nao_angles`; iCub and URDF arms:
+    :func:`~mocaptk.ik.arm.arm_angles` (``arm``, ``solver``, Plug-in Gait
+    measurements; a URDF needs ``base`` and ``tip`` links).
+    """
+    from ..errors import MocaptkError
+    from ..robot import load_robot
+    from ..robot.chain import urdf_arm
+
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    if rob.name == "pepper":
+        from .pepper import pepper_angles
+
+        return pepper_angles(markers, rob, method=method, image_size=image_size)
+    if rob.name == "nao":
+        from .nao import nao_angles
+
+        return nao_angles(markers, rob)
+    from .arm import arm_angles
+
+    if not rob.retarget.get("arms"):
+        if not (base and tip):
+            raise MocaptkError(f"{rob.urdf}: a URDF arm needs its base and tip links "
+                               "(--base LINK --tip LINK)")
+        side = "left" if arm == "both" else arm
+        rob, arm = urdf_arm(rob, base=base, tip=tip, side=side), side
+    return arm_angles(markers, rob, arm=arm, solver=solver, shoulder_offset=shoulder_offset,
+                      elbow_width=elbow_width, position_limits=position_limits)
