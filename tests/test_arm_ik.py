@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 
 import numpy as np
@@ -13,7 +14,7 @@ from test_robot_models import erd
 
 from mocaptk.errors import DataError, MocaptkError
 from mocaptk.ik import arm_angles
-from mocaptk.ik.arm7 import ArmChain, arm_chain, solve_arm
+from mocaptk.ik.arm7 import ArmChain, arm_chain, pattern_problems, solve_arm
 from mocaptk.ik.numerical import ArmSolver
 from mocaptk.ik.segments import arm_vectors
 from mocaptk.ik.subproblems import rotate, sub2, wrap_near
@@ -244,3 +245,7 @@ def test_any_urdf_arm_numerical_round_trip():
     # poses give the same hand vector: both solvers must reproduce it, not the angles
     assert np.abs(directions(qn) - dirs).max() < 1e-6
     assert np.abs(directions(qa) - dirs)[~flags["singular"]].max() < 1e-6
+    assert pattern_problems(chain) == []  # Panda's joint pattern fits the analytic chain
+    # an arm whose wrist bar lies along the forearm axis does not
+    bad = dataclasses.replace(chain, bar=chain.axes[4])
+    assert "wrist bar and forearm axis" in pattern_problems(bad)[0]

@@ -157,7 +157,7 @@ def test_ik_writes_a_trajectory_that_matches_the_library(tmp_path, capsys):
     assert traj.joint_names == expect.joint_names and traj.robot == "icub"
     np.testing.assert_array_equal(traj.positions, expect.positions)
     np.testing.assert_array_equal(traj.flags["singular"], expect.flags["singular"])
-    assert traj.provenance["stages"][-1]["ik"]["solver"] == "analytic"
+    assert traj.provenance["stages"][-1]["ik"]["solver"] == "auto"
     # an existing output is kept unless --force
     assert main(["ik", str(C3D / "btk_shd01.c3d"), "-o", str(out)]) == 2
 

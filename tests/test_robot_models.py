@@ -31,6 +31,18 @@ def axis_of(model, data, jid):
     return data.oMi[jid].translation, data.oMi[jid].rotation @ ax
 
 
+def random_pair(ours, ref, rng):
+    """The same random angles (within our ranges) as configurations of both models."""
+    m = ours.pin_model
+    q, qr = pin.neutral(m), pin.neutral(ref)
+    for n in ours.joint_names:
+        jm = m.joints[m.getJointId(n)]
+        v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+        q[jm.idx_q] = v
+        qr[ref.joints[ref.getJointId(n)].idx_q] = v
+    return q, qr
+
+
 @pytest.mark.parametrize("name", ["icub", "pepper", "nao"])
 def test_committed_urdf_is_what_the_description_gives(name):
     folder = data_dir("robots") / name
@@ -45,12 +57,7 @@ def test_icub_matches_example_robot_data():
     rng = np.random.default_rng(0)
     worst_line, worst_dot, worst_frame, worst_rot = 0.0, 1.0, 0.0, 0.0
     for _ in range(30):
-        q, qr = pin.neutral(m), pin.neutral(ref)
-        for n in ours.joint_names:
-            jm = m.joints[m.getJointId(n)]
-            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
-            q[jm.idx_q] = v
-            qr[ref.joints[ref.getJointId(n)].idx_q] = v
+        q, qr = random_pair(ours, ref, rng)
         pin.framesForwardKinematics(m, d, q)
         pin.framesForwardKinematics(ref, rd, qr)
         root = rd.oMf[ref.getFrameId("root_link")].inverse()
@@ -132,12 +139,7 @@ def test_pepper_and_nao_match_the_manufacturers_models(name, ref):
     assert len(links) > 15
     worst, worst_axis = 0.0, 1.0
     for _ in range(30):
-        q, qr = pin.neutral(m), pin.neutral(rm)
-        for n in ours.joint_names:
-            jm = m.joints[m.getJointId(n)]
-            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
-            q[jm.idx_q] = v
-            qr[rm.joints[rm.getJointId(n)].idx_q] = v
+        q, qr = random_pair(ours, rm, rng)
         pin.framesForwardKinematics(m, d, q)
         pin.framesForwardKinematics(rm, rd, qr)
         for link in links:
@@ -165,12 +167,7 @@ def test_nao_masses_and_centre_of_mass_match_the_reference():
     rng = np.random.default_rng(2)
     d, rd = m.createData(), rm.createData()
     for _ in range(10):
-        q, qr = pin.neutral(m), pin.neutral(rm)
-        for n in ours.joint_names:
-            jm = m.joints[m.getJointId(n)]
-            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
-            q[jm.idx_q] = v
-            qr[rm.joints[rm.getJointId(n)].idx_q] = v
+        q, qr = random_pair(ours, rm, rng)
         c = pin.centerOfMass(m, d, q)
         cr = pin.centerOfMass(rm, rd, qr)
         assert np.linalg.norm(c - cr) < 1e-4  # 0.1 mm

@@ -24,8 +24,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "per joint in radians, then flag.* columns)")
     p.add_argument("--arm", default="both", choices=("left", "right", "both"),
                    help="arms to solve, iCub or URDF arm (default both)")
-    p.add_argument("--solver", default="analytic", choices=("analytic", "numerical"),
-                   help="arm solver: analytic frame chain (default) or Pinocchio numerical")
+    p.add_argument("--solver", default="auto", choices=("auto", "analytic", "numerical"),
+                   help="arm solver: auto (the analytic frame chain where the arm's joint "
+                        "pattern fits it, else numerical; default), analytic, or numerical "
+                        "(Pinocchio)")
     p.add_argument("--method", default="model", choices=("model", "paper"),
                    help="Pepper: exact inverse of the robot model (default) or paper 000's "
                         "vector angles with the three-valued elbow yaw")

@@ -7,7 +7,7 @@ from ..trajectory import JointTrajectory
 
 
 def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
-                 solver: str = "analytic", method: str = "model", base: str | None = None,
+                 solver: str = "auto", method: str = "model", base: str | None = None,
                  tip: str | None = None, image_size=None, shoulder_offset: float = 0.0,
                  elbow_width: float = 0.0, position_limits: str | None = None,
                  ) -> JointTrajectory:

@@ -7,15 +7,18 @@
 
 from __future__ import annotations
 
+import warnings
+
 import numpy as np
 
-from ..errors import MocaptkError
+from ..errors import MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .arm7 import SINGULAR_DEG, ArmChain, arm_chain, solve_arm
+from .arm7 import SINGULAR_DEG, ArmChain, arm_chain, pattern_problems, solve_arm
+from .result import trajectory
 from .segments import arm_vectors
 
-SOLVERS = ("analytic", "numerical")
+SOLVERS = ("auto", "analytic", "numerical")
 
 
 def _sides(arm: str) -> tuple[str, ...]:
@@ -27,7 +30,7 @@ def _sides(arm: str) -> tuple[str, ...]:
 
 
 def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
-               solver: str = "analytic", shoulder_offset: float = 0.0,
+               solver: str = "auto", shoulder_offset: float = 0.0,
                elbow_width: float = 0.0, position_limits: str | None = None,
                singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
     """Arm joint angles of ``robot`` from Plug-in Gait upper-body markers.
@@ -37,8 +40,9 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         robot: A :class:`~mocaptk.robot.Robot` or a name/path for
             :func:`~mocaptk.robot.load_robot`.
         arm: ``"left"``, ``"right"`` or ``"both"``.
-        solver: ``"analytic"`` (frame chain, vectorised) or ``"numerical"`` (Pinocchio
-            task-priority least squares, frame by frame).
+        solver: ``"analytic"`` (frame chain, vectorised), ``"numerical"`` (Pinocchio
+            task-priority least squares, frame by frame), or ``"auto"``: analytic where
+            the arm's joint pattern fits it, numerical otherwise (with a warning).
         shoulder_offset, elbow_width: Plug-in Gait subject measurements, [m]; 0 uses
             the markers themselves as joint centres (paper 001).
         position_limits: Position-limit profile for the range flags and branch choice.
@@ -67,27 +71,27 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         for k, v in f.items():
             flags[f"{side}_{k}"] = v
     q = np.concatenate(cols, axis=1)
-    lim = limits.select(names)
-    finite = np.isfinite(q).all(1)
-    flags["singular"] = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
-    flags["out_of_range"] = np.where(finite, lim.outside(np.nan_to_num(q)).any(1), False)
-    flags["missing"] = ~finite
-    prov = dict(markers.provenance)
-    stages = list(prov.get("stages", []))
-    stages.append({"ik": {"robot": rob.name, "arm": arm, "solver": solver,
-                          "shoulder_offset": shoulder_offset, "elbow_width": elbow_width,
-                          "position_limits": lim.sources["position"][0],
-                          "singular_deg": singular_deg}})
-    prov["stages"] = stages
-    return JointTrajectory(q, tuple(names), markers.time, rob.name, flags=flags,
-                           provenance=prov)
+    singular = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
+    return trajectory(markers, rob, names, q, limits, singular=singular, flags=flags,
+                      stage={"arm": arm, "solver": solver, "shoulder_offset": shoulder_offset,
+                             "elbow_width": elbow_width,
+                             "position_limits": limits.sources["position"][0],
+                             "singular_deg": singular_deg})
 
 
-def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="analytic",
+def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="auto",
                 singular_deg: float = SINGULAR_DEG):
     """(q (T, 7), flags) from thorax-frame directions with the chosen solver."""
+    problems = pattern_problems(chain)
+    if solver == "analytic" and problems:
+        raise MocaptkError(f"robot {rob.name!r}: the analytic solver does not fit this arm "
+                           f"({'; '.join(problems)}); use the numerical solver")
+    if solver == "auto" and problems:
+        warnings.warn(f"robot {rob.name!r}: {'; '.join(problems)}: using the numerical "
+                      "solver", MocaptkWarning, stacklevel=3)
+        solver = "numerical"
     qa, flags = solve_arm(chain, upper, fore, bar, hand, singular_deg=singular_deg)
-    if solver == "analytic":
+    if solver in ("analytic", "auto"):
         return qa, flags
     from .numerical import ArmSolver
 

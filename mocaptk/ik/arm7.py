@@ -143,6 +143,26 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
                      float(np.linalg.norm(H - W))))
 
 
+PATTERN_MIN_DEG = 10.0  # smallest angle between the axes the analytic chain pairs up
+
+
+def pattern_problems(chain: ArmChain) -> list[str]:
+    """Why the analytic chain does not fit this arm (empty when it does): consecutive
+    shoulder axes and the two wrist axes must not be parallel, the wrist bar must not lie
+    along the forearm-rotation axis, nor the hand vector along the last wrist axis."""
+    w = chain.axes
+    pairs = [("shoulder axes 1 and 2", w[0], w[1]), ("shoulder axes 2 and 3", w[1], w[2]),
+             ("wrist bar and forearm axis", chain.bar, w[4]),
+             ("wrist axes 1 and 2", w[5], w[6]), ("hand vector and last wrist axis",
+                                                  chain.hand, w[6])]
+    out = []
+    for what, a, b in pairs:
+        angle = np.degrees(np.arccos(min(1.0, abs(float(a @ b)))))
+        if angle < PATTERN_MIN_DEG:
+            out.append(f"{what} are {angle:.1f} degrees apart")
+    return out
+
+
 def _violation(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     """Sum over the last axis of the distance outside [lo, hi], plus a small pull to the
     middle so that ties go to the solution nearer the range centre."""

@@ -30,6 +30,7 @@ from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arm7 import SINGULAR_DEG, axes_matrix
 from .pepper import _WORLD_TO_BODY, _local, _template, arm4_geometry, body_frame, solve_arm4
+from .result import trajectory
 from .subproblems import unit
 
 _MP = {"nose": "nose", "lear": "left_ear", "rear": "right_ear"}
@@ -134,14 +135,6 @@ def nao_angles(markers: Markers, robot="nao", *,
         q[j] = q[src]
     names = [j for j in rob.joint_names if j in q]
     Q = np.stack([q[j] for j in names], axis=1)
-    finite = np.isfinite(Q).all(1)
-    sel = lim.select(names)
-    flags = {"singular": singular & finite,
-             "out_of_range": np.where(finite, sel.outside(np.nan_to_num(Q)).any(1), False),
-             "missing": ~finite}
-    prov = dict(markers.provenance)
-    prov["stages"] = list(prov.get("stages", [])) + [
-        {"ik": {"robot": rob.name, "method": "vector angles (paper 002)", "input": space,
-                "singular_deg": singular_deg}}]
-    return JointTrajectory(Q, tuple(names), markers.time, rob.name, flags=flags,
-                           provenance=prov)
+    return trajectory(markers, rob, names, Q, lim, singular=singular,
+                      stage={"method": "vector angles (paper 002)", "input": space,
+                             "singular_deg": singular_deg})

@@ -46,6 +46,7 @@ from ..errors import DataError, MocaptkError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arm7 import SINGULAR_DEG, _fill, _pick, axes_matrix
+from .result import trajectory
 from .segments import pick, thorax_frame
 from .subproblems import dot, norm, rotate, sub1, sub2, unit, wrap_near
 
@@ -237,17 +238,8 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     names += list(rob.retarget["head"]["joints"]) + list(rob.retarget["hip"]["joints"])
     cols += [head, hip]
     q = np.concatenate(cols, axis=1)
-    finite = np.isfinite(q).all(1)
-    sel = lim.select(names)
-    flags = {"singular": singular & finite,
-             "out_of_range": np.where(finite, sel.outside(np.nan_to_num(q)).any(1), False),
-             "missing": ~finite}
-    prov = dict(markers.provenance)
-    prov["stages"] = list(prov.get("stages", [])) + [
-        {"ik": {"robot": rob.name, "method": method, "input": space,
-                "singular_deg": singular_deg}}]
-    return JointTrajectory(q, tuple(names), markers.time, rob.name, flags=flags,
-                           provenance=prov)
+    return trajectory(markers, rob, names, q, lim, singular=singular,
+                      stage={"method": method, "input": space, "singular_deg": singular_deg})
 
 
 def _segments(markers: Markers, image_size):

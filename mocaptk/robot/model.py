@@ -106,17 +106,6 @@ class Robot:
                                f"model's order {order}")
         return red
 
-    def segment(self, joint: str) -> list[str]:
-        """Joint names from the root to ``joint``, inclusive (actuated joints only)."""
-        m = self.pin_model
-        if not m.existJointName(joint):
-            raise MocaptkError(f"robot {self.name!r} has no joint {joint!r}")
-        jid, out = m.getJointId(joint), []
-        while jid > 0:
-            out.append(m.names[jid])
-            jid = m.parents[jid]
-        return out[::-1]
-
 
 def _urdf_limits(urdf_path: Path):
     """(joint names, a limits table) from a URDF's own <limit> tags, via yourdfpy."""

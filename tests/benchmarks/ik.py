@@ -6,7 +6,6 @@ Table II. Run on its own with ``python tests/benchmarks/ik.py``."""
 from __future__ import annotations
 
 import sys
-import time
 import warnings
 from pathlib import Path
 
@@ -15,6 +14,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(Path(__file__).parent))
+
+from run import best  # noqa: E402
 
 from mocaptk.ik import arm_angles, arm_chain, solve_arm  # noqa: E402
 from mocaptk.ik.subproblems import rotate  # noqa: E402
@@ -22,15 +24,6 @@ from mocaptk.io import read_markers  # noqa: E402
 from mocaptk.robot import load_robot  # noqa: E402
 
 DATA = ROOT.parent / "shared" / "data" / "c3d"
-
-
-def best(fn, repeat=3):
-    out = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return min(out)
 
 
 def directions(chain, q):
