@@ -12,9 +12,10 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import clean, convert, ik, info, robots
+from . import clean, config, convert, ik, info, retarget, robots
 
-COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots}
+COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
+            "retarget": retarget, "config": config}
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:
@@ -44,13 +45,15 @@ def reader_kwargs(args: argparse.Namespace) -> dict:
 def build_parser() -> argparse.ArgumentParser:
     """The full parser, with one sub-parser per command."""
     parser = argparse.ArgumentParser(
-        prog="mocaptk", description="Motion capture to robot motion: read, clean, convert.")
+        prog="mocaptk", description="Motion capture to robot motion: read, clean, convert, "
+                                   "joint angles, retarget.")
     parser.add_argument("--version", action="version", version=f"mocaptk {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name, mod in COMMANDS.items():
         p = sub.add_parser(name, help=mod.HELP, description=mod.HELP)
         mod.add_arguments(p)
-        add_reader_options(p)
+        if getattr(mod, "READS", True):  # commands that read a recording
+            add_reader_options(p)
         p.set_defaults(run=mod.run)
     return parser
 

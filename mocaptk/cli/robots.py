@@ -7,6 +7,7 @@ import math
 
 from ..robot import builtin_robots, load_robot
 
+READS = False  # no recording to read: no reader options
 HELP = "list the robots, or one robot's joints and limits with their sources"
 
 

@@ -24,8 +24,8 @@ Two methods:
   frame fixes ElbowYaw and ElbowRoll, each a Paden-Kahan subproblem 2 on the model's own
   axes (ElbowYaw's axis is tilted 9 degrees from the shoulder-elbow line in Pepper's
   model; the printed angles ignore that). Singular poses (arm along the shoulder-pitch
-  axis, as in the initial pose; forearm along the elbow-yaw axis) take the angle from the
-  neighbouring frames and are flagged.
+  axis, as in the initial pose; forearm within 20 degrees of the elbow-yaw axis) take the
+  angle from the neighbouring frames and are flagged.
 * ``"paper"``: paper 000 eq. 2-6 as SPEC states them: shoulder roll = angle(SE, SE without its
   lateral component), shoulder pitch the
   upper arm's angle below the horizontal, elbow roll = angle(SE, EW), and the three-valued
@@ -55,6 +55,10 @@ TEMPLATE_SECONDS = 0.5   # the initial pose is measured over the first half seco
 YAW_LEVEL_DEG = 20.0     # paper method: wrist within +-20 deg of the elbow's level = level
 STRAIGHT_DEG = 15.0      # paper method: an elbow bent less than this keeps a neutral yaw
 HEAD_RADIUS = 0.26       # nose's distance from the neck axis, in shoulder widths (2D head)
+# Elbow yaw comes from the neighbouring frames while the forearm lies within this angle of
+# the elbow-yaw axis: there the yaw barely moves the hand and landmark noise swings it
+# (Pepper's straight arm sits 9 degrees off that axis).
+ELBOW_YAW_DEG = 20.0
 
 
 def _landmarks(markers: Markers, names):
@@ -170,7 +174,7 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG):
     fb = rotate(axes[1], -q[:, 1], rotate(axes[0], -q[:, 0], f))
     q3s, q4s, c3 = sub2(axes[2], axes[3], np.broadcast_to(p_f, (T, 3)), fb)
     q[:, 2:] = _pick(q3s, q4s, lo[2:], hi[2:], mid[2:])
-    el_sing = c3 < s_thr
+    el_sing = c3 < np.sin(np.radians(max(singular_deg, ELBOW_YAW_DEG)))
     if el_sing.any():
         q[:, 2] = _fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2])
         q4, _ = sub1(axes[3], np.broadcast_to(p_f, (T, 3)), rotate(axes[2], -q[:, 2], fb))

@@ -1,0 +1,28 @@
+"""Position guard: the last clamp into the robot's range, with a small margin."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..trajectory import JointTrajectory
+from ._checks import require_finite, with_stage
+
+MARGIN = math.radians(0.5)  # inside each end of the range
+
+
+def guard(traj: JointTrajectory, limits, *, margin: float = MARGIN) -> JointTrajectory:
+    """Clamp every joint into ``[lower + margin, upper - margin]`` (the margin shrinks to
+    a quarter of the range for very narrow joints). Flags ``clamped`` frames."""
+    require_finite(traj, "the position guard")
+    lim = limits.select(traj.joint_names)
+    m = np.minimum(margin, 0.25 * (lim.upper - lim.lower))
+    lo, hi = lim.lower + m, lim.upper - m
+    out = np.clip(traj.positions, lo, hi)
+    clamped = (out != traj.positions).any(1)
+    flags = dict(traj.flags)
+    flags["clamped"] = clamped
+    return with_stage(traj, "guard", {"margin_deg": math.degrees(margin),
+                                      "clamped_frames": int(clamped.sum())},
+                      positions=out, flags=flags)

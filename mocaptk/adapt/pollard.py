@@ -1,0 +1,90 @@
+"""Pollard velocity filter (SPEC section 5, paper 001 eq. 25-33; Pollard et al. 2002).
+
+A critically damped tracker that follows the joint trajectory but never exceeds the
+velocity limits. Per frame i and joint, velocities per frame (a limit of v rad/s is
+v dt per frame), Ks a stiffness per frame^2:
+
+    thd_i       = theta_i - theta_{i-1}
+    thdd_{i+1}  = 2 sqrt(Ks) (thd_i - thd_F,i) + Ks (theta_i - theta_F,i)   [clipped at
+                                                   the acceleration limit, if one is given]
+    thd_F,i+1   = clip(thd_F,i + thdd_{i+1}, -v dt, v dt)
+    theta_F,i+1 = theta_F,i + thd_F,i+1
+
+The forward pass lags; the backward pass (the same recursion from the last frame) leads;
+off-line their average ``(theta_F + theta_B) / 2`` has no lag and is itself within the
+limits (eq. 33's minus sign is a typo). The frame recursion is the one Python loop; it
+runs the forward and the time-reversed backward pass together, vectorised over joints.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import MocaptkError
+from ..trajectory import JointTrajectory
+from ._checks import rate_of, require_finite, with_stage
+
+DIRECTIONS = ("both", "forward", "backward")
+KS = 0.25  # per frame^2: critically damped, settles in a few frames, stable (< 1)
+
+
+def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
+                 amax: np.ndarray | None = None) -> np.ndarray:
+    """The forward recursion over the rows of ``q`` (T, K); ``vmax`` (K,) and ``amax``
+    (K,) per frame and per frame^2. Starts on the first sample, moving at the data's first
+    velocity (clipped at the limit), so that it does not begin with a transient."""
+    if not 0 < ks < 1:
+        raise MocaptkError(f"Ks must lie in (0, 1) per frame^2 for a stable tracker, not {ks}")
+    T, K = q.shape
+    out = np.empty_like(q)
+    out[0] = q[0]
+    c1, c2 = 2.0 * np.sqrt(ks), ks
+    lo, hi = -vmax, vmax
+    alo, ahi = (None, None) if amax is None else (-amax, amax)
+    vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
+    prev = q[0] - vF
+    theta = out[0].copy()
+    for i in range(T - 1):
+        qi = q[i]
+        acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
+        if alo is not None:
+            np.clip(acc, alo, ahi, out=acc)
+        vF = np.clip(vF + acc, lo, hi)
+        theta = theta + vF
+        out[i + 1] = theta
+        prev = qi
+    return out
+
+
+def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float = KS,
+            acceleration: bool = False) -> JointTrajectory:
+    """Velocity-limit every joint of a uniformly sampled trajectory.
+
+    Args:
+        limits: The robot's :class:`~mocaptk.robot.Limits` (velocity in rad/s; with
+            ``acceleration=True`` also its acceleration limits).
+        direction: ``"both"`` (off-line: the average of the forward and backward
+            passes, no lag), ``"forward"`` (causal, as in real time) or ``"backward"``.
+    """
+    if direction not in DIRECTIONS:
+        raise MocaptkError(f"direction must be one of {', '.join(DIRECTIONS)}, "
+                           f"not {direction!r}")
+    require_finite(traj, "the Pollard filter")
+    lim = limits.select(traj.joint_names)
+    dt = 1.0 / rate_of(traj)
+    v = lim.velocity * dt
+    a = lim.acceleration * dt * dt if acceleration else None
+    q = traj.positions
+    if direction == "forward":
+        out = pollard_pass(q, v, ks=ks, amax=a)
+    elif direction == "backward":
+        out = pollard_pass(q[::-1], v, ks=ks, amax=a)[::-1]
+    else:  # both passes in one loop: the backward one as extra columns, time reversed
+        both = pollard_pass(np.concatenate([q, q[::-1]], axis=1), np.r_[v, v], ks=ks,
+                            amax=None if a is None else np.r_[a, a])
+        J = q.shape[1]
+        out = 0.5 * (both[:, :J] + both[::-1, J:])
+    return with_stage(traj, "pollard", {"direction": direction, "ks_per_frame2": ks,
+                                        "acceleration_limited": acceleration,
+                                        "velocity": lim.sources["velocity"][0]},
+                      positions=out)

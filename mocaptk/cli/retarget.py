@@ -1,0 +1,78 @@
+"""``mocaptk retarget IN --robot R -o OUT``: the whole job, recording to robot trajectory."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from ..errors import DataError
+from ..io import read
+from ..io.atomic import atomic_path, check_output
+from ..markers import Markers
+
+HELP = "recording -> robot trajectory: rebuild, IK, smoothing, scaling, Pollard, timing"
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("input", help="marker or landmark file (C3D, TRC, CSV, Parquet, MediaPipe)")
+    p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
+                   help="a built-in robot, a robot folder or a URDF (default icub)")
+    p.add_argument("-o", "--output", required=True,
+                   help="output: .csv, .parquet, or .naoqi.json (ALMotion.angleInterpolation)")
+    p.add_argument("--format", dest="out_fmt", choices=("csv", "parquet", "naoqi"),
+                   help="output format instead of the name's")
+    p.add_argument("--config", action="append", default=[], metavar="TOML",
+                   help="configuration file (mocaptk config init writes one); several merge "
+                        "in order, later ones override")
+    p.add_argument("--arm", choices=("left", "right", "both"), help="overrides [ik] arm")
+    p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
+    p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
+    p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..export import export
+    from ..pipeline import fidelity_table, load_config, retarget
+    from ..robot import load_robot
+    from .main import reader_kwargs
+
+    cfg = load_config(args.config)
+    if args.arm:
+        cfg["ik"]["arm"] = args.arm
+    if args.timing:
+        cfg["timing"]["timing"] = args.timing
+    check_output(args.output, inputs=[args.input], force=args.force)
+    if args.report:
+        check_output(args.report, inputs=[args.input], force=args.force)
+    data = read(args.input, **reader_kwargs(args))
+    if not isinstance(data, Markers):
+        raise DataError("retarget needs marker or landmark data; this file holds a joint "
+                        "trajectory", path=args.input)
+    robot = load_robot(args.robot)
+    stages = []
+
+    def progress(name):
+        stages.append(name)
+        print(f"  [{len(stages)}] {name} ...", file=sys.stderr, flush=True)
+
+    print(f"retarget {args.input} -> {robot.name}", file=sys.stderr)
+    result = retarget(data, robot, config=cfg, progress=progress)
+    lc = cfg["limits"]
+    limits = robot.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
+    out = export(result.final, args.output, limits, fmt=args.out_fmt,
+                 rates=cfg["export"]["rates"], force=args.force)
+    if args.report:
+        with atomic_path(Path(args.report)) as tmp:
+            Path(tmp).write_text(json.dumps({"input": str(args.input), "output": str(out),
+                                             "robot": robot.name, "seconds": result.seconds,
+                                             **result.fidelity}, indent=1))
+    print(fidelity_table(result.fidelity), file=sys.stderr)
+    total = sum(result.seconds.values())
+    print("time per stage: " + ", ".join(f"{k} {1e3 * v:.0f} ms" for k, v in
+                                         result.seconds.items()) + f" (total {total:.2f} s)",
+          file=sys.stderr)
+    print(f"wrote {out} ({result.final.n_frames} samples, {result.final.n_joints} joints, "
+          f"{result.final.time[-1] - result.final.time[0]:.2f} s)", file=sys.stderr)
+    return 0

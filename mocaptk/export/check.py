@@ -1,0 +1,54 @@
+"""The limits check every export runs over the final samples: a trajectory that fails it
+is not written."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import MocaptkError
+from ..trajectory import JointTrajectory
+
+DENSE = 10                # check at ten times the output rate
+POSITION_TOL = 1e-9       # [rad]
+VELOCITY_TOL = 1e-3       # share of the limit: rounding in the samples, not motion
+
+
+class LimitsError(MocaptkError):
+    """A command outside the robot's limits (or NaN): nothing was written."""
+
+
+def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
+    """Raise :class:`LimitsError` where a sample is NaN, a position leaves the range or a
+    velocity its limit (the samples' own velocities, or finite differences, and a cubic
+    Hermite interpolation at ``dense`` times the rate). Returns the margins found."""
+    lim = limits.select(traj.joint_names)
+    q, t = traj.positions, traj.time
+    src = traj.provenance.get("source", "the trajectory")
+    if not np.isfinite(q).all():
+        i = int(np.argwhere(~np.isfinite(q))[0, 0])
+        raise LimitsError(f"{src}: the final trajectory has NaN at t = {t[i]:.3f} s")
+    v = traj.velocities if traj.velocities is not None else np.gradient(q, t, axis=0)
+    qd, vd = q, v
+    if dense > 1 and len(t) > 1:
+        from scipy.interpolate import CubicHermiteSpline
+
+        spline = CubicHermiteSpline(t, q, v, axis=0)
+        td = np.linspace(t[0], t[-1], (len(t) - 1) * dense + 1)
+        qd, vd = spline(td), spline(td, 1)
+    else:
+        td = t
+    below, above = qd < lim.lower - POSITION_TOL, qd > lim.upper + POSITION_TOL
+    if below.any() or above.any():
+        i, j = np.argwhere(below | above)[0]
+        raise LimitsError(f"{src}: {traj.joint_names[j]} at {np.degrees(qd[i, j]):.3f} deg "
+                          f"leaves its range [{np.degrees(lim.lower[j]):.2f}, "
+                          f"{np.degrees(lim.upper[j]):.2f}] at t = {td[i]:.3f} s")
+    ratio = np.abs(vd) / lim.velocity
+    if ratio.max() > 1 + VELOCITY_TOL:
+        i, j = np.unravel_index(np.argmax(ratio), ratio.shape)
+        raise LimitsError(f"{src}: {traj.joint_names[j]} moves at {np.degrees(abs(vd[i, j])):.1f} "
+                          f"deg/s, over its limit {np.degrees(lim.velocity[j]):.1f} deg/s, at "
+                          f"t = {td[i]:.3f} s")
+    return {"peak_velocity_share": float(ratio.max()),
+            "closest_to_range_deg": float(np.degrees(np.min(np.minimum(qd - lim.lower,
+                                                                         lim.upper - qd))))}

@@ -1,0 +1,140 @@
+"""``retarget``: a recording in, a trajectory the robot can execute out.
+
+read -> rebuild -> IK -> smoothing -> cosine range scaling -> Pollard -> position guard
+-> timing (toppra, or decimation) -> home moves (ruckig) -> limits check -> export.
+Each stage is one of mocaptk's pure functions; this module only composes them, times
+them and reports.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import MocaptkError, MocaptkWarning
+from ..markers import Markers
+from ..trajectory import JointTrajectory
+from .config import defaults
+from .fidelity import fidelity
+
+
+@dataclass
+class RetargetResult:
+    """What the pipeline produced.
+
+    Attributes:
+        final: The trajectory to send to the robot.
+        ik: The IK angles (capture clock), before any adaptation.
+        fidelity: The fidelity report (see :func:`~mocaptk.pipeline.fidelity.fidelity`).
+        seconds: Wall-clock time of each stage.
+    """
+
+    final: JointTrajectory
+    ik: JointTrajectory
+    fidelity: dict
+    seconds: dict = field(default_factory=dict)
+
+
+def _holes(traj: JointTrajectory) -> JointTrajectory:
+    """Trim frames without angles at both ends; interpolate the joints across inner holes
+    (with a warning saying how many frames)."""
+    ok = np.isfinite(traj.positions).all(1)
+    if not ok.any():
+        raise MocaptkError(f"{traj.provenance.get('source', 'the recording')}: no frame has "
+                           "every marker the IK needs")
+    a, b = np.flatnonzero(ok)[[0, -1]]
+    from ..adapt._checks import _slice
+
+    traj = _slice(traj, slice(a, b + 1))
+    ok = ok[a:b + 1]
+    if not ok.all():
+        q = traj.positions.copy()
+        for j in range(q.shape[1]):
+            q[~ok, j] = np.interp(traj.time[~ok], traj.time[ok], q[ok, j])
+        warnings.warn(f"{int((~ok).sum())} frames without joint angles inside the recording "
+                      "were interpolated in joint space", MocaptkWarning, stacklevel=3)
+        traj = traj.replace(positions=q)
+    return traj
+
+
+def retarget(markers: Markers, robot, *, config: dict | None = None,
+             progress=None) -> RetargetResult:
+    """Run the whole pipeline on ``markers`` for ``robot`` (a name, a path or a Robot).
+
+    Args:
+        config: A configuration (``load_config()``); missing entries take the defaults.
+        progress: Called as ``progress(stage_name)`` before each stage.
+    """
+    from ..adapt import butterworth, cosine_scale, guard, moving_average, pollard
+    from ..ik import joint_angles
+    from ..rebuild import rebuild
+    from ..robot import load_robot
+    from ..timing import decimate, retime, with_home_moves
+
+    cfg = defaults()
+    for section, values in (config or {}).items():
+        cfg.setdefault(section, {}).update(values)
+    rob = load_robot(robot) if isinstance(robot, str) else robot
+    lc = cfg["limits"]
+    limits = rob.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
+    seconds = {}
+
+    def stage(name, fn, *args, **kw):
+        if progress:
+            progress(name)
+        t0 = time.perf_counter()
+        out = fn(*args, **kw)
+        seconds[name] = time.perf_counter() - t0
+        return out
+
+    m = markers
+    if cfg["rebuild"]["enabled"] and m.missing.any():
+        gap = cfg["rebuild"]["max_gap"]
+        m, _ = stage("rebuild", rebuild, m, method=cfg["rebuild"]["method"],
+                     max_gap=None if str(gap).lower() in ("none", "") else gap)
+    ik_cfg = cfg["ik"]
+    ik = stage("ik", joint_angles, m, rob, arm=ik_cfg["arm"], solver=ik_cfg["solver"],
+               method=ik_cfg["method"], base=ik_cfg["base"] or None, tip=ik_cfg["tip"] or None,
+               shoulder_offset=ik_cfg["shoulder_offset"], elbow_width=ik_cfg["elbow_width"],
+               position_limits=lc["position"] or None)
+    traj = _holes(ik)
+    ik = traj
+    s = cfg["smooth"]
+    if s["filter"] == "butterworth":
+        traj = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"], order=s["order"])
+    elif s["filter"] == "moving_average":
+        traj = stage("smooth", moving_average, traj, taps=s["taps"])
+    elif s["filter"] != "none":
+        raise MocaptkError(f"[smooth] filter must be butterworth, moving_average or none, "
+                           f"not {s['filter']!r}")
+    if cfg["scale"]["method"] == "cosine":
+        traj = stage("scale", cosine_scale, traj, rob, limits, human=cfg["scale"]["human"])
+    elif cfg["scale"]["method"] != "none":
+        raise MocaptkError(f"[scale] method must be cosine or none, not "
+                           f"{cfg['scale']['method']!r}")
+    p = cfg["pollard"]
+    if p["enabled"]:
+        traj = stage("pollard", pollard, traj, limits, direction=p["direction"], ks=p["ks"],
+                     acceleration=p["acceleration"])
+    traj = stage("guard", guard, traj, limits, margin=math.radians(cfg["guard"]["margin_deg"]))
+    tm = cfg["timing"]
+    rate = tm["rate_hz"] or None
+    if tm["method"] == "toppra":
+        traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
+    elif tm["method"] == "decimate":
+        traj = stage("timing", decimate, traj, int(tm["decimate"]))
+    elif tm["method"] != "none":
+        raise MocaptkError(f"[timing] method must be toppra, decimate or none, not "
+                           f"{tm['method']!r}")
+    if tm["method"] == "none":
+        traj = traj.replace(source_time=traj.time.copy())
+    if cfg["moves"]["home"] and tm["method"] == "toppra":
+        traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
+    if traj.velocities is None:
+        traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
+    report = stage("fidelity", fidelity, ik, traj, limits)
+    return RetargetResult(traj, ik, report, seconds)

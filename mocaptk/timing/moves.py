@@ -1,0 +1,123 @@
+"""Jerk-limited moves with ruckig (SPEC section 10): from the robot's home pose to the
+first frame and back to home at the end (a real robot starts from rest), and the on-line
+tracking step the streaming mode uses.
+
+ruckig ignores position limits (``max_position`` is silently dropped), so the moves are
+rest-to-rest between poses inside the range: each joint's profile is then monotone and
+stays between its two ends.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..adapt._checks import require_finite, with_stage
+from ..adapt.guard import MARGIN
+from ..errors import MocaptkError
+from ..trajectory import JointTrajectory
+from .retime import HEADROOM
+
+
+def home_pose(robot, limits, names) -> np.ndarray:
+    """The robot's home: ``[home]`` of its retarget map (degrees), else every joint at 0,
+    moved inside its range by the guard's margin."""
+    lim = limits.select(names)
+    home = robot.retarget.get("home", {})
+    q = np.array([math.radians(home.get(n, 0.0)) for n in names])
+    m = np.minimum(MARGIN, 0.25 * (lim.upper - lim.lower))
+    return np.clip(q, lim.lower + m, lim.upper - m)
+
+
+def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
+    """Rest-to-rest jerk-limited move sampled at ``rate``: (time from 0, positions,
+    velocities, accelerations), the last sample exactly at ``goal``."""
+    from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+    n = len(start)
+    otg, inp, traj = Ruckig(n), InputParameter(n), Trajectory(n)
+    inp.current_position = list(map(float, start))
+    inp.current_velocity = [0.0] * n
+    inp.current_acceleration = [0.0] * n
+    inp.target_position = list(map(float, goal))
+    inp.target_velocity = [0.0] * n
+    inp.target_acceleration = [0.0] * n
+    # 1 % below the limits, as toppra's timing: any smooth interpolation of the samples
+    # then stays inside them
+    inp.max_velocity = list(map(float, limits.velocity * HEADROOM))
+    inp.max_acceleration = list(map(float, limits.acceleration * HEADROOM))
+    inp.max_jerk = list(map(float, limits.jerk))
+    result = otg.calculate(inp, traj)
+    if result not in (Result.Working, Result.Finished):
+        raise MocaptkError(f"ruckig could not plan the move: {result}")
+    dur = traj.duration
+    t = np.arange(int(np.ceil(dur * rate - 0.25)) + 1) / rate
+    if len(t) > 1 and dur - t[-2] < 0.25 / rate:  # no sliver of a last step
+        t = t[:-1]
+    t[-1] = dur
+    samples = [traj.at_time(min(x, dur)) for x in t]
+    p, v, a = (np.array([s[k] for s in samples]) for k in range(3))
+    p[-1], v[-1], a[-1] = goal, 0.0, 0.0
+    return t, p, v, a
+
+
+def with_home_moves(traj: JointTrajectory, robot, limits, *, rate: float | None = None
+                    ) -> JointTrajectory:
+    """``traj`` (starting and ending at rest) with a move from home to its first frame
+    before it and from its last frame back home after it. ``source_time`` is NaN during
+    both moves; the flag ``approach`` marks them."""
+    require_finite(traj, "the home moves")
+    lim = limits.select(traj.joint_names)
+    rate = rate or 1.0 / float(np.median(np.diff(traj.time)))
+    home = home_pose(robot, limits, traj.joint_names)
+    t_in, p_in, v_in, a_in = move(home, traj.positions[0], lim, rate=rate)
+    t_out, p_out, v_out, a_out = move(traj.positions[-1], home, lim, rate=rate)
+    dt = 1.0 / rate
+    body_t = traj.time - traj.time[0] + t_in[-1] + dt
+    t_out = t_out + body_t[-1] + dt
+    zeros = np.zeros_like(traj.positions)
+    vel = traj.velocities if traj.velocities is not None else zeros
+    acc = traj.accelerations if traj.accelerations is not None else zeros
+    src = traj.source_time if traj.source_time is not None else traj.time
+    n_in, n_out = len(t_in), len(t_out)
+    flags = {k: np.r_[np.zeros(n_in, bool), v, np.zeros(n_out, bool)]
+             for k, v in traj.flags.items()}
+    flags["approach"] = np.r_[np.ones(n_in, bool), np.zeros(traj.n_frames, bool),
+                              np.ones(n_out, bool)]
+    return with_stage(
+        traj, "home_moves", {"method": "ruckig", "home_deg": np.degrees(home).round(3).tolist(),
+                             "approach_s": float(t_in[-1]), "return_s": float(t_out[-1] - t_out[0]),
+                             "jerk": lim.sources["jerk"][0]},
+        positions=np.vstack([p_in, traj.positions, p_out]),
+        time=np.r_[t_in, body_t, t_out],
+        velocities=np.vstack([v_in, vel, v_out]), accelerations=np.vstack([a_in, acc, a_out]),
+        source_time=np.r_[np.full(n_in, np.nan), src, np.full(n_out, np.nan)], flags=flags)
+
+
+class Tracker:
+    """On-line jerk-limited tracking of a moving target: one ruckig update per control
+    cycle (``dt`` seconds). ``step(target)`` returns the next commanded position."""
+
+    def __init__(self, start: np.ndarray, limits, *, dt: float):
+        from ruckig import InputParameter, OutputParameter, Ruckig
+
+        n = len(start)
+        self.otg, self.inp, self.out = Ruckig(n, dt), InputParameter(n), OutputParameter(n)
+        self.inp.current_position = list(map(float, start))
+        self.inp.current_velocity = [0.0] * n
+        self.inp.current_acceleration = [0.0] * n
+        self.inp.max_velocity = list(map(float, limits.velocity))
+        self.inp.max_acceleration = list(map(float, limits.acceleration))
+        self.inp.max_jerk = list(map(float, limits.jerk))
+        self.lower, self.upper = limits.lower, limits.upper
+
+    def step(self, target: np.ndarray, target_velocity: np.ndarray | None = None) -> np.ndarray:
+        """Advance one cycle toward ``target`` (clamped into the range first)."""
+        goal = np.clip(target, self.lower, self.upper)
+        self.inp.target_position = list(map(float, goal))
+        self.inp.target_velocity = list(map(float, target_velocity)) if (
+            target_velocity is not None) else [0.0] * len(goal)
+        self.otg.update(self.inp, self.out)
+        self.out.pass_to_input(self.inp)
+        return np.clip(np.array(self.out.new_position), self.lower, self.upper)

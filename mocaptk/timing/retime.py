@@ -1,0 +1,134 @@
+"""Time-parameterisation with toppra (SPEC section 10), off-line.
+
+The adapted joint path is a cubic spline through the samples, parameterised by the
+capture time ``s``. toppra finds the fastest timing under the robot's velocity and
+acceleration limits; for ``timing="human"`` (the default) the path carries one more
+coordinate, ``s`` itself, with a velocity limit of 1, so the result is the fastest timing
+that is never faster than the human: the human timing wherever it is feasible, slower
+only where it is not. ``timing="optimal"`` drops that cap (time-optimal). The robot starts
+and ends at rest.
+
+toppra's parameterisation slightly overshoots between its grid points, so the result is
+sampled densely (ten times the output rate); where a velocity or acceleration exceeds
+its limit, toppra solves again with the limits tightened by the overshoot (up to three
+solves), and what is left is removed by stretching the whole timing by the smallest
+factor that brings it back (velocity scales as 1/k, acceleration as 1/k^2). ``source_time`` holds ``s`` at each
+output sample.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..adapt._checks import rate_of, require_finite, with_stage
+from ..errors import MocaptkError
+from ..trajectory import JointTrajectory
+
+TIMINGS = ("human", "optimal")
+SAFETY = 0.995          # limits given to toppra, as a share of the robot's
+MAX_GRIDPOINTS = 1500   # toppra's grid: every sample up to this many, then evenly spread
+DENSE = 10              # dense check at this many times the output rate
+RESOLVES = 3            # solves with tightened limits before stretching the rest
+HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
+                        # interpolation of the output samples stays inside them too
+
+
+def _path(ts, qs):
+    import toppra as ta
+
+    return ta.SplineInterpolator(ts, qs)
+
+
+def _solve(path, grid, lim, vcap, scale_v, scale_a):
+    import toppra.algorithm as algo
+    from toppra import constraint
+
+    vlim = np.vstack([np.column_stack([-lim.velocity, lim.velocity]) * scale_v, [-vcap, vcap]])
+    alim = np.vstack([np.column_stack([-lim.acceleration, lim.acceleration]) * scale_a,
+                      [-1e9, 1e9]])
+    instance = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
+                            constraint.JointAccelerationConstraint(alim)], path,
+                           gridpoints=grid, solver_wrapper="seidel",
+                           parametrizer="ParametrizeConstAccel")
+    out = instance.compute_trajectory(0.0, 0.0)
+    if out is None:
+        raise MocaptkError("toppra found no feasible timing for this path (a joint may be "
+                           "asked to move while its limit is zero)")
+    return out
+
+
+def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float | None = None
+           ) -> JointTrajectory:
+    """Re-time ``traj`` under ``limits`` (velocity and acceleration); output sampled at
+    ``rate`` [Hz] (default: the input's rate), with velocities, accelerations and
+    ``source_time``."""
+    import toppra as ta
+
+    if timing not in TIMINGS:
+        raise MocaptkError(f"timing must be one of {', '.join(TIMINGS)}, not {timing!r}")
+    require_finite(traj, "time-parameterisation")
+    if traj.n_frames < 2:
+        raise MocaptkError("time-parameterisation needs at least 2 frames")
+    ta.setup_logging("WARNING")
+    lim = limits.select(traj.joint_names)
+    rate = rate or rate_of(traj)
+    s = traj.time - traj.time[0]
+    q = traj.positions
+    vcap = 1.0 if timing == "human" else 1e9
+    path = _path(s, np.column_stack([q, s]))
+    n_grid = min(len(s), MAX_GRIDPOINTS)
+    grid = s if n_grid == len(s) else np.linspace(s[0], s[-1], n_grid)
+    scale_v, scale_a, tries = SAFETY, SAFETY, []
+    for _ in range(RESOLVES):
+        out = _solve(path, grid, lim, vcap, scale_v, scale_a)
+        # dense check: toppra overshoots between its grid points
+        dur = float(out.duration)
+        td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
+        rv = float(np.max(np.abs(out(td, 1)[:, :-1]) / (lim.velocity * HEADROOM)))
+        ra = float(np.max(np.abs(out(td, 2)[:, :-1]) / (lim.acceleration * HEADROOM)))
+        k = max(1.0, rv, np.sqrt(ra))
+        tries.append((k * dur, k, out, dur))
+        if k <= 1.0 + 1e-9:
+            break
+        # solve again with the limits tightened by what it overshot
+        scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
+    _, k, out, dur = min(tries, key=lambda x: x[0])
+    n_out = int(np.floor(dur * k * rate + 1e-9)) + 1
+    tau = np.arange(n_out) / rate
+    if tau[-1] < dur * k - 0.25 / rate:   # end exactly at the end, not a sliver after
+        tau = np.r_[tau, dur * k]
+    else:
+        tau[-1] = dur * k
+    u = np.minimum(tau / k, dur)
+    pos, vel, acc = out(u), out(u, 1) / k, out(u, 2) / (k * k)
+    # the cubic path can bulge past a sample near a plateau at the end of a range: clamp,
+    # and hold still where clamped (clamping only ever slows a joint down)
+    inside = np.clip(pos[:, :-1], lim.lower, lim.upper)
+    held = inside != pos[:, :-1]
+    pos[:, :-1] = inside
+    vel[:, :-1][held] = 0.0
+    acc[:, :-1][held] = 0.0
+    human = s[-1]
+    return with_stage(
+        traj, "timing",
+        {"method": "toppra", "timing": timing, "rate_hz": rate, "stretch": k,
+         "duration_s": float(tau[-1]), "capture_duration_s": float(human),
+         "velocity": lim.sources["velocity"][0],
+         "acceleration": lim.sources["acceleration"][0]},
+        positions=pos[:, :-1], time=tau + traj.time[0], velocities=vel[:, :-1],
+        accelerations=acc[:, :-1], source_time=pos[:, -1] + traj.time[0], flags={})
+
+
+def decimate(traj: JointTrajectory, every: int) -> JointTrajectory:
+    """Every ``every``-th frame with its own time, as paper 000 does (a baseline: the
+    robot's controller interpolates between the kept frames)."""
+    if every < 1:
+        raise MocaptkError(f"decimation factor must be at least 1, not {every}")
+    idx = np.arange(0, traj.n_frames, every)
+    if idx[-1] != traj.n_frames - 1:
+        idx = np.r_[idx, traj.n_frames - 1]
+    return with_stage(traj, "timing", {"method": "decimate", "every": every},
+                      positions=traj.positions[idx], time=traj.time[idx],
+                      velocities=None, accelerations=None,
+                      source_time=traj.time[idx].copy(),
+                      flags={k: v[idx] for k, v in traj.flags.items()})

@@ -1,0 +1,131 @@
+"""``retarget`` end to end: real recordings to iCub and Pepper, limits never left, the
+fidelity report, the configuration and the CLI."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+from conftest import C3D, MP, SAMPLES
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_adapt import limits, make
+
+from mocaptk.adapt import butterworth, cosine_scale, guard, pollard
+from mocaptk.cli import main
+from mocaptk.errors import MocaptkError
+from mocaptk.export import check_limits
+from mocaptk.io import read, read_markers
+from mocaptk.pipeline import load_config, retarget
+from mocaptk.robot import load_robot
+from mocaptk.timing import retime, with_home_moves
+
+
+def read_quiet(path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return read_markers(path)
+
+
+def within_limits_densely(traj, lim, factor=10):
+    """No NaN; positions and velocities inside the limits at ``factor`` x the rate."""
+    assert np.isfinite(traj.positions).all()
+    check_limits(traj, lim, dense=factor)  # raises when anything is outside
+
+
+@pytest.mark.parametrize("path, robot", [
+    (C3D / "btk_shd01.c3d", "icub"),
+    (SAMPLES / "arm_head_exercise.mediapipe.json", "pepper"),
+    (MP / "2dto3d_pose_world_data.json", "pepper"),
+])
+def test_real_recordings_end_to_end(path, robot):
+    rob = load_robot(robot)
+    result = retarget(read_quiet(path), rob)
+    final, lim = result.final, rob.limits()
+    within_limits_densely(final, lim)
+    assert result.fidelity["median_correlation_unclamped"] >= 0.9
+    # the approach and return moves carry no capture time; the rest plays it forward
+    src = final.source_time[np.isfinite(final.source_time)]
+    assert np.all(np.diff(src) >= -1e-9)
+    assert src[0] == pytest.approx(result.ik.time[0], abs=1e-6)
+    assert src[-1] == pytest.approx(result.ik.time[-1], abs=1e-6)
+    stages = [next(iter(s)) for s in final.provenance["stages"]]
+    assert stages[-6:] == ["smooth", "scale", "pollard", "guard", "timing", "home_moves"]
+    assert set(result.seconds) >= {"ik", "smooth", "pollard", "timing"}
+
+
+@settings(max_examples=12, deadline=None)
+@given(seed=st.integers(0, 10_000), v=st.floats(0.2, 3.0), a=st.floats(1.0, 20.0),
+       noise=st.floats(0.0, 0.05))
+def test_adapted_and_timed_trajectories_never_leave_the_limits(seed, v, a, noise):
+    """Random joint motions (wider than the range, with noise) through every stage after
+    the IK: no NaN, no position or velocity outside the limits at 10x the output rate."""
+    rng = np.random.default_rng(seed)
+    T = 200
+    t = np.arange(T) / 50.0
+    q = np.stack([1.5 * np.sin(2 * np.pi * rng.uniform(0.2, 2) * t + rng.uniform(0, 6))
+                  + rng.normal(0, noise, T) for _ in range(3)], 1)
+    tr = make(q, rate=50.0)
+    lim = limits(tr.joint_names, lo=-1.0, hi=1.2, v=v, a=a, j=10 * a)
+
+    class Stub:  # a robot with no human-range table: ranges from the recording
+        name, retarget = "stub", {}
+
+    out = guard(pollard(cosine_scale(butterworth(tr), Stub, lim, human="recording"), lim),
+                lim)
+    final = with_home_moves(retime(out, lim), Stub, lim)
+    within_limits_densely(final, lim)
+
+
+def test_naoqi_output_is_consistent(tmp_path):
+    out = tmp_path / "pepper.naoqi.json"
+    assert main(["retarget", str(SAMPLES / "arm_head_exercise.mediapipe.json"), "--robot",
+                 "pepper", "-o", str(out), "--report", str(tmp_path / "r.json")]) == 0
+    data = json.loads(out.read_text())
+    lim = load_robot("pepper").limits()
+    assert len(data["names"]) == len(data["angleLists"]) == len(data["timeLists"])
+    for name, angles, times in zip(data["names"], data["angleLists"], data["timeLists"]):
+        assert np.all(np.diff(times) > 0) and times[0] > 0
+        i = lim.index(name)
+        assert lim.lower[i] <= min(angles) and max(angles) <= lim.upper[i]
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["median_correlation_unclamped"] >= 0.9
+    assert set(report["joints"]) == set(data["names"])
+
+
+def test_config_init_and_override(tmp_path, capsys):
+    path = tmp_path / "session.toml"
+    assert main(["config", "init", str(path)]) == 0
+    text = path.read_text()
+    assert "[pollard]" in text and "cutoff_hz = 6.0" in text and "#" in text
+    assert load_config([path]) == load_config()
+    trial = tmp_path / "trial.toml"
+    trial.write_text("[timing]\ntiming = \"optimal\"\n[smooth]\nfilter = \"none\"\n")
+    cfg = load_config([path, trial])
+    assert cfg["timing"]["timing"] == "optimal" and cfg["smooth"]["filter"] == "none"
+    assert cfg["pollard"]["ks"] == 0.25
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[pollard]\nstiffness = 3\n")
+    with pytest.raises(MocaptkError, match="has no parameter 'stiffness'"):
+        load_config([bad])
+    out = tmp_path / "icub.csv"
+    assert main(["retarget", str(C3D / "btk_shd01.c3d"), "--config", str(path), "--config",
+                 str(trial), "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "median correlation" in err and "time per stage" in err
+    traj = read(out)
+    timing = next(s for s in traj.provenance["stages"] if "timing" in s)["timing"]
+    assert timing["timing"] == "optimal" and "source_sha256" in traj.provenance
+    assert main(["config", "init", str(path)]) == 2  # exists: not overwritten
+
+
+def test_decimation_baseline_runs():
+    cfg = load_config()
+    cfg["timing"]["method"] = "decimate"
+    cfg["timing"]["decimate"] = 3
+    result = retarget(read_quiet(SAMPLES / "arm_head_exercise.mediapipe.json"), "pepper",
+                      config=cfg)
+    assert result.final.n_frames < result.ik.n_frames
+    assert np.isfinite(result.final.positions).all()
