@@ -34,7 +34,11 @@ demo: install
 	$(VENV)/bin/mocaptk ik --force $(OUT)/wave_figure8.clean.parquet --robot icub --shoulder-offset 0.04 --elbow-width 0.07 -o $(OUT)/wave_figure8.icub.parquet
 	$(VENV)/bin/mocaptk ik --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o $(OUT)/arm_head_exercise.pepper.csv
 	$(VENV)/bin/mocaptk ik --force sample_data/arm_head_exercise.mediapipe.json --robot nao -o $(OUT)/arm_head_exercise.nao.csv
-	@echo "demo outputs in $(OUT)/"
+	@mkdir -p out
+	$(VENV)/bin/mocaptk retarget --force sample_data/wave_figure8.c3d --robot icub --timing human -o out/wave_figure8.icub.parquet --report out/wave_figure8.icub.report.json
+	$(VENV)/bin/mocaptk retarget --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o out/arm_head_exercise.pepper.naoqi.json --report out/arm_head_exercise.pepper.report.json
+	$(VENV)/bin/mocaptk retarget --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o out/arm_head_exercise.pepper.csv
+	@echo "demo outputs in $(OUT)/ and out/"
 
 ## test: install what the tests need and run them
 test: install-test
@@ -49,4 +53,4 @@ samples: install
 	$(PY) sample_data/make_samples.py
 
 clean:
-	rm -rf build dist .pytest_cache .hypothesis
+	rm -rf build dist out .pytest_cache .hypothesis

@@ -117,8 +117,10 @@ def test_cosine_scale_uses_the_human_table_and_the_recording():
     assert out.positions[-1, 0] == pytest.approx(lim.upper[0])
     stage = out.provenance["stages"][-1]["scale"]["human_range_deg"]
     assert stage["l_shoulder_pitch"][:2] == [-180.0, 60.0]
-    assert "recording" in stage["l_wrist_pitch"][2]
-    assert out.positions[:, 1].min() >= lim.lower[1] and out.positions[:, 1].max() <= lim.upper[1]
+    assert stage["l_wrist_pitch"][:2] == [None, None]  # no human range: unscaled
+    np.testing.assert_array_equal(out.positions[:, 1], tr.positions[:, 1])
+    rec = cosine_scale(tr, icub, icub.limits(), human="recording")
+    assert rec.positions[:, 1].min() >= lim.lower[1] and rec.positions[:, 1].max() <= lim.upper[1]
 
 
 def test_moving_average_matches_paper_001_and_streams():

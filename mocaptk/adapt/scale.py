@@ -10,9 +10,10 @@ after clamping theta into [beta_min, beta_max]. Monotone, equal to the robot's e
 the human ends, with zero slope there.
 
 Human ranges: from ``formats/human_rom.toml`` through the robot's ``[human_range]`` map
-(``"table"``, the default where the map lists the joint), or from the recording itself
-(``"recording"``: the 1st and 99th percentiles, widened to at least 10 degrees so that a
-joint that barely moves is not blown up to the robot's whole range).
+(``"table"``, the default; joints the map does not list are left as they are, for the
+guard to clamp), or from the recording itself (``"recording"``, every joint: the 1st and
+99th percentiles, widened to at least 10 degrees; this stretches a small motion over the
+robot's whole range, so it is an option, not the default).
 """
 
 from __future__ import annotations
@@ -40,7 +41,8 @@ def cosine_map(theta, beta_min, beta_max, theta_min, theta_max):
 
 def human_ranges(traj: JointTrajectory, robot, *, human: str = "table",
                  percentiles=(1.0, 99.0)) -> tuple[np.ndarray, np.ndarray, list[str]]:
-    """(lower, upper, source per joint) of the human range of each joint, radians."""
+    """(lower, upper, source per joint) of the human range of each joint, radians; NaN
+    bounds for a joint that ``"table"`` leaves unscaled."""
     if human not in HUMAN_SOURCES:
         raise MocaptkError(f"human must be one of {', '.join(HUMAN_SOURCES)}, not {human!r}")
     table = load_toml("human_rom.toml")["ranges"]
@@ -50,6 +52,9 @@ def human_ranges(traj: JointTrajectory, robot, *, human: str = "table",
     mid, span = 0.5 * (lo + hi), np.maximum(hi - lo, MIN_SPAN)
     lo, hi = mid - span / 2, mid + span / 2
     src = [f"recording p{percentiles[0]:g}-p{percentiles[1]:g}"] * traj.n_joints
+    if human == "table":
+        lo, hi = np.full_like(lo, np.nan), np.full_like(hi, np.nan)
+        src = ["unscaled (no human range in the robot's map)"] * traj.n_joints
     for j, name in enumerate(traj.joint_names):
         spec = mapping.get(name)
         if spec is None:
@@ -70,9 +75,13 @@ def cosine_scale(traj: JointTrajectory, robot, limits, *, human: str = "table",
     require_finite(traj, "range scaling")
     lim = limits.select(traj.joint_names)
     b0, b1, src = human_ranges(traj, robot, human=human, percentiles=percentiles)
-    out = cosine_map(traj.positions, b0, b1, lim.lower, lim.upper)
+    scaled = np.isfinite(b0)
+    out = traj.positions.copy()
+    out[:, scaled] = cosine_map(traj.positions[:, scaled], b0[scaled], b1[scaled],
+                                lim.lower[scaled], lim.upper[scaled])
     return with_stage(traj, "scale", {
         "method": "cosine", "human": human,
-        "human_range_deg": {n: [round(math.degrees(a), 2), round(math.degrees(b), 2), s]
+        "human_range_deg": {n: ([round(math.degrees(a), 2), round(math.degrees(b), 2), s]
+                                if np.isfinite(a) else [None, None, s])
                             for n, a, b, s in zip(traj.joint_names, b0, b1, src)}},
         positions=out)

@@ -19,8 +19,8 @@ class LimitsError(MocaptkError):
 
 def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     """Raise :class:`LimitsError` where a sample is NaN, a position leaves the range or a
-    velocity its limit (the samples' own velocities, or finite differences, and a cubic
-    Hermite interpolation at ``dense`` times the rate). Returns the margins found."""
+    velocity its limit, at ``dense`` times the rate (velocities: the samples' own, or
+    finite differences, and the cubic Hermite between samples). Returns the margins."""
     lim = limits.select(traj.joint_names)
     q, t = traj.positions, traj.time
     src = traj.provenance.get("source", "the trajectory")
@@ -28,15 +28,16 @@ def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
         i = int(np.argwhere(~np.isfinite(q))[0, 0])
         raise LimitsError(f"{src}: the final trajectory has NaN at t = {t[i]:.3f} s")
     v = traj.velocities if traj.velocities is not None else np.gradient(q, t, axis=0)
-    qd, vd = q, v
+    qd, vd, td = q, v, t
     if dense > 1 and len(t) > 1:
         from scipy.interpolate import CubicHermiteSpline
 
-        spline = CubicHermiteSpline(t, q, v, axis=0)
+        # velocities between the samples: the cubic through positions and velocities;
+        # positions: the samples and straight lines between them, as a controller that
+        # interpolates commands does (a cubic could bulge past a sample held at a limit)
         td = np.linspace(t[0], t[-1], (len(t) - 1) * dense + 1)
-        qd, vd = spline(td), spline(td, 1)
-    else:
-        td = t
+        vd = CubicHermiteSpline(t, q, v, axis=0)(td, 1)
+        qd = np.stack([np.interp(td, t, q[:, j]) for j in range(q.shape[1])], axis=1)
     below, above = qd < lim.lower - POSITION_TOL, qd > lim.upper + POSITION_TOL
     if below.any() or above.any():
         i, j = np.argwhere(below | above)[0]

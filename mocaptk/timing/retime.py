@@ -26,7 +26,8 @@ from ..trajectory import JointTrajectory
 
 TIMINGS = ("human", "optimal")
 SAFETY = 0.995          # limits given to toppra, as a share of the robot's
-MAX_GRIDPOINTS = 1500   # toppra's grid: every sample up to this many, then evenly spread
+MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly spread
+KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
 DENSE = 10              # dense check at this many times the output rate
 RESOLVES = 3            # solves with tightened limits before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
@@ -39,6 +40,39 @@ def _path(ts, qs):
     return ta.SplineInterpolator(ts, qs)
 
 
+class _Timed:
+    """The path played with toppra's parameterisation, evaluated for many instants at once
+    (toppra's own parametriser loops in Python): constant path acceleration between grid
+    points, as ``ParametrizeConstAccel`` defines it."""
+
+    def __init__(self, path, grid, sd):
+        self.path, self.grid = path, grid
+        sd = np.maximum(sd, 0.0)
+        ds = np.diff(grid)
+        self.sd0 = sd[:-1]
+        self.acc = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
+        with np.errstate(divide="ignore"):
+            dt = 2.0 * ds / (sd[:-1] + sd[1:])
+        if not np.all(np.isfinite(dt)):
+            raise MocaptkError("toppra's timing stops on the path (a joint may be asked to "
+                               "move while its limit is zero)")
+        self.t = np.r_[0.0, np.cumsum(dt)]
+        self.duration = float(self.t[-1])
+
+    def __call__(self, t, order=0):
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.acc) - 1)
+        tau = t - self.t[i]
+        a = self.acc[i]
+        sd = self.sd0[i] + a * tau
+        s = np.minimum(self.grid[i] + self.sd0[i] * tau + 0.5 * a * tau * tau, self.grid[-1])
+        if order == 0:
+            return self.path(s)
+        if order == 1:
+            return self.path(s, 1) * sd[:, None]
+        return self.path(s, 1) * a[:, None] + self.path(s, 2) * (sd * sd)[:, None]
+
+
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
     import toppra.algorithm as algo
     from toppra import constraint
@@ -48,13 +82,13 @@ def _solve(path, grid, lim, vcap, scale_v, scale_a):
                       [-1e9, 1e9]])
     instance = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
                             constraint.JointAccelerationConstraint(alim)], path,
-                           gridpoints=grid, solver_wrapper="seidel",
-                           parametrizer="ParametrizeConstAccel")
-    out = instance.compute_trajectory(0.0, 0.0)
-    if out is None:
+                           gridpoints=grid, solver_wrapper="seidel")
+    result = instance.compute_parameterization(0.0, 0.0)
+    sd = result[1] if result is not None else None
+    if sd is None or not np.all(np.isfinite(sd)):
         raise MocaptkError("toppra found no feasible timing for this path (a joint may be "
                            "asked to move while its limit is zero)")
-    return out
+    return _Timed(path, grid, sd)
 
 
 def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float | None = None
@@ -75,9 +109,18 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     s = traj.time - traj.time[0]
     q = traj.positions
     vcap = 1.0 if timing == "human" else 1e9
-    path = _path(s, np.column_stack([q, s]))
-    n_grid = min(len(s), MAX_GRIDPOINTS)
-    grid = s if n_grid == len(s) else np.linspace(s[0], s[-1], n_grid)
+    # the path's knots: every sample up to KNOT_RATE per second (the motion was low-passed
+    # well below that; more knots only let the spline follow sample noise, which toppra
+    # would then crawl through)
+    step = max(1, int(round(rate_of(traj) / KNOT_RATE)))
+    idx = np.r_[np.arange(0, len(s) - 1, step), len(s) - 1]
+    # every sample near both ends, so that starting and stopping at rest takes one sample,
+    # not one knot interval
+    idx = np.unique(np.r_[idx, np.arange(min(step, len(s))), np.arange(max(len(s) - step, 0),
+                                                                         len(s))])
+    path = _path(s[idx], np.column_stack([q[idx], s[idx]]))
+    n_grid = min(len(idx), MAX_GRIDPOINTS)
+    grid = s[idx] if n_grid == len(idx) else np.linspace(s[0], s[-1], n_grid)
     scale_v, scale_a, tries = SAFETY, SAFETY, []
     for _ in range(RESOLVES):
         out = _solve(path, grid, lim, vcap, scale_v, scale_a)

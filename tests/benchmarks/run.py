@@ -6,7 +6,8 @@ on a generated 60,000-frame x 40-marker file and on the largest real file in
 ../shared/data. Parquet write and read of markers, in samples per second. Gap
 rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
 the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); then
-the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II).
+the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
+then the retarget pipeline per stage (pipeline.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -123,5 +124,8 @@ if __name__ == "__main__":
     bench_rebuild()
     print()
     import ik
+    import pipeline
 
     ik.main()
+    print()
+    pipeline.main()
