@@ -15,13 +15,17 @@ from ..markers import Markers
 HELP = "joint angles of a robot (icub, pepper, nao or a URDF arm) from markers or landmarks"
 
 
-def add_arguments(p: argparse.ArgumentParser) -> None:
+def add_input_robot_output(p: argparse.ArgumentParser, output_help: str) -> None:
+    """The arguments every robot command starts with: input, --robot, -o."""
     p.add_argument("input", help="marker or landmark file (C3D, TRC, CSV, Parquet, MediaPipe)")
     p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
                    help="a built-in robot, a robot folder or a URDF file (default icub)")
-    p.add_argument("-o", "--output", required=True,
-                   help="output joint trajectory: .csv or .parquet (time, then one column "
-                        "per joint in radians, then flag.* columns)")
+    p.add_argument("-o", "--output", required=True, help=output_help)
+
+
+def add_arguments(p: argparse.ArgumentParser) -> None:
+    add_input_robot_output(p, "output joint trajectory: .csv or .parquet (time, then one "
+                              "column per joint in radians, then flag.* columns)")
     p.add_argument("--arm", default="both", choices=("left", "right", "both"),
                    help="arms to solve, iCub or URDF arm (default both)")
     p.add_argument("--solver", default="auto", choices=("auto", "analytic", "numerical"),

@@ -16,11 +16,10 @@ HELP = "recording -> robot trajectory: rebuild, IK, smoothing, scaling, Pollard,
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("input", help="marker or landmark file (C3D, TRC, CSV, Parquet, MediaPipe)")
-    p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
-                   help="a built-in robot, a robot folder or a URDF (default icub)")
-    p.add_argument("-o", "--output", required=True,
-                   help="output: .csv, .parquet, or .naoqi.json (ALMotion.angleInterpolation)")
+    from .ik import add_input_robot_output
+
+    add_input_robot_output(p, "output: .csv, .parquet, or .naoqi.json "
+                              "(ALMotion.angleInterpolation)")
     p.add_argument("--format", dest="out_fmt", choices=("csv", "parquet", "naoqi"),
                    help="output format instead of the name's")
     p.add_argument("--config", action="append", default=[], metavar="TOML",

@@ -112,7 +112,7 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     # the path's knots: every sample up to KNOT_RATE per second (the motion was low-passed
     # well below that; more knots only let the spline follow sample noise, which toppra
     # would then crawl through)
-    step = max(1, int(round(rate_of(traj) / KNOT_RATE)))
+    step = max(1, round(rate_of(traj) / KNOT_RATE))
     idx = np.r_[np.arange(0, len(s) - 1, step), len(s) - 1]
     # every sample near both ends, so that starting and stopping at rest takes one sample,
     # not one knot interval
