@@ -25,7 +25,7 @@ from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
 
 TIMINGS = ("human", "optimal")
-SAFETY = 0.995          # limits given to toppra, as a share of the robot's
+SAFETY = 0.97          # limits given to toppra, as a share of the robot's
 MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly spread
 KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
 DENSE = 10              # dense check at this many times the output rate
