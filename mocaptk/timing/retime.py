@@ -28,7 +28,8 @@ TIMINGS = ("human", "optimal")
 SAFETY = 0.97          # limits given to toppra, as a share of the robot's
 MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly spread
 KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
-DENSE = 10              # dense check at this many times the output rate
+DENSE = 5               # dense check at this many times the output rate (the export
+                        # checks the samples again at ten times)
 RESOLVES = 3            # solves with tightened limits before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
                         # interpolation of the output samples stays inside them too
@@ -59,18 +60,30 @@ class _Timed:
         self.t = np.r_[0.0, np.cumsum(dt)]
         self.duration = float(self.t[-1])
 
-    def __call__(self, t, order=0):
+    def _state(self, t):
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
         i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.acc) - 1)
         tau = t - self.t[i]
         a = self.acc[i]
         sd = self.sd0[i] + a * tau
         s = np.minimum(self.grid[i] + self.sd0[i] * tau + 0.5 * a * tau * tau, self.grid[-1])
-        if order == 0:
-            return self.path(s)
-        if order == 1:
-            return self.path(s, 1) * sd[:, None]
-        return self.path(s, 1) * a[:, None] + self.path(s, 2) * (sd * sd)[:, None]
+        return s, sd, a
+
+    def __call__(self, t, order=0):
+        return self.evaluate(t)[order]
+
+    def evaluate(self, t):
+        """(positions, velocities, accelerations) at times ``t``, each (N, dof)."""
+        s, sd, a = self._state(t)
+        d1 = self.path(s, 1)
+        return (self.path(s), d1 * sd[:, None],
+                d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None])
+
+    def rates(self, t):
+        """(velocities, accelerations) at times ``t``."""
+        s, sd, a = self._state(t)
+        d1 = self.path(s, 1)
+        return d1 * sd[:, None], d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None]
 
 
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
@@ -127,8 +140,9 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         # dense check: toppra overshoots between its grid points
         dur = float(out.duration)
         td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
-        rv = float(np.max(np.abs(out(td, 1)[:, :-1]) / (lim.velocity * HEADROOM)))
-        ra = float(np.max(np.abs(out(td, 2)[:, :-1]) / (lim.acceleration * HEADROOM)))
+        vd, ad = out.rates(td)
+        rv = float(np.max(np.abs(vd[:, :-1]) / (lim.velocity * HEADROOM)))
+        ra = float(np.max(np.abs(ad[:, :-1]) / (lim.acceleration * HEADROOM)))
         k = max(1.0, rv, np.sqrt(ra))
         tries.append((k * dur, k, out, dur))
         if k <= 1.0 + 1e-9:
@@ -143,7 +157,8 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     else:
         tau[-1] = dur * k
     u = np.minimum(tau / k, dur)
-    pos, vel, acc = out(u), out(u, 1) / k, out(u, 2) / (k * k)
+    pos, vel, acc = out.evaluate(u)
+    vel, acc = vel / k, acc / (k * k)
     # the cubic path can bulge past a sample near a plateau at the end of a range: clamp,
     # and hold still where clamped (clamping only ever slows a joint down)
     inside = np.clip(pos[:, :-1], lim.lower, lim.upper)
