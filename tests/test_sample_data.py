@@ -32,5 +32,6 @@ def test_generator_is_deterministic(make_samples, tmp_path):
     for name in ("wave_figure8.c3d", "arm_head_exercise.mediapipe.json",
                  "wave_figure8.truth.parquet", "arm_head_exercise.truth.parquet"):
         assert (tmp_path / name).read_bytes() == (make_samples.HERE / name).read_bytes(), name
-    total = sum(p.stat().st_size for p in make_samples.HERE.iterdir() if p.is_file())
-    assert total < 2_000_000
+    data = [p for p in make_samples.HERE.iterdir()
+            if p.is_file() and p.suffix in (".c3d", ".json", ".parquet")]
+    assert sum(p.stat().st_size for p in data) < 2_000_000  # the data; not the README picture

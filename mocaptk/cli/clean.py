@@ -42,15 +42,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="output format instead of the extension's: c3d, trc, csv, parquet")
     p.add_argument("--units", help="length unit written to C3D/TRC (default: the source's)")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    from .main import add_rerun_options
+
+    add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
-    from .main import reader_kwargs
+    from .main import reader_kwargs, rerun_target
 
     output_format(args.output, args.to_fmt)  # fail before the work
     check_output(args.output, inputs=[args.input], force=args.force)
     if args.report:
         check_output(args.report, inputs=[args.input], force=args.force)
+    rrd, spawn = rerun_target(args, inputs=[args.input])
     data = read(args.input, **reader_kwargs(args))
     if not isinstance(data, Markers):
         raise DataError("clean needs marker data; this file holds a joint trajectory",
@@ -68,6 +72,10 @@ def run(args: argparse.Namespace) -> int:
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps({"input": str(args.input), "output": str(out),
                                              **report.to_dict()}, indent=1, default=str))
+    if rrd or spawn:
+        from ..viz import log_markers
+
+        log_markers(data, cleaned, path=rrd, spawn=spawn, markerset=args.markerset)
     print(report.summary(), file=sys.stderr)
     print(f"wrote {out} ({cleaned.n_frames} frames x {cleaned.n_markers} markers, "
           f"{int(cleaned.missing.sum())} samples still missing)", file=sys.stderr)

@@ -45,14 +45,18 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="position-limit profile for the out-of-range flags (mocaptk robots "
                         "NAME lists them)")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
+    from .main import add_rerun_options
+
+    add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..ik import joint_angles
-    from .main import reader_kwargs
+    from .main import reader_kwargs, rerun_target
 
     output_format(args.output, None)
     check_output(args.output, inputs=[args.input], force=args.force)
+    rrd, spawn = rerun_target(args, inputs=[args.input])
     data = read(args.input, **reader_kwargs(args))
     if not isinstance(data, Markers):
         raise DataError("ik needs marker or landmark data; this file holds a joint "
@@ -63,6 +67,18 @@ def run(args: argparse.Namespace) -> int:
                         shoulder_offset=args.shoulder_offset, elbow_width=args.elbow_width,
                         position_limits=args.limits)
     out = write_trajectory(traj, args.output, force=args.force)
+    if rrd or spawn:
+        from ..robot import load_robot
+        from ..viz import Recording
+
+        with Recording(rrd, spawn=spawn) as rec:
+            if data.space in ("lab", "world"):
+                rec.markers(data)
+            rec.joints_stage(traj, "ik")
+            robot = load_robot(args.robot)
+            rec.limits(robot.limits(), traj.joint_names, traj.time)
+            if np.isfinite(traj.positions).all():
+                rec.robot(robot, traj)
     print(summary(traj), file=sys.stderr)
     print(f"wrote {out} ({traj.n_frames} frames x {traj.n_joints} joints of {traj.robot}, "
           "radians)", file=sys.stderr)

@@ -12,10 +12,10 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import clean, config, convert, ik, info, retarget, robots
+from . import clean, config, convert, ik, info, retarget, robots, view
 
 COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
-            "retarget": retarget, "config": config}
+            "retarget": retarget, "config": config, "view": view}
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:
@@ -33,6 +33,23 @@ def add_reader_options(p: argparse.ArgumentParser) -> None:
                    help="undo a mirrored (selfie) video: swap left and right")
     g.add_argument("--in-units", dest="in_units", metavar="UNIT",
                    help="length unit of a generic marker table that states none (mm, cm, m)")
+
+
+def add_rerun_options(p: argparse.ArgumentParser) -> None:
+    """``--rrd`` and ``--spawn``, for the commands that can show their work in Rerun."""
+    g = p.add_argument_group("Rerun viewer")
+    g.add_argument("--rrd", metavar="FILE", help="save a Rerun recording of every stage")
+    g.add_argument("--spawn", action="store_true", help="open the Rerun viewer on it")
+
+
+def rerun_target(args: argparse.Namespace, inputs=()):
+    """(path or None, spawn) from the options; refuses to overwrite an input."""
+    from ..io.atomic import check_output
+
+    path = getattr(args, "rrd", None)
+    if path:
+        check_output(path, inputs=inputs, force=getattr(args, "force", False))
+    return path, bool(getattr(args, "spawn", False))
 
 
 def reader_kwargs(args: argparse.Namespace) -> dict:

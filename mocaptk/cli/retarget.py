@@ -29,13 +29,16 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
     p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
+    from .main import add_rerun_options
+
+    add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..export import export
     from ..pipeline import fidelity_table, load_config, retarget
     from ..robot import load_robot
-    from .main import reader_kwargs
+    from .main import reader_kwargs, rerun_target
 
     cfg = load_config(args.config)
     if args.arm:
@@ -45,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     check_output(args.output, inputs=[args.input], force=args.force)
     if args.report:
         check_output(args.report, inputs=[args.input], force=args.force)
+    rrd, spawn = rerun_target(args, inputs=[args.input])
     data = read(args.input, **reader_kwargs(args))
     if not isinstance(data, Markers):
         raise DataError("retarget needs marker or landmark data; this file holds a joint "
@@ -62,6 +66,10 @@ def run(args: argparse.Namespace) -> int:
     limits = robot.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
     out = export(result.final, args.output, limits, fmt=args.out_fmt,
                  rates=cfg["export"]["rates"], force=args.force)
+    if rrd or spawn:
+        from ..viz import log_retarget
+
+        log_retarget(result, robot, data, path=rrd, spawn=spawn, limits=limits)
     if args.report:
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps({"input": str(args.input), "output": str(out),

@@ -31,12 +31,17 @@ class RetargetResult:
         ik: The IK angles (capture clock), before any adaptation.
         fidelity: The fidelity report (see :func:`~mocaptk.pipeline.fidelity.fidelity`).
         seconds: Wall-clock time of each stage.
+        stages: The trajectory after each stage: ``ik``, ``smoothed``, ``scaled``,
+            ``filtered``, ``retimed`` (those that ran).
+        rebuilt: The markers after the gap rebuild (the input when nothing was missing).
     """
 
     final: JointTrajectory
     ik: JointTrajectory
     fidelity: dict
     seconds: dict = field(default_factory=dict)
+    stages: dict = field(default_factory=dict)
+    rebuilt: Markers | None = None
 
 
 def _holes(traj: JointTrajectory) -> JointTrajectory:
@@ -103,6 +108,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
                position_limits=lc["position"] or None)
     traj = _holes(ik)
     ik = traj
+    kept = {"ik": ik}
     s = cfg["smooth"]
     if s["filter"] == "butterworth":
         traj = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"], order=s["order"])
@@ -111,15 +117,20 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     elif s["filter"] != "none":
         raise MocaptkError(f"[smooth] filter must be butterworth, moving_average or none, "
                            f"not {s['filter']!r}")
+    if s["filter"] != "none":
+        kept["smoothed"] = traj
     if cfg["scale"]["method"] == "cosine":
         traj = stage("scale", cosine_scale, traj, rob, limits, human=cfg["scale"]["human"])
     elif cfg["scale"]["method"] != "none":
         raise MocaptkError(f"[scale] method must be cosine or none, not "
                            f"{cfg['scale']['method']!r}")
+    if cfg["scale"]["method"] == "cosine":
+        kept["scaled"] = traj
     p = cfg["pollard"]
     if p["enabled"]:
         traj = stage("pollard", pollard, traj, limits, direction=p["direction"], ks=p["ks"],
                      acceleration=p["acceleration"])
+        kept["filtered"] = traj
     traj = stage("guard", guard, traj, limits, margin=math.radians(cfg["guard"]["margin_deg"]))
     tm = cfg["timing"]
     rate = tm["rate_hz"] or None
@@ -136,5 +147,6 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
     if traj.velocities is None:
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
+    kept["retimed"] = traj
     report = stage("fidelity", fidelity, ik, traj, limits)
-    return RetargetResult(traj, ik, report, seconds)
+    return RetargetResult(traj, ik, report, seconds, kept, m)

@@ -1,0 +1,152 @@
+"""Rerun recordings: read back with rerun.chunk.RrdReader, verified with `rerun rrd`."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import SAMPLES
+
+from mocaptk.cli import main
+from mocaptk.io import read, read_markers
+from mocaptk.pipeline import retarget
+from mocaptk.robot import load_robot
+from mocaptk.viz import log_retarget
+
+RERUN = str(Path(sys.executable).with_name("rerun"))
+
+
+def chunks(path):
+    """entity -> list of (record batch) of its non-static chunks; statics separately."""
+    from rerun.chunk import RrdReader
+
+    rows, static = {}, {}
+    for ch in RrdReader(str(path)).stream():
+        target = static if ch.is_static else rows
+        target.setdefault(ch.entity_path, []).append(ch.to_record_batch())
+    return rows, static
+
+
+def column(batches, name):
+    out = []
+    for b in batches:
+        if name in b.schema.names:
+            out += b.column(b.schema.names.index(name)).to_pylist()
+    return out
+
+
+@pytest.fixture(scope="module")
+def wave_run(tmp_path_factory):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        raw = read_markers(SAMPLES / "wave_figure8.c3d")
+        icub = load_robot("icub")
+        result = retarget(raw, icub)
+    path = tmp_path_factory.mktemp("rrd") / "wave.rrd"
+    log_retarget(result, icub, raw, path=path)
+    return raw, result, path
+
+
+def test_every_stage_is_logged_with_its_rows(wave_run):
+    raw, result, path = wave_run
+    rows, static = chunks(path)
+    for ent in ("/markers/raw", "/markers/rebuilt", "/skeleton", "/robot"):
+        assert ent in rows, ent
+    assert "/report/fidelity" in static
+    for stage in ("ik", "smoothed", "scaled", "filtered", "retimed"):
+        for j in result.ik.joint_names:
+            assert f"/joints/{stage}/{j}" in rows, (stage, j)
+    for j in result.ik.joint_names:
+        assert f"/joints/limits/{j}" in rows
+    count = {e: sum(b.num_rows for b in bs) for e, bs in rows.items()}
+    assert count["/markers/raw"] == raw.n_frames == count["/skeleton"]
+    assert count["/joints/ik/l_elbow"] == result.ik.n_frames
+    assert count["/joints/retimed/l_elbow"] == result.final.n_frames
+
+
+def test_values_round_trip(wave_run):
+    raw, result, path = wave_run
+    rows, _ = chunks(path)
+    frames = column(rows["/markers/raw"], "frame")
+    pos = column(rows["/markers/raw"], "Points3D:positions")
+    ids = column(rows["/markers/raw"], "Points3D:keypoint_ids")
+    k = frames.index(100)
+    j = raw.labels.index("LFIN")
+    got = np.array(pos[k][ids[k].index(j)])
+    np.testing.assert_allclose(got, raw.positions[100, j], atol=1e-6)  # float32
+    angles = [v[0] for v in column(rows["/joints/ik/l_elbow"], "Scalars:scalars")]
+    np.testing.assert_allclose(angles, result.ik.joint("l_elbow"))
+
+
+def test_missing_markers_are_absent_from_raw_exactly_where_missing(wave_run):
+    raw, _, path = wave_run
+    rows, _ = chunks(path)
+    frames = column(rows["/markers/raw"], "frame")
+    ids = column(rows["/markers/raw"], "Points3D:keypoint_ids")
+    seen = np.zeros(raw.missing.shape, dtype=bool)
+    for f, present in zip(frames, ids):
+        seen[f, present] = True
+    np.testing.assert_array_equal(seen, ~raw.missing)
+    assert raw.missing.any()
+    # the rebuilt entity holds the filled samples only
+    rframes = column(rows["/markers/rebuilt"], "frame")
+    rids = column(rows["/markers/rebuilt"], "Points3D:keypoint_ids")
+    filled = np.zeros(raw.missing.shape, dtype=bool)
+    for f, present in zip(rframes, rids):
+        filled[f, present] = True
+    np.testing.assert_array_equal(filled, raw.missing & ~result_missing(wave_run))
+
+
+def result_missing(run):
+    return run[1].rebuilt.missing
+
+
+def test_rrd_verifies_and_two_runs_match(wave_run, tmp_path):
+    raw, result, path = wave_run
+    env = dict(os.environ, RERUN_ANALYTICS="0")
+    r = subprocess.run([RERUN, "rrd", "verify", str(path)], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 0, r.stderr
+    again = tmp_path / "again.rrd"
+    log_retarget(result, load_robot("icub"), raw, path=again)
+    r = subprocess.run([RERUN, "rrd", "compare", "--unordered", str(path), str(again)],
+                       capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def test_cli_rrd_options_and_view(tmp_path):
+    src = SAMPLES / "arm_head_exercise.mediapipe.json"
+    out, rrd = tmp_path / "p.csv", tmp_path / "p.rrd"
+    assert main(["retarget", str(src), "--robot", "pepper", "-o", str(out), "--rrd",
+                 str(rrd)]) == 0
+    rows, _ = chunks(rrd)
+    assert "/robot" in rows and "/joints/retimed/HeadYaw" in rows
+    view = tmp_path / "v.rrd"
+    assert main(["view", str(out), "--rrd", str(view)]) == 0
+    rows, _ = chunks(view)
+    assert "/joints/retimed/LShoulderPitch" in rows and "/robot" in rows
+    assert sum(b.num_rows for b in rows["/joints/retimed/LShoulderPitch"]) == read(out).n_frames
+    # an existing recording is not overwritten without --force, and nothing half-written
+    assert main(["view", str(out), "--rrd", str(view)]) == 2
+    assert not list(tmp_path.glob("*.part"))
+
+
+from mocaptk.viz.headless import screenshot, unavailable  # noqa: E402
+
+
+@pytest.mark.skipif(unavailable() is not None, reason=str(unavailable()))
+def test_headless_viewer_renders_the_blueprint(wave_run, tmp_path):
+    _, result, path = wave_run
+    shot = tmp_path / "shot.png"
+    state = screenshot(path, shot, size=(1280, 720), at=500, settle=5.0)["state"]
+    assert shot.exists() and shot.stat().st_size > 50_000
+    kinds = {(v.view_class, v.name) for v in state.views}
+    assert ("3D", "markers") in kinds and ("3D", "robot") in kinds
+    assert {n for c, n in kinds if c == "TimeSeries"} == set(result.ik.joint_names)
+    problems = [r for v in state.views for r in v.reports]
+    assert problems == [], problems  # no visualiser errors or warnings in any view
