@@ -29,10 +29,11 @@ KS = 0.25  # per frame^2: critically damped, settles in a few frames, stable (< 
 
 
 def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
-                 amax: np.ndarray | None = None) -> np.ndarray:
+                 amax: np.ndarray | None = None, v0: np.ndarray | None = None) -> np.ndarray:
     """The forward recursion over the rows of ``q`` (T, K); ``vmax`` (K,) and ``amax``
-    (K,) per frame and per frame^2. Starts on the first sample, moving at the data's first
-    velocity (clipped at the limit), so that it does not begin with a transient."""
+    (K,) per frame and per frame^2. Starts on the first sample, moving at ``v0`` per frame
+    (default: the data's first velocity, clipped at the limit, so that it does not begin
+    with a transient; the causal filter starts at rest, ``v0 = 0``)."""
     if not 0 < ks < 1:
         raise MocaptkError(f"Ks must lie in (0, 1) per frame^2 for a stable tracker, not {ks}")
     T, K = q.shape
@@ -41,7 +42,10 @@ def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
     c1, c2 = 2.0 * np.sqrt(ks), ks
     lo, hi = -vmax, vmax
     alo, ahi = (None, None) if amax is None else (-amax, amax)
-    vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
+    if v0 is not None:
+        vF = np.clip(np.broadcast_to(np.asarray(v0, dtype=float), (K,)), lo, hi)
+    else:
+        vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
     prev = q[0] - vF
     theta = out[0].copy()
     for i in range(T - 1):
@@ -75,8 +79,8 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
     v = lim.velocity * dt
     a = lim.acceleration * dt * dt if acceleration else None
     q = traj.positions
-    if direction == "forward":
-        out = pollard_pass(q, v, ks=ks, amax=a)
+    if direction == "forward":  # causal: starts at rest, as the streaming filter does
+        out = pollard_pass(q, v, ks=ks, amax=a, v0=np.zeros(q.shape[1]))
     elif direction == "backward":
         out = pollard_pass(q[::-1], v, ks=ks, amax=a)[::-1]
     else:  # both passes in one loop: the backward one as extra columns, time reversed

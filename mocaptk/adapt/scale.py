@@ -39,6 +39,25 @@ def cosine_map(theta, beta_min, beta_max, theta_min, theta_max):
     return theta_max - (theta_max - theta_min) * (1.0 - np.cos(np.pi * frac)) / 2.0
 
 
+def table_ranges(robot, names) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) human ranges [rad] of ``names`` from the robot's ``[human_range]``
+    map; NaN where it lists none (those joints are not scaled)."""
+    table = load_toml("human_rom.toml")["ranges"]
+    mapping = robot.retarget.get("human_range", {})
+    lo, hi = np.full(len(names), np.nan), np.full(len(names), np.nan)
+    for j, name in enumerate(names):
+        spec = mapping.get(name)
+        if spec is None:
+            continue
+        if spec["human"] not in table:
+            raise MocaptkError(f"robot {robot.name!r}: [human_range] {name} names "
+                               f"{spec['human']!r}, not in formats/human_rom.toml")
+        a, b = (math.radians(v) * spec.get("sign", 1) + math.radians(spec.get("offset", 0))
+                for v in table[spec["human"]])
+        lo[j], hi[j] = min(a, b), max(a, b)
+    return lo, hi
+
+
 def human_ranges(traj: JointTrajectory, robot, *, human: str = "table",
                  percentiles=(1.0, 99.0)) -> tuple[np.ndarray, np.ndarray, list[str]]:
     """(lower, upper, source per joint) of the human range of each joint, radians; NaN

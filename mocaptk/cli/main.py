@@ -12,10 +12,10 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import clean, config, convert, ik, info, retarget, robots, view
+from . import clean, config, convert, ik, info, retarget, robots, stream, view
 
 COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
-            "retarget": retarget, "config": config, "view": view}
+            "retarget": retarget, "config": config, "view": view, "stream": stream}
 
 
 def add_reader_options(p: argparse.ArgumentParser) -> None:

@@ -32,7 +32,7 @@ def _sides(arm: str) -> tuple[str, ...]:
 def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
                solver: str = "auto", shoulder_offset: float = 0.0,
                elbow_width: float = 0.0, position_limits: str | None = None,
-               singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
+               singular_deg: float = SINGULAR_DEG, causal: bool = False) -> JointTrajectory:
     """Arm joint angles of ``robot`` from Plug-in Gait upper-body markers.
 
     Args:
@@ -47,6 +47,8 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
             the markers themselves as joint centres (paper 001).
         position_limits: Position-limit profile for the range flags and branch choice.
         singular_deg: Angle [deg] below which a pose counts as singular.
+        causal: Hold an angle undefined at a singular pose from the last good frame
+            instead of interpolating across (what a real-time system can do).
 
     Returns:
         The trajectory (joint angles in radians, not clamped) with flags ``singular``
@@ -65,7 +67,7 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         vec = arm_vectors(markers, side, shoulder_offset=shoulder_offset,
                           elbow_width=elbow_width)
         q, f = solve_chain(rob, chain, vec.upper, vec.fore, vec.bar, vec.hand,
-                           solver=solver, singular_deg=singular_deg)
+                           solver=solver, singular_deg=singular_deg, causal=causal)
         cols.append(q)
         names += chain.joints
         for k, v in f.items():
@@ -74,13 +76,13 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
     singular = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
     return trajectory(markers, rob, names, q, limits, singular=singular, flags=flags,
                       stage={"arm": arm, "solver": solver, "shoulder_offset": shoulder_offset,
-                             "elbow_width": elbow_width,
+                             "elbow_width": elbow_width, "causal": causal,
                              "position_limits": limits.sources["position"][0],
                              "singular_deg": singular_deg})
 
 
 def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="auto",
-                singular_deg: float = SINGULAR_DEG):
+                singular_deg: float = SINGULAR_DEG, causal: bool = False):
     """(q (T, 7), flags) from thorax-frame directions with the chosen solver."""
     problems = pattern_problems(chain)
     if solver == "analytic" and problems:
@@ -90,7 +92,8 @@ def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="auto",
         warnings.warn(f"robot {rob.name!r}: {'; '.join(problems)}: using the numerical "
                       "solver", MocaptkWarning, stacklevel=3)
         solver = "numerical"
-    qa, flags = solve_arm(chain, upper, fore, bar, hand, singular_deg=singular_deg)
+    qa, flags = solve_arm(chain, upper, fore, bar, hand, singular_deg=singular_deg,
+                          causal=causal)
     if solver in ("analytic", "auto"):
         return qa, flags
     from .numerical import ArmSolver

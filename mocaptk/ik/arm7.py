@@ -171,17 +171,27 @@ def _violation(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
     return out.sum(-1) + 1e-3 * mid.sum(-1)
 
 
-def _fill(angle: np.ndarray, bad: np.ndarray, centre: float) -> np.ndarray:
-    """Angles at ``bad`` frames interpolated (on the unwrapped angle) from the others,
-    then brought back within pi of ``centre`` (the middle of the joint's range)."""
+def _fill(angle: np.ndarray, bad: np.ndarray, centre: float, *, causal: bool = False,
+          prev: float | None = None) -> np.ndarray:
+    """Angles at ``bad`` frames from the well-defined ones: interpolated (on the unwrapped
+    angle) between the neighbours, or with ``causal`` held from the last good frame
+    (``prev``, the frame before this block, where there is none); then brought back
+    within pi of ``centre`` (the middle of the joint's range)."""
     if not bad.any():
         return angle
     good = ~bad & np.isfinite(angle)
+    out = angle.copy()
+    if causal:
+        idx = np.where(good, np.arange(angle.size), -1)
+        last = np.maximum.accumulate(idx)
+        held = np.where(last >= 0, angle[np.maximum(last, 0)],
+                        prev if prev is not None and np.isfinite(prev) else centre)
+        out[bad] = wrap_near(held[bad], centre)
+        return out
     if not good.any():
         return np.where(bad, centre, angle)
     idx = np.arange(angle.size)
     un = np.unwrap(angle[good])
-    out = angle.copy()
     out[bad] = wrap_near(np.interp(idx[bad], idx[good], un), centre)
     return out
 
@@ -197,8 +207,13 @@ def _triad(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([a, n, np.cross(a, n)], axis=-1)
 
 
-def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_DEG):
+def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_DEG,
+              causal: bool = False, prev: np.ndarray | None = None):
     """Joint angles (T, 7) from segment directions (T, 3) in the thorax frame.
+
+    ``causal=True`` (streaming): an angle undefined in a singular frame is held from the
+    last well-defined frame (``prev``: the angles of the frame before this block) instead
+    of interpolated between its neighbours.
 
     Returns:
         (q, flags): q in radians (NaN where a direction is missing), flags a dict of
@@ -213,6 +228,10 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     T = u.shape[0]
     s_thr = np.sin(np.radians(singular_deg))
     valid = np.isfinite(u).all(1) & np.isfinite(f).all(1)
+
+    def fill(a, bad, k):
+        return _fill(a, bad, mid[k], causal=causal,
+                     prev=None if prev is None else float(prev[k]))
 
     # elbow: the angle between upper arm and forearm (two solutions, +-; the one in
     # or nearer the elbow's range)
@@ -243,7 +262,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
 
     # straight arm: humeral rotation from the neighbours, shoulder 1-2 from the upper arm
     if straight.any():
-        q[:, 2] = _fill(q[:, 2], straight | ~valid, mid[2])
+        q[:, 2] = fill(q[:, 2], straight | ~valid, 2)
         p = rotate(w[2], q[:, 2], np.broadcast_to(chain.upper, (T, 3)))
         q1s, q2s, _ = sub2(w[0], w[1], p, u)
         q[straight, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[straight]
@@ -252,14 +271,14 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
     sh_sing = norm(cross(w[0], a3)) < s_thr
     if sh_sing.any():
-        q[:, 0] = _fill(q[:, 0], sh_sing | ~valid, mid[0])
+        q[:, 0] = fill(q[:, 0], sh_sing | ~valid, 0)
         q[sh_sing] = _shoulder_given_q1(chain, q, u, f, straight)[sh_sing]
 
     # forearm rotation from the wrist bar
     fr = _back(w, q, 4, b)
     q5, c5 = sub1(w[4], np.broadcast_to(chain.bar, (T, 3)), fr)
     bar_sing = c5 < s_thr
-    q[:, 4] = _fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5), mid[4])
+    q[:, 4] = fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5), 4)
 
     # wrist from the hand vector
     hr = _back(w, q, 5, h)
@@ -267,7 +286,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     q[:, 5:7] = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:])
     wr_sing = c6 < s_thr
     if wr_sing.any():
-        q[:, 5] = _fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]), mid[5])
+        q[:, 5] = fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]), 5)
         back6 = rotate(w[5], -q[:, 5], hr)
         q7, _ = sub1(w[6], np.broadcast_to(chain.hand, (T, 3)), back6)
         q[wr_sing, 6] = wrap_near(q7, mid[6])[wr_sing]

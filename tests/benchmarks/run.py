@@ -7,7 +7,7 @@ on a generated 60,000-frame x 40-marker file and on the largest real file in
 rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
 the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); then
 the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
-then the retarget pipeline per stage (pipeline.py); then what Rerun logging adds (viz.py).
+then the retarget pipeline per stage (pipeline.py); then what Rerun logging adds (viz.py); then the real-time step (stream.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -125,6 +125,7 @@ if __name__ == "__main__":
     print()
     import ik
     import pipeline
+    import stream
     import viz
 
     ik.main()
@@ -132,3 +133,5 @@ if __name__ == "__main__":
     pipeline.main()
     print()
     viz.main()
+    print()
+    stream.main()

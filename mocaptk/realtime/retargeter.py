@@ -1,0 +1,171 @@
+"""Real-time retargeting: one frame in, one safe robot command out (paper 001's real-time
+approach; the off-line pipeline's stages with nothing that looks ahead).
+
+Per frame: the causal gap filler (:class:`~mocaptk.rebuild.CausalFiller`), the
+frame-chain IK for the arms (an angle undefined at a singular pose is held from the last
+frame), the causal moving average with its state carried, cosine range scaling from the
+human range table, the forward Pollard filter (starting at rest), the position guard,
+then one ruckig tracking step at the output rate (jerk-limited; positions clamped
+outside ruckig, which ignores them).
+
+Late frames (not newer than the last one accepted), duplicates and frames in which the IK
+has no answer leave the target where it was: the robot holds or eases to a stop. The
+command is never NaN and never leaves the position, velocity, acceleration or jerk limits.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import signal
+
+from ..adapt.guard import MARGIN
+from ..adapt.pollard import KS
+from ..adapt.scale import cosine_map, table_ranges
+from ..errors import DataError
+from ..ik.arm7 import SINGULAR_DEG, arm_chain, solve_arm
+from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, chord_centre, thorax_frame
+from ..rebuild import CausalFiller
+from ..rebuild.markerset import load_markerset
+from ..timing.moves import Tracker, home_pose
+
+
+class RealtimeRetargeter:
+    """Stateful retargeter for one robot and one marker layout.
+
+    Args:
+        robot: A :class:`~mocaptk.robot.Robot` with arms in its retarget map (iCub or a
+            URDF arm), or its name.
+        labels: Marker labels in the order of the frames given to :meth:`step`.
+        rate: Input frame rate [Hz].
+        arm: ``"left"``, ``"right"`` or ``"both"``.
+        rate_out: Command rate [Hz] (default: the input rate); each input frame yields
+            the commands of the output ticks up to its time.
+        taps: Moving-average length (paper 001: 4); 1 turns smoothing off.
+        ks: Pollard stiffness per frame^2.
+        scale: Cosine range scaling from the robot's human-range table.
+        shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
+    """
+
+    def __init__(self, robot, labels, rate: float, *, arm: str = "both",
+                 rate_out: float | None = None, taps: int = 4, ks: float = KS,
+                 scale: bool = True, shoulder_offset: float = 0.0, elbow_width: float = 0.0,
+                 singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None):
+        from ..robot import load_robot
+
+        rob = load_robot(robot) if isinstance(robot, str) else robot
+        self.robot = rob
+        self.labels = tuple(labels)
+        self.rate = float(rate)
+        self.dt_out = 1.0 / float(rate_out or rate)
+        limits = rob.limits()
+        self.sides = ("left", "right") if arm == "both" else (arm,)
+        self.chains = [arm_chain(rob, s, limits=limits) for s in self.sides]
+        self.names = tuple(j for c in self.chains for j in c.joints)
+        self.limits = limits.select(self.names)
+        self.filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
+        found = load_markerset("plugin_gait_upper").match(self.labels)
+        column = {s.upper(): i for i, s in enumerate(self.labels)}
+        need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
+        missing = [n for n in need if found.get(n, column.get(n.upper())) is None]
+        if missing:
+            raise DataError(f"real-time IK needs markers {', '.join(missing)}, not among "
+                            f"{', '.join(self.labels)}")
+        self.col = {n: found.get(n, column.get(n.upper())) for n in need}
+        self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
+        self.singular_deg = singular_deg
+        self.b = np.full(taps, 1.0 / taps)
+        self.zi = None
+        b0, b1 = table_ranges(rob, self.names) if scale else (np.full(len(self.names), np.nan),) * 2
+        self.scaled = np.isfinite(b0)
+        self.b0, self.b1 = b0, b1
+        self.vmax = self.limits.velocity / self.rate
+        self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
+        self.theta = None
+        lo, hi = self.limits.lower, self.limits.upper
+        m = np.minimum(MARGIN, 0.25 * (hi - lo))
+        self.g_lo, self.g_hi = lo + m, hi - m
+        home = home_pose(rob, limits, self.names)
+        self.target = home.copy()
+        self.tracker = Tracker(home, self.limits, dt=self.dt_out)
+        self.q_ik = None       # last IK answer (holds undefined angles)
+        self.last_t = -math.inf
+        self.next_out = None
+        self.command = home.copy()
+        self.velocity = np.zeros(len(self.names))
+
+    # ------------------------------------------------------------ stages
+    def _ik(self, x: np.ndarray) -> np.ndarray | None:
+        c = self.col
+        p = {n: x[c[n]][None] for n in c}
+        F0 = thorax_frame(p["LSHO"], p["RSHO"], p["T10"], p["STRN"])
+        out = []
+        for side, chain in zip(self.sides, self.chains):
+            s = side[0].upper()
+            sjc = p[s + "SHO"] - self.shoulder_offset * F0[..., 2]
+            wjc = 0.5 * (p[s + "WRA"] + p[s + "WRB"])
+            ejc = chord_centre(p[s + "ELB"], sjc, wjc, 0.5 * self.elbow_width,
+                               1.0 if s == "L" else -1.0)
+            vec = [np.einsum("tji,tj->ti", F0, v / np.linalg.norm(v, axis=-1, keepdims=True))
+                   for v in (ejc - sjc, wjc - ejc, p[s + "WRA"] - p[s + "WRB"],
+                             p[s + "FIN"] - wjc)]
+            k = len(out) * 7
+            prev = None if self.q_ik is None else self.q_ik[k:k + 7]
+            q, _ = solve_arm(chain, *vec, singular_deg=self.singular_deg, causal=True,
+                             prev=prev)
+            out.append(q[0])
+        q = np.concatenate(out)
+        return q if np.isfinite(q).all() else None
+
+    def target_for(self, x: np.ndarray) -> np.ndarray | None:
+        """The adapted target (before ruckig) for one filled frame, or None (no IK)."""
+        q = self._ik(x)
+        if q is None:
+            return None
+        self.q_ik = q
+        row = q[None]
+        if self.zi is None:
+            self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * row
+        sm, self.zi = signal.lfilter(self.b, [1.0], row, axis=0, zi=self.zi)
+        s = sm[0].copy()
+        if self.scaled.any():
+            s[self.scaled] = cosine_map(s[self.scaled], self.b0[self.scaled],
+                                        self.b1[self.scaled], self.limits.lower[self.scaled],
+                                        self.limits.upper[self.scaled])
+        # the forward Pollard filter (SPEC 5), from rest on the first frame; as off-line,
+        # the output of frame k follows the samples up to frame k - 1
+        if self.theta is None:
+            self.theta, self.vF = s.copy(), np.zeros_like(s)
+            self.last, self.last2 = s, s
+        else:
+            acc = self.c1 * (self.last - self.last2 - self.vF) + self.c2 * (self.last - self.theta)
+            self.vF = np.clip(self.vF + acc, -self.vmax, self.vmax)
+            self.theta = self.theta + self.vF
+            self.last2, self.last = self.last, s
+        return np.clip(self.theta, self.g_lo, self.g_hi)
+
+    # ------------------------------------------------------------ the step
+    def step(self, t: float, frame: np.ndarray) -> list[dict]:
+        """Take one frame (M, 3) [m], NaN where missing, captured at ``t`` [s]; return the
+        commands due up to ``t``: ``{"t", "q", "qd"}`` with arrays in joint order."""
+        x = np.asarray(frame, dtype=float)
+        if x.shape != (len(self.labels), 3):
+            raise DataError(f"frame must have shape ({len(self.labels)}, 3), got {x.shape}")
+        if not math.isfinite(t) or t <= self.last_t:
+            return []  # late or duplicate: keep going toward the current target
+        self.last_t = t
+        filled = self.filler.step(x)
+        target = self.target_for(filled)
+        if target is not None:
+            self.target = target
+        if self.next_out is None:
+            self.next_out = t
+        out = []
+        while self.next_out <= t + 1e-12:
+            q = self.tracker.step(self.target)
+            self.velocity = np.array(self.tracker.out.new_velocity)
+            self.command = q
+            out.append({"t": self.next_out, "q": q, "qd": self.velocity})
+            self.next_out += self.dt_out
+        return out

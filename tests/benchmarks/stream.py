@@ -1,0 +1,53 @@
+#!/usr/bin/env python3
+"""`make bench`: real-time step time (in-process, p50 / p99 / max over a whole recording)
+beside the input's real-time budget, and `mocaptk stream --replay --fast` throughput
+through the pipes."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from mocaptk.io import read_markers  # noqa: E402
+from mocaptk.realtime import RealtimeRetargeter  # noqa: E402
+
+DATA = ROOT.parent / "shared" / "data" / "c3d"
+
+
+def main() -> None:
+    print("Real-time step (iCub from C3D markers, in-process)")
+    for path in (DATA / "pycgm_Movement_trial.c3d", ROOT / "sample_data" / "wave_figure8.c3d"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            m = read_markers(path)
+        rt = RealtimeRetargeter("icub", m.labels, m.rate)
+        ts = []
+        for i in range(m.n_frames):
+            t0 = time.perf_counter()
+            rt.step(float(m.time[i]), m.positions[i])
+            ts.append(time.perf_counter() - t0)
+        us = np.array(ts[1:]) * 1e6
+        print(f"  {path.name:28s} {m.n_markers:3d} markers: p50 {np.percentile(us, 50):6.0f} us, "
+              f"p99 {np.percentile(us, 99):6.0f} us, max {us.max():6.0f} us; budget "
+              f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz (goal p99 250 us)")
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "stream", "--replay",
+                        str(DATA / "pycgm_Movement_trial.c3d"), "--fast"],
+                       capture_output=True, text=True, check=True)
+    wall = time.perf_counter() - t0
+    n = len(r.stdout.splitlines())
+    summary = next(x for x in r.stderr.splitlines() if "frames/s" in x)
+    print(f"  stream --replay --fast through the pipe: {summary}; "
+          f"{n / wall:.0f} commands/s including start-up ({wall:.2f} s)")
+
+
+if __name__ == "__main__":
+    main()

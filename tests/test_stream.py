@@ -1,0 +1,129 @@
+"""Real-time mode: the streaming retargeter against the off-line pipeline's causal
+settings, robustness to bad input, and `mocaptk stream`."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+from conftest import C3D, ROOT
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mocaptk.adapt import cosine_scale, guard, moving_average, pollard
+from mocaptk.ik import arm_angles
+from mocaptk.io import read_markers
+from mocaptk.realtime import RealtimeRetargeter
+from mocaptk.rebuild import fill_causal
+from mocaptk.robot import load_robot
+
+ICUB = load_robot("icub")
+
+
+def quiet(path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return read_markers(path)
+
+
+def test_streaming_equals_the_offline_pipeline_with_causal_settings():
+    m = quiet(C3D / "pycgm_Movement_trial.c3d")
+    rt = RealtimeRetargeter(ICUB, m.labels, m.rate)
+    targets = []
+    for i in range(m.n_frames):
+        rt.step(float(m.time[i]), m.positions[i])
+        targets.append(rt.target.copy())
+    lim = ICUB.limits()
+    ik = arm_angles(fill_causal(m), ICUB, causal=True)
+    assert np.isfinite(ik.positions).all()
+    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), ICUB, lim),
+                            lim, direction="forward"), lim)
+    np.testing.assert_allclose(np.array(targets), offline.positions, rtol=0, atol=1e-12)
+
+
+def within_limits(commands, lim, dt):
+    q = np.array([c["q"] for c in commands])
+    qd = np.array([c["qd"] for c in commands])
+    assert np.isfinite(q).all() and np.isfinite(qd).all()
+    assert np.all(q >= lim.lower - 1e-9) and np.all(q <= lim.upper + 1e-9)
+    assert np.all(np.abs(qd) <= lim.velocity * (1 + 1e-6))
+    acc = np.diff(qd, axis=0) / dt
+    assert np.all(np.abs(acc) <= lim.acceleration * (1 + 1e-3) + 1e-6)
+    jerk = np.diff(acc, axis=0) / dt
+    assert np.all(np.abs(jerk) <= lim.jerk * (1 + 1e-3) + 1e-3)
+
+
+@settings(max_examples=8, deadline=None)
+@given(seed=st.integers(0, 10_000), drop=st.floats(0.0, 0.4), dup=st.floats(0.0, 0.2),
+       swap=st.floats(0.0, 0.2), jump=st.floats(0.0, 0.05))
+def test_every_command_stays_inside_the_limits_whatever_comes_in(seed, drop, dup, swap, jump):
+    m = quiet(C3D / "btk_shd01.c3d")
+    rng = np.random.default_rng(seed)
+    frames = [(float(t), p.copy()) for t, p in zip(m.time, m.positions)]
+    out = []
+    for t, p in frames:
+        p[rng.random(len(p)) < drop] = np.nan            # markers drop out
+        if rng.random() < 0.05:
+            p[:] = np.nan                                 # every marker missing
+        if rng.random() < jump:
+            p += rng.normal(0, 0.3, p.shape)              # an outlier jump
+        out.append((t, p))
+        if rng.random() < dup:
+            out.append((t, p))                            # twice
+    for i in range(len(out) - 1):                         # out of order
+        if rng.random() < swap:
+            out[i], out[i + 1] = out[i + 1], out[i]
+    rt = RealtimeRetargeter(ICUB, m.labels, m.rate)
+    commands = [c for t, p in out for c in rt.step(t, p)]
+    assert len(commands) > 0.5 * m.n_frames
+    within_limits(commands, rt.limits, rt.dt_out)
+    times = [c["t"] for c in commands]
+    assert np.all(np.diff(times) > 0)
+
+
+def test_when_input_stops_the_robot_eases_to_a_stop():
+    m = quiet(C3D / "btk_shd01.c3d")
+    rt = RealtimeRetargeter(ICUB, m.labels, m.rate)
+    for i in range(100):
+        rt.step(float(m.time[i]), m.positions[i])
+    t = float(m.time[99])
+    empty = np.full_like(m.positions[0], np.nan)
+    last = []
+    for k in range(1, 600):  # nothing measured any more: the target is held
+        last += rt.step(t + k / m.rate, empty)
+    assert np.abs(last[-1]["qd"]).max() < 1e-6
+    np.testing.assert_allclose(last[-1]["q"], rt.target, atol=1e-6)
+    assert rt.step(t, m.positions[0]) == []  # a late frame changes nothing
+
+
+def run_cli(*args, stdin=None):
+    return subprocess.run([sys.executable, str(ROOT / "cli.py"), "stream", *map(str, args)],
+                          input=stdin, capture_output=True, text=True)
+
+
+def test_stream_cli_reads_json_lines_and_skips_bad_ones():
+    m = quiet(C3D / "btk_shd01.c3d")
+    lines = []
+    for i in range(20):
+        lines.append(json.dumps({"t": float(m.time[i]), "markers": {
+            s: None if not np.isfinite(m.positions[i, j]).all() else
+            [float(x) * 1000 for x in m.positions[i, j]] for j, s in enumerate(m.labels)}}))
+    lines.insert(5, "not json")
+    lines.insert(9, json.dumps({"t": 1.0, "markers": {"LSHO": [1, 2]}}))
+    r = run_cli("--units", "mm", "--rate", m.rate, stdin="\n".join(lines) + "\n")
+    assert r.returncode == 0, r.stderr
+    assert "line 6" in r.stderr and "line 10" in r.stderr
+    out = [json.loads(x) for x in r.stdout.splitlines()]
+    assert len(out) == 20
+    assert set(out[0]["q"]) == set(ICUB.retarget["arms"]["left"]["joints"]
+                                   + ICUB.retarget["arms"]["right"]["joints"])
+
+
+def test_stream_replay_fast():
+    r = run_cli("--replay", C3D / "btk_shd01.c3d", "--fast")
+    assert r.returncode == 0, r.stderr
+    assert len(r.stdout.splitlines()) == 237
+    assert "frames/s" in r.stderr
