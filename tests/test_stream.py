@@ -127,3 +127,40 @@ def test_stream_replay_fast():
     assert r.returncode == 0, r.stderr
     assert len(r.stdout.splitlines()) == 237
     assert "frames/s" in r.stderr
+
+
+def test_pepper_streaming_from_world_landmarks_equals_the_offline_causal_pipeline():
+    from conftest import SAMPLES
+
+    from mocaptk.ik.pepper import pepper_angles
+
+    m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json")
+    m = m.replace(rate=1.0 / float(np.median(np.diff(m.time))))  # one clock for both
+    pepper = load_robot("pepper")
+    rt = RealtimeRetargeter(pepper, m.labels, m.rate)
+    commands = []
+    for i in range(m.n_frames):
+        commands += rt.step(float(m.time[i]), m.positions[i])
+    lim = pepper.limits()
+    ik = pepper_angles(fill_causal(m), pepper, causal=True)
+    assert np.isfinite(ik.positions).all()
+    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), pepper, lim),
+                            lim, direction="forward"), lim)
+    np.testing.assert_allclose(np.array(rt.targets), offline.positions, rtol=0, atol=1e-12)
+    within_limits(commands, rt.limits, rt.dt_out)
+    # the first half second calibrates the initial pose: the robot holds its home
+    assert len(commands) == m.n_frames
+
+
+def test_stream_cli_landmarks_for_pepper():
+    from conftest import SAMPLES
+
+    m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json")
+    lines = [json.dumps({"t": float(m.time[i]), "landmarks": [] if np.isnan(p).all() else
+                         [[float(a) for a in r] + [1.0] for r in p]})
+             for i, p in enumerate(m.positions[:40])]
+    r = run_cli("--robot", "pepper", "--source", "landmarks", "--rate", 30,
+                stdin="\n".join(lines) + "\n")
+    assert r.returncode == 0, r.stderr
+    out = [json.loads(x) for x in r.stdout.splitlines()]
+    assert len(out) == 40 and "HeadYaw" in out[-1]["q"]

@@ -1,7 +1,9 @@
 """``mocaptk stream --robot R``: JSON lines of frames in, JSON lines of commands out.
 
 Input, one object per line: ``{"t": seconds, "markers": {"LSHO": [x, y, z] or null,
-...}}`` (metres, or ``--units mm``). Output, one line per command, flushed:
+...}}`` (metres, or ``--units mm``), or with ``--source landmarks`` (Pepper)
+``{"t": seconds, "landmarks": [[x, y, z, visibility] x 33]}`` (MediaPipe world
+landmarks; an empty list or null: no detection). Output, one line per command, flushed:
 ``{"t": seconds, "q": {joint: rad}, "qd": {joint: rad/s}}``. A malformed line is reported
 on standard error with its number and skipped. ``--replay FILE`` feeds a recording at its
 own rate (``--fast``: as fast as possible) instead of standard input.
@@ -25,8 +27,10 @@ _SCALE = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="icub", metavar="icub|PATH",
-                   help="a robot with arms in its retarget map (default icub)")
+    p.add_argument("--robot", default="icub", metavar="icub|pepper|PATH",
+                   help="a robot with arms in its retarget map, or pepper (default icub)")
+    p.add_argument("--source", default="markers", choices=("markers", "landmarks"),
+                   help="input lines carry markers (default) or 33 MediaPipe world landmarks")
     p.add_argument("--arm", default="both", choices=("left", "right", "both"))
     p.add_argument("--labels", help="marker labels, comma-separated, in a fixed order "
                                     "(default: the first frame's keys)")
@@ -41,6 +45,30 @@ def _command(names, c) -> str:
     return json.dumps({"t": round(float(c["t"]), 6),
                        "q": {n: round(float(v), 7) for n, v in zip(names, c["q"])},
                        "qd": {n: round(float(v), 7) for n, v in zip(names, c["qd"])}})
+
+
+def _frame(obj: dict, labels, source: str) -> np.ndarray:
+    """One input line's positions, (M, 3), NaN where missing; ValueError when malformed."""
+    frame = np.full((len(labels or ()), 3), np.nan)
+    if source == "landmarks":
+        lms = obj.get("landmarks")
+        if lms:
+            arr = np.asarray(lms, dtype=float)
+            if arr.ndim != 2 or arr.shape[0] != 33 or arr.shape[1] < 3:
+                raise ValueError("'landmarks' must be 33 [x, y, z, visibility] lists")
+            frame = arr[:, :3].copy()
+        return frame
+    markers = obj["markers"]
+    if not isinstance(markers, dict) or labels is None:
+        raise TypeError("'markers' must be an object of label: [x, y, z] or null")
+    for i, name in enumerate(labels):
+        v = markers.get(name)
+        if v is not None:
+            xyz = np.asarray(v, dtype=float)
+            if xyz.shape != (3,):
+                raise ValueError(f"marker {name!r} must be [x, y, z] or null")
+            frame[i] = xyz
+    return frame
 
 
 def run(args: argparse.Namespace) -> int:
@@ -71,6 +99,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     scale = _SCALE[args.units]
     labels = args.labels.split(",") if args.labels else None
+    if args.source == "landmarks":
+        from ..io.mediapipe import landmark_labels
+
+        labels = list(landmark_labels())
     rt = None
     for lineno, line in enumerate(sys.stdin, start=1):
         line = line.strip()
@@ -79,21 +111,13 @@ def run(args: argparse.Namespace) -> int:
         try:
             obj = json.loads(line)
             t = float(obj["t"])
-            markers = obj["markers"]
-            if not isinstance(markers, dict):
-                raise TypeError("'markers' must be an object of label: [x, y, z] or null")
+            if rt is None and labels is None:
+                markers = obj.get("markers")
+                labels = list(markers) if isinstance(markers, dict) else None
+            frame = _frame(obj, labels, args.source) * scale
             if rt is None:
-                labels = labels or list(markers)
                 rt = RealtimeRetargeter(args.robot, labels, args.rate, arm=args.arm,
                                         rate_out=args.rate_out)
-            frame = np.full((len(labels), 3), np.nan)
-            for i, name in enumerate(labels):
-                v = markers.get(name)
-                if v is not None:
-                    xyz = np.asarray(v, dtype=float)
-                    if xyz.shape != (3,):
-                        raise ValueError(f"marker {name!r} must be [x, y, z] or null")
-                    frame[i] = xyz * scale
         except MocaptkError:
             raise
         except (ValueError, KeyError, TypeError) as exc:

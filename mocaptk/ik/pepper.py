@@ -157,9 +157,11 @@ def arm4_geometry(robot, side: str):
     return tuple(spec["joints"]), np.array(axes), up, fo
 
 
-def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG):
+def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causal=False,
+               prev=None):
     """(q (T, 4), singular (T,)) of a pitch-roll-yaw-roll arm from body-frame unit
-    directions of the upper arm ``u`` and forearm ``f``."""
+    directions of the upper arm ``u`` and forearm ``f``. ``causal``: undefined angles
+    are held from the last good frame (``prev``: the frame before), not interpolated."""
     T = u.shape[0]
     mid = 0.5 * (lo + hi)
     s_thr = np.sin(np.radians(singular_deg))
@@ -168,7 +170,8 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG):
     q[:, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])
     sh_sing = c1 < s_thr
     if sh_sing.any():
-        q[:, 0] = _fill(q[:, 0], sh_sing | ~np.isfinite(q[:, 0]), mid[0])
+        q[:, 0] = _fill(q[:, 0], sh_sing | ~np.isfinite(q[:, 0]), mid[0], causal=causal,
+                        prev=None if prev is None else float(prev[0]))
         q2, _ = sub1(axes[1], np.broadcast_to(p_u, (T, 3)), rotate(axes[0], -q[:, 0], u))
         q[sh_sing, 1] = wrap_near(q2, mid[1])[sh_sing]
     fb = rotate(axes[1], -q[:, 1], rotate(axes[0], -q[:, 0], f))
@@ -176,7 +179,8 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG):
     q[:, 2:] = _pick(q3s, q4s, lo[2:], hi[2:], mid[2:])
     el_sing = c3 < np.sin(np.radians(max(singular_deg, ELBOW_YAW_DEG)))
     if el_sing.any():
-        q[:, 2] = _fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2])
+        q[:, 2] = _fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2], causal=causal,
+                        prev=None if prev is None else float(prev[2]))
         q4, _ = sub1(axes[3], np.broadcast_to(p_f, (T, 3)), rotate(axes[2], -q[:, 2], fb))
         q[el_sing, 3] = wrap_near(q4, mid[3])[el_sing]
     bad = ~(np.isfinite(u).all(1) & np.isfinite(f).all(1))
@@ -207,7 +211,8 @@ def _paper_arm(side: str, u, f):
 
 
 def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
-                  image_size=None, singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
+                  image_size=None, singular_deg: float = SINGULAR_DEG,
+                  causal: bool = False) -> JointTrajectory:
     """Pepper's arm, head and hip angles (radians, not clamped) from MediaPipe landmarks
     (world or image) or Plug-in Gait upper-body markers.
 
@@ -232,7 +237,7 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
             joints, axes, p_u, p_f = arm4_geometry(rob, side)
             sel = lim.select(joints)
             q, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, unit(u) @ R_bt.T,
-                                 unit(f) @ R_bt.T, singular_deg=singular_deg)
+                                 unit(f) @ R_bt.T, singular_deg=singular_deg, causal=causal)
             singular |= sing
         else:
             joints = tuple(rob.retarget["arms"][side]["joints"])
@@ -243,7 +248,8 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     cols += [head, hip]
     q = np.concatenate(cols, axis=1)
     return trajectory(markers, rob, names, q, lim, singular=singular,
-                      stage={"method": method, "input": space, "singular_deg": singular_deg})
+                      stage={"method": method, "input": space, "singular_deg": singular_deg,
+                             "causal": causal})
 
 
 def _segments(markers: Markers, image_size):

@@ -24,11 +24,10 @@ from ..adapt.guard import MARGIN
 from ..adapt.pollard import KS
 from ..adapt.scale import cosine_map, table_ranges
 from ..errors import DataError
-from ..ik.arm7 import SINGULAR_DEG, arm_chain, solve_arm
-from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, chord_centre, thorax_frame
+from ..ik.arm7 import SINGULAR_DEG
 from ..rebuild import CausalFiller
-from ..rebuild.markerset import load_markerset
 from ..timing.moves import Tracker, home_pose
+from .angles import ArmAngles, PepperAngles
 
 
 class RealtimeRetargeter:
@@ -36,8 +35,8 @@ class RealtimeRetargeter:
 
     Args:
         robot: A :class:`~mocaptk.robot.Robot` with arms in its retarget map (iCub or a
-            URDF arm), or its name.
-        labels: Marker labels in the order of the frames given to :meth:`step`.
+            URDF arm; markers) or Pepper (MediaPipe world landmarks), or its name.
+        labels: Marker or landmark labels in the order of the frames given to :meth:`step`.
         rate: Input frame rate [Hz].
         arm: ``"left"``, ``"right"`` or ``"both"``.
         rate_out: Command rate [Hz] (default: the input rate); each input frame yields
@@ -60,21 +59,16 @@ class RealtimeRetargeter:
         self.rate = float(rate)
         self.dt_out = 1.0 / float(rate_out or rate)
         limits = rob.limits()
-        self.sides = ("left", "right") if arm == "both" else (arm,)
-        self.chains = [arm_chain(rob, s, limits=limits) for s in self.sides]
-        self.names = tuple(j for c in self.chains for j in c.joints)
+        if rob.name == "pepper":
+            self.angles = PepperAngles(rob, self.labels, limits, self.rate,
+                                       singular_deg=singular_deg)
+        else:
+            self.angles = ArmAngles(rob, self.labels, limits, arm=arm,
+                                    shoulder_offset=shoulder_offset, elbow_width=elbow_width,
+                                    singular_deg=singular_deg)
+        self.names = self.angles.names
         self.limits = limits.select(self.names)
         self.filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
-        found = load_markerset("plugin_gait_upper").match(self.labels)
-        column = {s.upper(): i for i, s in enumerate(self.labels)}
-        need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
-        missing = [n for n in need if found.get(n, column.get(n.upper())) is None]
-        if missing:
-            raise DataError(f"real-time IK needs markers {', '.join(missing)}, not among "
-                            f"{', '.join(self.labels)}")
-        self.col = {n: found.get(n, column.get(n.upper())) for n in need}
-        self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
-        self.singular_deg = singular_deg
         self.b = np.full(taps, 1.0 / taps)
         self.zi = None
         b0, b1 = table_ranges(rob, self.names) if scale else (np.full(len(self.names), np.nan),) * 2
@@ -89,46 +83,23 @@ class RealtimeRetargeter:
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
-        self.q_ik = None       # last IK answer (holds undefined angles)
+        self.targets: list = []  # every adapted target, in order (for checks and logging)
         self.last_t = -math.inf
         self.next_out = None
         self.command = home.copy()
         self.velocity = np.zeros(len(self.names))
 
     # ------------------------------------------------------------ stages
-    def _ik(self, x: np.ndarray) -> np.ndarray | None:
-        c = self.col
-        p = {n: x[c[n]][None] for n in c}
-        F0 = thorax_frame(p["LSHO"], p["RSHO"], p["T10"], p["STRN"])
-        out = []
-        for side, chain in zip(self.sides, self.chains):
-            s = side[0].upper()
-            sjc = p[s + "SHO"] - self.shoulder_offset * F0[..., 2]
-            wjc = 0.5 * (p[s + "WRA"] + p[s + "WRB"])
-            ejc = chord_centre(p[s + "ELB"], sjc, wjc, 0.5 * self.elbow_width,
-                               1.0 if s == "L" else -1.0)
-            vec = [np.einsum("tji,tj->ti", F0, v / np.linalg.norm(v, axis=-1, keepdims=True))
-                   for v in (ejc - sjc, wjc - ejc, p[s + "WRA"] - p[s + "WRB"],
-                             p[s + "FIN"] - wjc)]
-            k = len(out) * 7
-            prev = None if self.q_ik is None else self.q_ik[k:k + 7]
-            q, _ = solve_arm(chain, *vec, singular_deg=self.singular_deg, causal=True,
-                             prev=prev)
-            out.append(q[0])
-        q = np.concatenate(out)
-        return q if np.isfinite(q).all() else None
-
-    def target_for(self, x: np.ndarray) -> np.ndarray | None:
-        """The adapted target (before ruckig) for one filled frame, or None (no IK)."""
-        q = self._ik(x)
-        if q is None:
-            return None
-        self.q_ik = q
+    def adapt(self, q: np.ndarray) -> np.ndarray:
+        """The adapted target (before ruckig) for one frame's joint angles."""
         row = q[None]
-        if self.zi is None:
-            self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * row
-        sm, self.zi = signal.lfilter(self.b, [1.0], row, axis=0, zi=self.zi)
-        s = sm[0].copy()
+        if len(self.b) > 1:
+            if self.zi is None:
+                self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * row
+            sm, self.zi = signal.lfilter(self.b, [1.0], row, axis=0, zi=self.zi)
+            s = sm[0].copy()
+        else:
+            s = q.copy()
         if self.scaled.any():
             s[self.scaled] = cosine_map(s[self.scaled], self.b0[self.scaled],
                                         self.b1[self.scaled], self.limits.lower[self.scaled],
@@ -156,9 +127,10 @@ class RealtimeRetargeter:
             return []  # late or duplicate: keep going toward the current target
         self.last_t = t
         filled = self.filler.step(x)
-        target = self.target_for(filled)
-        if target is not None:
-            self.target = target
+        for q in self.angles.push(filled):
+            if q is not None:
+                self.target = self.adapt(q)
+                self.targets.append(self.target)
         if self.next_out is None:
             self.next_out = t
         out = []

@@ -100,9 +100,10 @@ class Tracker:
     cycle (``dt`` seconds). ``step(target)`` returns the next commanded position."""
 
     def __init__(self, start: np.ndarray, limits, *, dt: float):
-        from ruckig import InputParameter, OutputParameter, Ruckig
+        from ruckig import InputParameter, OutputParameter, Ruckig, RuckigError
 
         n = len(start)
+        self._error = RuckigError
         self.otg, self.inp, self.out = Ruckig(n, dt), InputParameter(n), OutputParameter(n)
         self.inp.current_position = list(map(float, start))
         self.inp.current_velocity = [0.0] * n
@@ -118,6 +119,15 @@ class Tracker:
         self.inp.target_position = list(map(float, goal))
         self.inp.target_velocity = list(map(float, target_velocity)) if (
             target_velocity is not None) else [0.0] * len(goal)
-        self.otg.update(self.inp, self.out)
+        try:
+            self.otg.update(self.inp, self.out)
+        except self._error:  # ruckig's rare failure to synchronise the joints in time:
+            from ruckig import Synchronization  # plan each joint on its own this cycle
+
+            self.inp.synchronization = Synchronization.No
+            try:
+                self.otg.update(self.inp, self.out)
+            finally:
+                self.inp.synchronization = Synchronization.Time
         self.out.pass_to_input(self.inp)
         return np.clip(np.array(self.out.new_position), self.lower, self.upper)

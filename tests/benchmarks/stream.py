@@ -22,22 +22,31 @@ from mocaptk.realtime import RealtimeRetargeter  # noqa: E402
 DATA = ROOT.parent / "shared" / "data" / "c3d"
 
 
+def _steps(robot, m, name) -> None:
+    rt = RealtimeRetargeter(robot, m.labels, m.rate)
+    ts = []
+    for i in range(m.n_frames):
+        t0 = time.perf_counter()
+        rt.step(float(m.time[i]), m.positions[i])
+        ts.append(time.perf_counter() - t0)
+    us = np.array(ts[1:]) * 1e6
+    print(f"  {name:34s} {m.n_markers:3d} points: p50 {np.percentile(us, 50):6.0f} us, "
+          f"p99 {np.percentile(us, 99):6.0f} us, max {us.max():6.0f} us; budget "
+          f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz (goal p99 250 us)")
+
+
 def main() -> None:
     print("Real-time step (iCub from C3D markers, in-process)")
     for path in (DATA / "pycgm_Movement_trial.c3d", ROOT / "sample_data" / "wave_figure8.c3d"):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             m = read_markers(path)
-        rt = RealtimeRetargeter("icub", m.labels, m.rate)
-        ts = []
-        for i in range(m.n_frames):
-            t0 = time.perf_counter()
-            rt.step(float(m.time[i]), m.positions[i])
-            ts.append(time.perf_counter() - t0)
-        us = np.array(ts[1:]) * 1e6
-        print(f"  {path.name:28s} {m.n_markers:3d} markers: p50 {np.percentile(us, 50):6.0f} us, "
-              f"p99 {np.percentile(us, 99):6.0f} us, max {us.max():6.0f} us; budget "
-              f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz (goal p99 250 us)")
+        _steps("icub", m, path.name)
+    print("Real-time step (Pepper from MediaPipe world landmarks, in-process)")
+    for path in (ROOT / "sample_data" / "arm_head_exercise.mediapipe.json",
+                 ROOT.parent / "shared" / "data" / "mediapipe" / "2dto3d_pose_world_data.json"):
+        m = read_markers(path)
+        _steps("pepper", m, path.name)
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "stream", "--replay",
                         str(DATA / "pycgm_Movement_trial.c3d"), "--fast"],

@@ -1,0 +1,152 @@
+"""Per-frame joint angles for the real-time retargeter, nothing looking ahead.
+
+* :class:`ArmAngles`: iCub (or a URDF arm) from Plug-in Gait markers, the frame-chain IK
+  with undefined angles held from the last frame.
+* :class:`PepperAngles`: Pepper from MediaPipe world landmarks (paper 000 by the exact
+  model inverse). The head pitch and the hips are read relative to the initial pose, so
+  the first half second (TEMPLATE_SECONDS of frames with the landmarks) is a calibration:
+  no angles until it is complete, then those frames and every later one, in order.
+
+``push(frame)`` returns the list of angle vectors (possibly empty) that the frame makes
+available; None inside it marks a frame with no answer (the target is held).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DataError
+from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix, solve_arm
+from ..ik.pepper import (
+    _WORLD_TO_BODY,
+    TEMPLATE_SECONDS,
+    _local,
+    _template,
+    arm4_geometry,
+    body_frame,
+    solve_arm4,
+)
+from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, chord_centre, thorax_frame
+from ..ik.subproblems import norm, unit
+from ..rebuild.markerset import load_markerset
+
+
+class ArmAngles:
+    """Arms of iCub or a URDF arm from markers (``labels`` order), one frame at a time."""
+
+    def __init__(self, robot, labels, limits, *, arm="both", shoulder_offset=0.0,
+                 elbow_width=0.0, singular_deg=SINGULAR_DEG):
+        self.sides = ("left", "right") if arm == "both" else (arm,)
+        self.chains = [arm_chain(robot, s, limits=limits) for s in self.sides]
+        self.names = tuple(j for c in self.chains for j in c.joints)
+        found = load_markerset("plugin_gait_upper").match(labels)
+        column = {s.upper(): i for i, s in enumerate(labels)}
+        need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
+        missing = [n for n in need if found.get(n, column.get(n.upper())) is None]
+        if missing:
+            raise DataError(f"real-time IK needs markers {', '.join(missing)}, not among "
+                            f"{', '.join(labels)}")
+        self.col = {n: found.get(n, column.get(n.upper())) for n in need}
+        self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
+        self.singular_deg = singular_deg
+        self.prev = None
+
+    def push(self, x: np.ndarray) -> list:
+        c = self.col
+        p = {n: x[c[n]][None] for n in c}
+        F0 = thorax_frame(p["LSHO"], p["RSHO"], p["T10"], p["STRN"])
+        out = []
+        for k, (side, chain) in enumerate(zip(self.sides, self.chains)):
+            s = side[0].upper()
+            sjc = p[s + "SHO"] - self.shoulder_offset * F0[..., 2]
+            wjc = 0.5 * (p[s + "WRA"] + p[s + "WRB"])
+            ejc = chord_centre(p[s + "ELB"], sjc, wjc, 0.5 * self.elbow_width,
+                               1.0 if s == "L" else -1.0)
+            vec = [np.einsum("tji,tj->ti", F0, unit(v))
+                   for v in (ejc - sjc, wjc - ejc, p[s + "WRA"] - p[s + "WRB"],
+                             p[s + "FIN"] - wjc)]
+            prev = None if self.prev is None else self.prev[7 * k:7 * k + 7]
+            q, _ = solve_arm(chain, *vec, singular_deg=self.singular_deg, causal=True,
+                             prev=prev)
+            out.append(q[0])
+        q = np.concatenate(out)
+        if not np.isfinite(q).all():
+            return [None]
+        self.prev = q
+        return [q]
+
+
+class PepperAngles:
+    """Pepper's 12 angles from MediaPipe world landmarks (33, 3), one frame at a time."""
+
+    LANDMARKS = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
+                 "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",
+                 "right_hip")
+
+    def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG):
+        column = {s.lower(): i for i, s in enumerate(labels)}
+        missing = [n for n in self.LANDMARKS if n not in column]
+        if missing:
+            raise DataError(f"Pepper's angles need landmarks {', '.join(missing)}")
+        self.col = {n: column[n] for n in self.LANDMARKS}
+        self.R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
+                                f"robot {robot.name!r} retarget.toml [body] axes")
+        self.geo = [arm4_geometry(robot, s) for s in ("left", "right")]
+        self.lim = [limits.select(g[0]) for g in self.geo]
+        self.names = tuple(j for g in self.geo for j in g[0]) + tuple(
+            robot.retarget["head"]["joints"]) + tuple(robot.retarget["hip"]["joints"])
+        self.rate = rate
+        self.n_template = max(1, round(TEMPLATE_SECONDS * rate))
+        self.buffer: list = []
+        self.template = None
+        self.singular_deg = singular_deg
+        self.prev = [None, None]
+
+    def _raw(self, x):
+        """The frame's body-frame segments and the raw head and hip angles (T = 1)."""
+        body = {k: x[i][None] @ _WORLD_TO_BODY.T for k, i in self.col.items()}
+        sh_mid = 0.5 * (body["left_shoulder"] + body["right_shoulder"])
+        torso = sh_mid - 0.5 * (body["left_hip"] + body["right_hip"])
+        F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
+        seg = [(_local(F, body[f"{s}_elbow"] - body[f"{s}_shoulder"]),
+                _local(F, body[f"{s}_wrist"] - body[f"{s}_elbow"])) for s in ("left", "right")]
+        n = _local(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
+        up = torso / norm(torso)[:, None]
+        return {"seg": seg, "yaw": np.arctan2(n[:, 1], n[:, 0]),
+                "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
+                "roll": np.arctan2(-up[:, 1], up[:, 2]), "pitch": np.arctan2(up[:, 0], up[:, 2])}
+
+    def _angles(self, r):
+        cols = []
+        for k, ((_, axes, p_u, p_f), lim, (u, f)) in enumerate(zip(self.geo, self.lim,
+                                                                     r["seg"])):
+            q, _ = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, unit(u) @ self.R_bt.T,
+                              unit(f) @ self.R_bt.T, singular_deg=self.singular_deg,
+                              causal=True, prev=self.prev[k])
+            if np.isfinite(q).all():
+                self.prev[k] = q[0]
+            cols.append(q[0])
+        t = self.template
+        cols.append(np.array([r["yaw"][0], t["elev"] - r["elev"][0]]))
+        cols.append(np.array([r["roll"][0] - t["roll"], r["pitch"][0] - t["pitch"]]))
+        q = np.concatenate(cols)
+        return q if np.isfinite(q).all() else None
+
+    def push(self, x: np.ndarray) -> list:
+        r = self._raw(x)
+        if self.template is None:
+            self.buffer.append(r)
+            good = [b for b in self.buffer if np.isfinite(b["elev"]).all()
+                    and np.isfinite(b["roll"]).all()]
+            if len(good) < self.n_template:
+                return []
+            # the initial pose: the same frames and medians as the off-line template
+            def stack(key):
+                return np.concatenate([b[key] for b in self.buffer])[:, None]
+
+            self.template = {k: float(_template(stack(k), self.rate)[0])
+                             for k in ("elev", "roll", "pitch")}
+            out = [self._angles(b) for b in self.buffer]
+            self.buffer = []
+            return out
+        return [self._angles(r)]
