@@ -64,28 +64,18 @@ def human_ranges(traj: JointTrajectory, robot, *, human: str = "table",
     bounds for a joint that ``"table"`` leaves unscaled."""
     if human not in HUMAN_SOURCES:
         raise MocaptkError(f"human must be one of {', '.join(HUMAN_SOURCES)}, not {human!r}")
-    table = load_toml("human_rom.toml")["ranges"]
-    mapping = robot.retarget.get("human_range", {}) if human == "table" else {}
+    if human == "table":
+        lo, hi = table_ranges(robot, traj.joint_names)
+        mapping = robot.retarget.get("human_range", {})
+        src = [f"human_rom.toml {mapping[n]['human']}" if np.isfinite(a) else
+               "unscaled (no human range in the robot's map)"
+               for n, a in zip(traj.joint_names, lo)]
+        return lo, hi, src
     q = traj.positions
     lo, hi = np.percentile(q, percentiles[0], axis=0), np.percentile(q, percentiles[1], axis=0)
     mid, span = 0.5 * (lo + hi), np.maximum(hi - lo, MIN_SPAN)
-    lo, hi = mid - span / 2, mid + span / 2
     src = [f"recording p{percentiles[0]:g}-p{percentiles[1]:g}"] * traj.n_joints
-    if human == "table":
-        lo, hi = np.full_like(lo, np.nan), np.full_like(hi, np.nan)
-        src = ["unscaled (no human range in the robot's map)"] * traj.n_joints
-    for j, name in enumerate(traj.joint_names):
-        spec = mapping.get(name)
-        if spec is None:
-            continue
-        if spec["human"] not in table:
-            raise MocaptkError(f"robot {robot.name!r}: [human_range] {name} names "
-                               f"{spec['human']!r}, not in formats/human_rom.toml")
-        a, b = (math.radians(v) * spec.get("sign", 1) + math.radians(spec.get("offset", 0))
-                for v in table[spec["human"]])
-        lo[j], hi[j] = min(a, b), max(a, b)
-        src[j] = f"human_rom.toml {spec['human']}"
-    return lo, hi, src
+    return mid - span / 2, mid + span / 2, src
 
 
 def cosine_scale(traj: JointTrajectory, robot, limits, *, human: str = "table",

@@ -7,10 +7,8 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import DataError
-from ..io import output_format, read, write_markers
-from ..io.atomic import atomic_path, check_output
-from ..markers import Markers
+from ..io import output_format, write_markers
+from ..io.atomic import atomic_path
 from ..rebuild import METHODS, rebuild
 
 HELP = "fill marker gaps (spline, rigid, low-rank, combined) and write the cleaned file"
@@ -48,17 +46,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .main import reader_kwargs, rerun_target
+    from .main import read_recording
 
     output_format(args.output, args.to_fmt)  # fail before the work
-    check_output(args.output, inputs=[args.input], force=args.force)
-    if args.report:
-        check_output(args.report, inputs=[args.input], force=args.force)
-    rrd, spawn = rerun_target(args, inputs=[args.input])
-    data = read(args.input, **reader_kwargs(args))
-    if not isinstance(data, Markers):
-        raise DataError("clean needs marker data; this file holds a joint trajectory",
-                        path=args.input)
+    data, rrd, spawn = read_recording(args, "clean", outputs=[args.output, args.report])
     none = ("none", "None", "")
     cleaned, report = rebuild(
         data, markerset=args.markerset, method=args.method,

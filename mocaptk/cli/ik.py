@@ -7,10 +7,7 @@ import sys
 
 import numpy as np
 
-from ..errors import DataError
-from ..io import output_format, read, write_trajectory
-from ..io.atomic import check_output
-from ..markers import Markers
+from ..io import output_format, write_trajectory
 
 HELP = "joint angles of a robot (icub, pepper, nao or a URDF arm) from markers or landmarks"
 
@@ -52,15 +49,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from ..ik import joint_angles
-    from .main import reader_kwargs, rerun_target
+    from .main import read_recording
 
     output_format(args.output, None)
-    check_output(args.output, inputs=[args.input], force=args.force)
-    rrd, spawn = rerun_target(args, inputs=[args.input])
-    data = read(args.input, **reader_kwargs(args))
-    if not isinstance(data, Markers):
-        raise DataError("ik needs marker or landmark data; this file holds a joint "
-                        "trajectory", path=args.input)
+    data, rrd, spawn = read_recording(args, "ik", outputs=[args.output])
     traj = joint_angles(data, args.robot, arm=args.arm, solver=args.solver,
                         method=args.method, base=args.base, tip=args.tip,
                         image_size=tuple(args.image_size) if args.image_size else None,

@@ -52,6 +52,25 @@ def rerun_target(args: argparse.Namespace, inputs=()):
     return path, bool(getattr(args, "spawn", False))
 
 
+def read_recording(args: argparse.Namespace, command: str, *, outputs=()):
+    """Check the outputs (nothing overwritten without --force, never the input), then
+    read the input as markers or landmarks; returns (markers, rrd path, spawn)."""
+    from ..errors import DataError
+    from ..io import read
+    from ..io.atomic import check_output
+    from ..markers import Markers
+
+    for out in outputs:
+        if out:
+            check_output(out, inputs=[args.input], force=args.force)
+    rrd, spawn = rerun_target(args, inputs=[args.input])
+    data = read(args.input, **reader_kwargs(args))
+    if not isinstance(data, Markers):
+        raise DataError(f"{command} needs marker or landmark data; this file holds a joint "
+                        "trajectory", path=args.input)
+    return data, rrd, spawn
+
+
 def reader_kwargs(args: argparse.Namespace) -> dict:
     """The library's reader options from parsed arguments."""
     return {"fmt": args.fmt, "fps": args.fps, "space": args.space,

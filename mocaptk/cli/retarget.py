@@ -7,10 +7,7 @@ import json
 import sys
 from pathlib import Path
 
-from ..errors import DataError
-from ..io import read
-from ..io.atomic import atomic_path, check_output
-from ..markers import Markers
+from ..io.atomic import atomic_path
 
 HELP = "recording -> robot trajectory: rebuild, IK, smoothing, scaling, Pollard, timing"
 
@@ -38,21 +35,14 @@ def run(args: argparse.Namespace) -> int:
     from ..export import export
     from ..pipeline import fidelity_table, load_config, retarget
     from ..robot import load_robot
-    from .main import reader_kwargs, rerun_target
+    from .main import read_recording
 
     cfg = load_config(args.config)
     if args.arm:
         cfg["ik"]["arm"] = args.arm
     if args.timing:
         cfg["timing"]["timing"] = args.timing
-    check_output(args.output, inputs=[args.input], force=args.force)
-    if args.report:
-        check_output(args.report, inputs=[args.input], force=args.force)
-    rrd, spawn = rerun_target(args, inputs=[args.input])
-    data = read(args.input, **reader_kwargs(args))
-    if not isinstance(data, Markers):
-        raise DataError("retarget needs marker or landmark data; this file holds a joint "
-                        "trajectory", path=args.input)
+    data, rrd, spawn = read_recording(args, "retarget", outputs=[args.output, args.report])
     robot = load_robot(args.robot)
     stages = []
 
