@@ -164,3 +164,16 @@ def test_stream_cli_landmarks_for_pepper():
     assert r.returncode == 0, r.stderr
     out = [json.loads(x) for x in r.stdout.splitlines()]
     assert len(out) == 40 and "HeadYaw" in out[-1]["q"]
+
+
+def test_stream_logs_to_rerun(tmp_path):
+    from rerun.chunk import RrdReader
+
+    rrd = tmp_path / "s.rrd"
+    r = run_cli("--replay", C3D / "btk_shd01.c3d", "--fast", "--rrd", rrd)
+    assert r.returncode == 0, r.stderr
+    rows = {}
+    for ch in RrdReader(str(rrd)).stream():
+        if not ch.is_static:
+            rows[ch.entity_path] = rows.get(ch.entity_path, 0) + ch.to_record_batch().num_rows
+    assert rows["/joints/streamed/l_elbow"] == 237 and "/robot" in rows

@@ -39,6 +39,25 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--units", default="m", choices=tuple(_SCALE), help="marker units")
     p.add_argument("--replay", metavar="FILE", help="feed this recording instead of stdin")
     p.add_argument("--fast", action="store_true", help="with --replay: no waiting")
+    p.add_argument("--rrd", metavar="FILE", help="also save the commands (and the robot "
+                                                 "moving) as a Rerun recording at the end")
+    p.add_argument("--force", action="store_true", help="overwrite an existing --rrd")
+
+
+def _save_rrd(path, rt, commands) -> None:
+    """The streamed commands as a Rerun recording (stage ``streamed``, robot time)."""
+    from ..trajectory import JointTrajectory
+    from ..viz import Recording
+
+    if not commands:
+        return
+    traj = JointTrajectory(np.array([c["q"] for c in commands]), rt.names,
+                           np.array([c["t"] for c in commands]), rt.robot.name)
+    with Recording(path) as rec:
+        rec.joints_stage(traj, "streamed")
+        rec.limits(rt.limits, rt.names, traj.time)
+        rec.robot(rt.robot, traj)
+    print(f"wrote {path}", file=sys.stderr)
 
 
 def _command(names, c) -> str:
@@ -75,6 +94,11 @@ def run(args: argparse.Namespace) -> int:
     from ..realtime import RealtimeRetargeter
 
     out = sys.stdout
+    if args.rrd:
+        from ..io.atomic import check_output
+
+        check_output(args.rrd, inputs=[args.replay], force=args.force)
+    kept: list = []  # commands kept for --rrd
     if args.replay:
         from ..io import read_markers
 
@@ -91,11 +115,15 @@ def run(args: argparse.Namespace) -> int:
             for c in rt.step(float(m.time[i]), m.positions[i]):
                 out.write(_command(rt.names, c) + "\n")
                 n += 1
+                if args.rrd:
+                    kept.append(c)
             out.flush()
         elapsed = time.perf_counter() - start
         print(f"stream: {m.n_frames} frames in {elapsed:.2f} s "
               f"({m.n_frames / max(elapsed, 1e-9):.0f} frames/s), {n} commands",
               file=sys.stderr)
+        if args.rrd:
+            _save_rrd(args.rrd, rt, kept)
         return 0
     scale = _SCALE[args.units]
     labels = args.labels.split(",") if args.labels else None
@@ -125,5 +153,9 @@ def run(args: argparse.Namespace) -> int:
             continue
         for c in rt.step(t, frame):
             out.write(_command(rt.names, c) + "\n")
+            if args.rrd:
+                kept.append(c)
         out.flush()
+    if args.rrd and rt is not None:
+        _save_rrd(args.rrd, rt, kept)
     return 0

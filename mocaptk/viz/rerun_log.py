@@ -33,7 +33,8 @@ from ..trajectory import JointTrajectory
 
 STAGES = ("ik", "smoothed", "scaled", "filtered", "retimed")
 STAGE_COLOURS = {"ik": (150, 150, 150), "smoothed": (90, 160, 230), "scaled": (80, 200, 120),
-                 "filtered": (240, 160, 40), "retimed": (220, 60, 60)}
+                 "filtered": (240, 160, 40), "retimed": (220, 60, 60),
+                 "streamed": (255, 255, 255)}
 METHOD_COLOURS = {1: (255, 210, 0), 2: (0, 200, 255), 3: (255, 90, 200), 4: (160, 110, 255),
                   5: (120, 255, 120), 6: (255, 130, 40), 7: (255, 255, 255)}
 RAW_COLOUR = (200, 200, 200)
