@@ -36,3 +36,12 @@ def test_wheel_contents_and_use_from_elsewhere(tmp_path):
     r = subprocess.run([sys.executable, "-m", "mocaptk", "info", str(C3D / "btk_shd01.c3d")],
                        capture_output=True, text=True, cwd=tmp_path, env=env)
     assert r.returncode == 0 and "250 Hz" in r.stdout
+    assert "mocaptk/robots/icub/icub.urdf" in names
+    # robots load from inside the installed wheel: limits listed, IK run on a real file
+    r = subprocess.run([sys.executable, "-m", "mocaptk", "robots", "pepper"],
+                       capture_output=True, text=True, cwd=tmp_path, env=env)
+    assert r.returncode == 0 and str(target) in r.stdout and "LShoulderPitch" in r.stdout
+    r = subprocess.run([sys.executable, "-m", "mocaptk", "ik", str(C3D / "btk_shd01.c3d"),
+                        "-o", str(tmp_path / "q.csv")], capture_output=True, text=True,
+                       cwd=tmp_path, env=env)
+    assert r.returncode == 0, r.stderr
