@@ -12,13 +12,18 @@ from ._checks import require_finite, with_stage
 MARGIN = math.radians(0.5)  # inside each end of the range
 
 
+def guard_bounds(limits, margin: float = MARGIN) -> tuple[np.ndarray, np.ndarray]:
+    """``(lower + margin, upper - margin)`` per joint of ``limits``; the margin shrinks to
+    a quarter of the range for very narrow joints."""
+    m = np.minimum(margin, 0.25 * (limits.upper - limits.lower))
+    return limits.lower + m, limits.upper - m
+
+
 def guard(traj: JointTrajectory, limits, *, margin: float = MARGIN) -> JointTrajectory:
     """Clamp every joint into ``[lower + margin, upper - margin]`` (the margin shrinks to
     a quarter of the range for very narrow joints). Flags ``clamped`` frames."""
     require_finite(traj, "the position guard")
-    lim = limits.select(traj.joint_names)
-    m = np.minimum(margin, 0.25 * (lim.upper - lim.lower))
-    lo, hi = lim.lower + m, lim.upper - m
+    lo, hi = guard_bounds(limits.select(traj.joint_names), margin)
     out = np.clip(traj.positions, lo, hi)
     clamped = (out != traj.positions).any(1)
     flags = dict(traj.flags)

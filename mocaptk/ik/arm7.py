@@ -47,7 +47,6 @@ class ArmChain:
         upper, fore, bar, hand: Link-fixed unit directions at zero, shape (3,).
         lower, upper_limit: Position limits, [rad], shape (7,).
         thorax_to_root: 3x3, columns the thorax axes (left, back, up) in root axes.
-        shoulder, wrist: Zero-pose root positions [m] of the shoulder and wrist centres.
         lengths: Upper-arm, forearm and hand lengths of the robot, [m].
     """
 
@@ -60,8 +59,6 @@ class ArmChain:
     lower: np.ndarray
     upper_limit: np.ndarray
     thorax_to_root: np.ndarray
-    shoulder: np.ndarray
-    wrist: np.ndarray
     lengths: tuple[float, float, float]
 
 
@@ -95,6 +92,8 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
     """The :class:`ArmChain` of ``robot``'s ``"left"`` or ``"right"`` arm (retarget.toml)."""
     import pinocchio as pin
 
+    from ..robot.model import joint_axis
+
     arms = robot.retarget.get("arms", {})
     if side not in arms:
         raise MocaptkError(f"robot {robot.name!r} has no {side} arm in its retarget map; "
@@ -112,11 +111,7 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
         jid = m.getJointId(j)
         if jid >= m.njoints:
             raise MocaptkError(f"robot {robot.name!r} has no joint {j!r}")
-        axis = np.asarray(m.joints[jid].extract().axis) if hasattr(
-            m.joints[jid].extract(), "axis") else None
-        if axis is None:
-            axis = np.eye(3)[{"X": 0, "Y": 1, "Z": 2}[m.joints[jid].shortname()[-1]]]
-        axes.append(d.oMi[jid].rotation @ axis)
+        axes.append(joint_axis(m, d, jid))
         origins.append(d.oMi[jid].translation.copy())
     axes, origins = np.array(axes), np.array(origins)
     S = _meet(origins[:3], axes[:3])
@@ -138,7 +133,7 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
     R_tr = axes_matrix(robot.retarget.get("thorax", {}).get("axes", {}),
                        f"robot {robot.name!r} retarget.toml [thorax] axes")
     return ArmChain(joints, axes, up, fo, bar, unit(H - W), lim.lower.copy(),
-                    lim.upper.copy(), R_tr, S, W,
+                    lim.upper.copy(), R_tr,
                     (float(np.linalg.norm(E - S)), float(np.linalg.norm(W - E)),
                      float(np.linalg.norm(H - W))))
 

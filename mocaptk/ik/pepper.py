@@ -138,6 +138,8 @@ def arm4_geometry(robot, side: str):
     """(joint names, zero-pose axes (4, 3), upper (3,), fore (3,)) of a Pepper/NAO arm."""
     import pinocchio as pin
 
+    from ..robot.model import joint_axis
+
     spec = robot.retarget["arms"][side]
     m = robot.pin_model
     d = m.createData()
@@ -146,12 +148,7 @@ def arm4_geometry(robot, side: str):
     def origin(j):
         return d.oMi[m.getJointId(j)].translation.copy()
 
-    axes = []
-    for j in spec["joints"]:
-        jm = m.joints[m.getJointId(j)].extract()
-        local = np.asarray(jm.axis) if hasattr(jm, "axis") else np.eye(3)["XYZ".index(
-            m.joints[m.getJointId(j)].shortname()[-1])]
-        axes.append(d.oMi[m.getJointId(j)].rotation @ local)
+    axes = [joint_axis(m, d, m.getJointId(j)) for j in spec["joints"]]
     up = unit(origin(spec["upper"][1]) - origin(spec["upper"][0]))
     fo = unit(origin(spec["fore"][1]) - origin(spec["fore"][0]))
     return tuple(spec["joints"]), np.array(axes), up, fo

@@ -20,7 +20,7 @@ import math
 import numpy as np
 from scipy import signal
 
-from ..adapt.guard import MARGIN
+from ..adapt.guard import guard_bounds
 from ..adapt.pollard import KS
 from ..adapt.scale import cosine_map, table_ranges
 from ..errors import DataError
@@ -77,9 +77,7 @@ class RealtimeRetargeter:
         self.vmax = self.limits.velocity / self.rate
         self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
         self.theta = None
-        lo, hi = self.limits.lower, self.limits.upper
-        m = np.minimum(MARGIN, 0.25 * (hi - lo))
-        self.g_lo, self.g_hi = lo + m, hi - m
+        self.g_lo, self.g_hi = guard_bounds(self.limits)
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)

@@ -107,6 +107,16 @@ class Robot:
         return red
 
 
+def joint_axis(model, data, jid: int) -> np.ndarray:
+    """World direction of joint ``jid``'s axis in the configuration ``data`` holds (after
+    Pinocchio's forward kinematics). Pinocchio stores an axis for a revolute joint about
+    an arbitrary axis and encodes x, y or z in the joint type otherwise."""
+    joint = model.joints[jid].extract()
+    local = (np.asarray(joint.axis) if hasattr(joint, "axis")
+             else np.eye(3)["XYZ".index(model.joints[jid].shortname()[-1])])
+    return data.oMi[jid].rotation @ local
+
+
 def _urdf_limits(urdf_path: Path):
     """(joint names, a limits table) from a URDF's own <limit> tags, via yourdfpy."""
     import yourdfpy

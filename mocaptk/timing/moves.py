@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from ..adapt._checks import require_finite, with_stage
-from ..adapt.guard import MARGIN
+from ..adapt.guard import guard_bounds
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
 from .retime import HEADROOM
@@ -26,8 +26,7 @@ def home_pose(robot, limits, names) -> np.ndarray:
     lim = limits.select(names)
     home = robot.retarget.get("home", {})
     q = np.array([math.radians(home.get(n, 0.0)) for n in names])
-    m = np.minimum(MARGIN, 0.25 * (lim.upper - lim.lower))
-    return np.clip(q, lim.lower + m, lim.upper - m)
+    return np.clip(q, *guard_bounds(lim))
 
 
 def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
