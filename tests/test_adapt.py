@@ -169,3 +169,12 @@ def test_guard_clamps_inside_the_margin():
 def test_pollard_pass_refuses_an_unstable_stiffness():
     with pytest.raises(Exception, match="stable"):
         pollard_pass(np.zeros((5, 1)), np.ones(1), ks=1.5)
+
+
+def test_a_one_tap_moving_average_is_the_identity():
+    tr = make(np.random.default_rng(3).normal(size=(30, 2)))
+    for zero_phase in (True, False):
+        np.testing.assert_array_equal(moving_average(tr, taps=1, zero_phase=zero_phase)
+                                      .positions, tr.positions)
+    f = MovingAverage(2, taps=1)
+    np.testing.assert_array_equal(f.step(tr.positions[5]), tr.positions[5])

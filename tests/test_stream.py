@@ -137,7 +137,7 @@ def test_pepper_streaming_from_world_landmarks_equals_the_offline_causal_pipelin
     m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json")
     m = m.replace(rate=1.0 / float(np.median(np.diff(m.time))))  # one clock for both
     pepper = load_robot("pepper")
-    rt = RealtimeRetargeter(pepper, m.labels, m.rate)
+    rt = RealtimeRetargeter(pepper, m.labels, m.rate, record=True)
     commands = []
     for i in range(m.n_frames):
         commands += rt.step(float(m.time[i]), m.positions[i])

@@ -49,15 +49,22 @@ def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
     prev = q[0] - vF
     theta = out[0].copy()
     for i in range(T - 1):
-        qi = q[i]
-        acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
-        if alo is not None:
-            np.clip(acc, alo, ahi, out=acc)
-        vF = np.clip(vF + acc, lo, hi)
-        theta = theta + vF
+        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi)
         out[i + 1] = theta
-        prev = qi
+        prev = q[i]
     return out
+
+
+def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None):
+    """One step of the recursion: (theta_F,i+1, thd_F,i+1) from the filter's state
+    (``theta``, ``vF``) and the samples ``qi`` = theta_i, ``prev`` = theta_{i-1};
+    ``c1 = 2 sqrt(Ks)``, ``c2 = Ks``; velocity bounds ``lo``, ``hi`` per frame and
+    optional acceleration bounds ``alo``, ``ahi`` per frame^2."""
+    acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
+    if alo is not None:
+        np.clip(acc, alo, ahi, out=acc)
+    vF = np.clip(vF + acc, lo, hi)
+    return theta + vF, vF
 
 
 def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float = KS,

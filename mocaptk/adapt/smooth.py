@@ -28,13 +28,16 @@ def _pad(n: int, taps: int) -> int:
 def moving_average(traj: JointTrajectory, *, taps: int = 4,
                    zero_phase: bool = True) -> JointTrajectory:
     """The ``taps``-tap moving average of every joint (causal when ``zero_phase=False``:
-    the first frames start from the first value, as a filter at rest on it)."""
+    the first frames start from the first value, as a filter at rest on it). One tap
+    returns the trajectory unchanged."""
     if taps < 1:
         raise MocaptkError(f"taps must be at least 1, not {taps}")
     require_finite(traj, "smoothing")
     b, a = np.full(taps, 1.0 / taps), np.array([1.0])
     q = traj.positions
-    if zero_phase:
+    if taps == 1:  # a one-tap average is the signal itself (scipy refuses it)
+        out = q.copy()
+    elif zero_phase:
         out = signal.filtfilt(b, a, q, axis=0, padlen=_pad(len(q), taps)) if len(q) > 1 else q
     else:
         zi = signal.lfilter_zi(b, a)[:, None] * q[:1]
@@ -72,8 +75,10 @@ class MovingAverage:
         self.n = n_joints
 
     def step(self, q: np.ndarray) -> np.ndarray:
-        """The filtered frame, shape (J,)."""
+        """The filtered frame, shape (J,): a new array."""
         q = np.asarray(q, dtype=float).reshape(1, self.n)
+        if len(self.b) == 1:
+            return q[0].copy()
         if self.zi is None:
             self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * q
         out, self.zi = signal.lfilter(self.b, [1.0], q, axis=0, zi=self.zi)

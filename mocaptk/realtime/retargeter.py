@@ -18,11 +18,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy import signal
 
 from ..adapt.guard import guard_bounds
-from ..adapt.pollard import KS
+from ..adapt.pollard import KS, pollard_update
 from ..adapt.scale import cosine_map, table_ranges
+from ..adapt.smooth import MovingAverage
 from ..errors import DataError
 from ..ik.arm7 import SINGULAR_DEG
 from ..rebuild import CausalFiller
@@ -45,12 +45,14 @@ class RealtimeRetargeter:
         ks: Pollard stiffness per frame^2.
         scale: Cosine range scaling from the robot's human-range table.
         shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
+        record: Keep every adapted target in :attr:`targets` (tests, off-line checks).
     """
 
     def __init__(self, robot, labels, rate: float, *, arm: str = "both",
                  rate_out: float | None = None, taps: int = 4, ks: float = KS,
                  scale: bool = True, shoulder_offset: float = 0.0, elbow_width: float = 0.0,
-                 singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None):
+                 singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None,
+                 record: bool = False):
         from ..robot import load_robot
 
         rob = load_robot(robot) if isinstance(robot, str) else robot
@@ -69,8 +71,7 @@ class RealtimeRetargeter:
         self.names = self.angles.names
         self.limits = limits.select(self.names)
         self.filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
-        self.b = np.full(taps, 1.0 / taps)
-        self.zi = None
+        self.smooth = MovingAverage(len(self.names), taps=taps)
         b0, b1 = table_ranges(rob, self.names) if scale else (np.full(len(self.names), np.nan),) * 2
         self.scaled = np.isfinite(b0)
         self.b0, self.b1 = b0, b1
@@ -81,23 +82,17 @@ class RealtimeRetargeter:
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
-        self.targets: list = []  # every adapted target, in order (for checks and logging)
+        # every adapted target, in order, when asked (a long stream would otherwise grow
+        # a list without end)
+        self.targets: list | None = [] if record else None
         self.last_t = -math.inf
         self.next_out = None
-        self.command = home.copy()
         self.velocity = np.zeros(len(self.names))
 
     # ------------------------------------------------------------ stages
     def adapt(self, q: np.ndarray) -> np.ndarray:
         """The adapted target (before ruckig) for one frame's joint angles."""
-        row = q[None]
-        if len(self.b) > 1:
-            if self.zi is None:
-                self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * row
-            sm, self.zi = signal.lfilter(self.b, [1.0], row, axis=0, zi=self.zi)
-            s = sm[0].copy()
-        else:
-            s = q.copy()
+        s = self.smooth.step(q)
         if self.scaled.any():
             s[self.scaled] = cosine_map(s[self.scaled], self.b0[self.scaled],
                                         self.b1[self.scaled], self.limits.lower[self.scaled],
@@ -108,9 +103,8 @@ class RealtimeRetargeter:
             self.theta, self.vF = s.copy(), np.zeros_like(s)
             self.last, self.last2 = s, s
         else:
-            acc = self.c1 * (self.last - self.last2 - self.vF) + self.c2 * (self.last - self.theta)
-            self.vF = np.clip(self.vF + acc, -self.vmax, self.vmax)
-            self.theta = self.theta + self.vF
+            self.theta, self.vF = pollard_update(self.theta, self.vF, self.last, self.last2,
+                                                 self.c1, self.c2, -self.vmax, self.vmax)
             self.last2, self.last = self.last, s
         return np.clip(self.theta, self.g_lo, self.g_hi)
 
@@ -128,14 +122,14 @@ class RealtimeRetargeter:
         for q in self.angles.push(filled):
             if q is not None:
                 self.target = self.adapt(q)
-                self.targets.append(self.target)
+                if self.targets is not None:
+                    self.targets.append(self.target)
         if self.next_out is None:
             self.next_out = t
         out = []
         while self.next_out <= t + 1e-12:
             q = self.tracker.step(self.target)
             self.velocity = np.array(self.tracker.out.new_velocity)
-            self.command = q
             out.append({"t": self.next_out, "q": q, "qd": self.velocity})
             self.next_out += self.dt_out
         return out
