@@ -29,8 +29,9 @@ from ..errors import DataError, MocaptkError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arm7 import SINGULAR_DEG, axes_matrix
-from .pepper import _WORLD_TO_BODY, _local, _template, arm4_geometry, body_frame, solve_arm4
+from .pepper import _WORLD_TO_BODY, _template, arm4_geometry, body_frame, solve_arm4
 from .result import trajectory
+from .segments import to_frame
 from .subproblems import unit
 
 _MP = {"nose": "nose", "lear": "left_ear", "rear": "right_ear"}
@@ -74,9 +75,9 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
 
 def _leg(F, hip, knee, ankle, heel, toe):
     """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll), each (T,), torso frame F."""
-    t = unit(_local(F, knee - hip))
-    s = unit(_local(F, ankle - knee))
-    f = unit(_local(F, toe - heel))
+    t = unit(to_frame(F, knee - hip))
+    s = unit(to_frame(F, ankle - knee))
+    f = unit(to_frame(F, toe - heel))
     roll = np.arctan2(t[:, 1], -t[:, 2])
     pitch = np.arctan2(-t[:, 0], np.hypot(t[:, 1], t[:, 2]))
 
@@ -117,15 +118,15 @@ def nao_angles(markers: Markers, robot="nao", *,
     for side, k in (("left", "l"), ("right", "r")):
         joints, axes, p_u, p_f = arm4_geometry(rob, side)
         sel = lim.select(joints)
-        u = unit(_local(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
-        f = unit(_local(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
+        u = unit(to_frame(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
+        f = unit(to_frame(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
         qa, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
                               singular_deg=singular_deg)
         singular |= sing
         q.update(zip(joints, qa.T))
         legs = _leg(F, p[k + "hip"], p[k + "kne"], p[k + "ank"], p[k + "hee"], p[k + "toe"])
         q.update(zip(rob.retarget["legs"][side]["joints"], legs.T))
-    n = unit(_local(F, p["nose"] - 0.5 * (p["lear"] + p["rear"])))
+    n = unit(to_frame(F, p["nose"] - 0.5 * (p["lear"] + p["rear"])))
     elev = np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
     base = _template(elev[:, None], markers.rate)[0] if space == "world" else 0.0
     q["HeadYaw"], q["HeadPitch"] = np.arctan2(n[:, 1], n[:, 0]), base - elev

@@ -47,7 +47,7 @@ from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arm7 import SINGULAR_DEG, _fill, _pick, axes_matrix
 from .result import trajectory
-from .segments import pick, thorax_frame
+from .segments import pick, thorax_frame, to_frame
 from .subproblems import dot, norm, rotate, sub1, sub2, unit, wrap_near
 
 METHODS = ("model", "paper")
@@ -129,9 +129,6 @@ def body_frame(left_sh, right_sh, up):
     z = unit(up - dot(up, y)[:, None] * y)
     return np.stack([np.cross(y, z), y, z], axis=-1)
 
-
-def _local(F, v):
-    return np.einsum("tji,tj->ti", F, v)
 
 
 def arm4_geometry(robot, side: str):
@@ -266,10 +263,10 @@ def _segments(markers: Markers, image_size):
     seg = {}
     for side in ("left", "right"):
         s, e, w = (body[f"{side}_{n}"] for n in ("shoulder", "elbow", "wrist"))
-        seg[side] = (_local(F, e - s), _local(F, w - e))
+        seg[side] = (to_frame(F, e - s), to_frame(F, w - e))
     rate = markers.rate
     if space == "world":
-        n = _local(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
+        n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
         yaw = np.arctan2(n[:, 1], n[:, 0])
         elev = np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
         head = np.stack([yaw, _template(elev[:, None], rate)[0] - elev], axis=1)
@@ -305,16 +302,13 @@ def _segments_markers(markers: Markers):
     seg = {}
     for s, side in (("L", "left"), ("R", "right")):
         w = 0.5 * (mk[s + "WRA"] + mk[s + "WRB"])
-        seg[side] = (_local(F, mk[s + "ELB"] - mk[s + "SHO"]), _local(F, w - mk[s + "ELB"]))
-    fwd = _local(F, 0.5 * (mk["LFHD"] + mk["RFHD"]) - 0.5 * (mk["LBHD"] + mk["RBHD"]))
+        seg[side] = (to_frame(F, mk[s + "ELB"] - mk[s + "SHO"]), to_frame(F, w - mk[s + "ELB"]))
+    fwd = to_frame(F, 0.5 * (mk["LFHD"] + mk["RFHD"]) - 0.5 * (mk["LBHD"] + mk["RBHD"]))
     head = np.stack([np.arctan2(fwd[:, 1], fwd[:, 0]),
                      -np.arctan2(fwd[:, 2], np.hypot(fwd[:, 0], fwd[:, 1]))], axis=1)
     up = np.broadcast_to([0.0, 0.0, 1.0], (markers.n_frames, 3))
-    tz = _local_lab(F0, up)  # the lab's vertical in thorax axes: the trunk's lean
+    tz = to_frame(F0, up)  # the lab's vertical in thorax axes: the trunk's lean
     hip = np.stack([np.arctan2(tz[:, 0], tz[:, 2]), np.arctan2(tz[:, 1], tz[:, 2])], axis=1)
     return seg, head, hip, "markers"
 
-
-def _local_lab(F0, v):
-    return np.einsum("tji,tj->ti", F0, v)
 

@@ -27,23 +27,30 @@ ARM_MARKERS = ("SHO", "ELB", "WRA", "WRB", "FIN")
 THORAX_MARKERS = ("LSHO", "RSHO", "T10", "STRN")
 
 
+def marker_columns(labels, names, *, markerset: str = "plugin_gait_upper"):
+    """(name -> column in ``labels``, names not found), matching by the marker set's
+    rules (case, aliases) and, for names outside the set, by case alone."""
+    found = load_markerset(markerset).match(labels)
+    column = {s.upper(): i for i, s in enumerate(labels)}
+    cols = {n: found.get(n, column.get(n.upper())) for n in names}
+    return {n: i for n, i in cols.items() if i is not None}, [n for n, i in cols.items()
+                                                            if i is None]
+
+
 def pick(markers: Markers, names, *, markerset: str = "plugin_gait_upper") -> dict:
     """Positions (T, 3) of the named markers, matched by the marker set's rules (case,
     aliases). Raises a DataError naming the source and the missing labels."""
-    found = load_markerset(markerset).match(markers.labels)
-    column = {s.upper(): i for i, s in enumerate(markers.labels)}
-    out, missing = {}, []
-    for n in names:
-        i = found.get(n, column.get(n.upper()))
-        if i is None:
-            missing.append(n)
-        else:
-            out[n] = markers.positions[:, i, :]
+    cols, missing = marker_columns(markers.labels, names, markerset=markerset)
     if missing:
         src = markers.provenance.get("source", "the markers")
         raise DataError(f"{src}: joint angles need markers {', '.join(missing)}, which are "
                         f"not among {', '.join(markers.labels)}")
-    return out
+    return {n: markers.positions[:, i, :] for n, i in cols.items()}
+
+
+def to_frame(F: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Vectors ``v`` (T, 3), lab axes, in the frames ``F`` (T, 3, 3) (columns the axes)."""
+    return np.einsum("tji,tj->ti", F, v)
 
 
 def thorax_frame(lsho, rsho, t10, strn) -> np.ndarray:
@@ -114,14 +121,17 @@ def arm_vectors(markers: Markers, side: str, *, shoulder_offset: float = 0.0,
     """
     s = {"left": "L", "right": "R"}[side]
     mk = pick(markers, THORAX_MARKERS + tuple(s + n for n in ARM_MARKERS))
+    return segment_vectors(mk, s, shoulder_offset=shoulder_offset, elbow_width=elbow_width)
+
+
+def segment_vectors(mk: dict, s: str, *, shoulder_offset: float = 0.0,
+                    elbow_width: float = 0.0) -> ArmVectors:
+    """:class:`ArmVectors` of arm ``s`` (``"L"`` or ``"R"``) from marker positions
+    ``mk`` (name -> (T, 3)): the thorax markers and that arm's."""
     F0 = thorax_frame(mk["LSHO"], mk["RSHO"], mk["T10"], mk["STRN"])
     sjc = mk[s + "SHO"] - shoulder_offset * F0[..., 2]
     wjc = 0.5 * (mk[s + "WRA"] + mk[s + "WRB"])
     ejc = chord_centre(mk[s + "ELB"], sjc, wjc, 0.5 * elbow_width, 1.0 if s == "L" else -1.0)
-
-    def local(v):
-        return np.einsum("tji,tj->ti", F0, unit(v))
-
-    return ArmVectors(local(ejc - sjc), local(wjc - ejc), local(mk[s + "WRA"] - mk[s + "WRB"]),
-                      local(mk[s + "FIN"] - wjc), F0,
-                      {"shoulder": sjc, "elbow": ejc, "wrist": wjc, "finger": mk[s + "FIN"]})
+    return ArmVectors(*(to_frame(F0, unit(v)) for v in (
+        ejc - sjc, wjc - ejc, mk[s + "WRA"] - mk[s + "WRB"], mk[s + "FIN"] - wjc)), F0,
+        {"shoulder": sjc, "elbow": ejc, "wrist": wjc, "finger": mk[s + "FIN"]})

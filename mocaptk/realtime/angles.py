@@ -20,15 +20,13 @@ from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix, solve_arm
 from ..ik.pepper import (
     _WORLD_TO_BODY,
     TEMPLATE_SECONDS,
-    _local,
     _template,
     arm4_geometry,
     body_frame,
     solve_arm4,
 )
-from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, chord_centre, thorax_frame
+from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns, segment_vectors, to_frame
 from ..ik.subproblems import norm, unit
-from ..rebuild.markerset import load_markerset
 
 
 class ArmAngles:
@@ -39,32 +37,22 @@ class ArmAngles:
         self.sides = ("left", "right") if arm == "both" else (arm,)
         self.chains = [arm_chain(robot, s, limits=limits) for s in self.sides]
         self.names = tuple(j for c in self.chains for j in c.joints)
-        found = load_markerset("plugin_gait_upper").match(labels)
-        column = {s.upper(): i for i, s in enumerate(labels)}
         need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
-        missing = [n for n in need if found.get(n, column.get(n.upper())) is None]
+        self.col, missing = marker_columns(labels, need)
         if missing:
             raise DataError(f"real-time IK needs markers {', '.join(missing)}, not among "
                             f"{', '.join(labels)}")
-        self.col = {n: found.get(n, column.get(n.upper())) for n in need}
         self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
         self.singular_deg = singular_deg
         self.prev = None
 
     def push(self, x: np.ndarray) -> list:
-        c = self.col
-        p = {n: x[c[n]][None] for n in c}
-        F0 = thorax_frame(p["LSHO"], p["RSHO"], p["T10"], p["STRN"])
+        p = {n: x[i][None] for n, i in self.col.items()}
         out = []
         for k, (side, chain) in enumerate(zip(self.sides, self.chains)):
-            s = side[0].upper()
-            sjc = p[s + "SHO"] - self.shoulder_offset * F0[..., 2]
-            wjc = 0.5 * (p[s + "WRA"] + p[s + "WRB"])
-            ejc = chord_centre(p[s + "ELB"], sjc, wjc, 0.5 * self.elbow_width,
-                               1.0 if s == "L" else -1.0)
-            vec = [np.einsum("tji,tj->ti", F0, unit(v))
-                   for v in (ejc - sjc, wjc - ejc, p[s + "WRA"] - p[s + "WRB"],
-                             p[s + "FIN"] - wjc)]
+            v = segment_vectors(p, side[0].upper(), shoulder_offset=self.shoulder_offset,
+                                elbow_width=self.elbow_width)
+            vec = (v.upper, v.fore, v.bar, v.hand)
             prev = None if self.prev is None else self.prev[7 * k:7 * k + 7]
             q, _ = solve_arm(chain, *vec, singular_deg=self.singular_deg, causal=True,
                              prev=prev)
@@ -108,9 +96,9 @@ class PepperAngles:
         sh_mid = 0.5 * (body["left_shoulder"] + body["right_shoulder"])
         torso = sh_mid - 0.5 * (body["left_hip"] + body["right_hip"])
         F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
-        seg = [(_local(F, body[f"{s}_elbow"] - body[f"{s}_shoulder"]),
-                _local(F, body[f"{s}_wrist"] - body[f"{s}_elbow"])) for s in ("left", "right")]
-        n = _local(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
+        seg = [(to_frame(F, body[f"{s}_elbow"] - body[f"{s}_shoulder"]),
+                to_frame(F, body[f"{s}_wrist"] - body[f"{s}_elbow"])) for s in ("left", "right")]
+        n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
         up = torso / norm(torso)[:, None]
         return {"seg": seg, "yaw": np.arctan2(n[:, 1], n[:, 0]),
                 "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
