@@ -246,6 +246,29 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
                              "causal": causal})
 
 
+def _arm_segments(body: dict, F: np.ndarray) -> dict:
+    """side -> (upper arm, forearm), in the body frames ``F``."""
+    seg = {}
+    for side in ("left", "right"):
+        s, e, w = (body[f"{side}_{n}"] for n in ("shoulder", "elbow", "wrist"))
+        seg[side] = (to_frame(F, e - s), to_frame(F, w - e))
+    return seg
+
+
+def world_parts(body: dict) -> dict:
+    """From 3D landmarks in body axes (name -> (T, 3)): the arm segments in the body frame
+    (``seg``), and the raw head yaw, nose elevation, trunk roll and pitch (T,) that the
+    initial-pose template turns into HeadPitch, HipRoll and HipPitch."""
+    torso = (0.5 * (body["left_shoulder"] + body["right_shoulder"])
+             - 0.5 * (body["left_hip"] + body["right_hip"]))
+    F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
+    n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
+    up = torso / norm(torso)[:, None]
+    return {"seg": _arm_segments(body, F), "yaw": np.arctan2(n[:, 1], n[:, 0]),
+            "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
+            "roll": np.arctan2(-up[:, 1], up[:, 2]), "pitch": np.arctan2(up[:, 0], up[:, 2])}
+
+
 def _segments(markers: Markers, image_size):
     """Body-frame upper-arm and forearm vectors per side, head (T, 2), hip (T, 2)."""
     if markers.space == "lab":
@@ -255,27 +278,17 @@ def _segments(markers: Markers, image_size):
     sh_mid = 0.5 * (body["left_shoulder"] + body["right_shoulder"])
     hip_mid = 0.5 * (body["left_hip"] + body["right_hip"])
     torso = sh_mid - hip_mid
-    if space == "image":  # no depth for the torso: upright, hips lean only in the image
-        F = body_frame(body["left_shoulder"], body["right_shoulder"],
-                       np.broadcast_to([0.0, 0.0, 1.0], torso.shape))
-    else:
-        F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
-    seg = {}
-    for side in ("left", "right"):
-        s, e, w = (body[f"{side}_{n}"] for n in ("shoulder", "elbow", "wrist"))
-        seg[side] = (to_frame(F, e - s), to_frame(F, w - e))
     rate = markers.rate
     if space == "world":
-        n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
-        yaw = np.arctan2(n[:, 1], n[:, 0])
-        elev = np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
-        head = np.stack([yaw, _template(elev[:, None], rate)[0] - elev], axis=1)
-        up = torso / norm(torso)[:, None]
-        pitch = np.arctan2(up[:, 0], up[:, 2])
-        roll = np.arctan2(-up[:, 1], up[:, 2])
-        hip = np.stack([roll - _template(roll[:, None], rate)[0],
-                        pitch - _template(pitch[:, None], rate)[0]], axis=1)
-    else:
+        w = world_parts(body)
+        seg = w["seg"]
+        head = np.stack([w["yaw"], _template(w["elev"][:, None], rate)[0] - w["elev"]], axis=1)
+        hip = np.stack([w["roll"] - _template(w["roll"][:, None], rate)[0],
+                        w["pitch"] - _template(w["pitch"][:, None], rate)[0]], axis=1)
+    else:  # no depth for the torso: upright, hips lean only in the image
+        F = body_frame(body["left_shoulder"], body["right_shoulder"],
+                       np.broadcast_to([0.0, 0.0, 1.0], torso.shape))
+        seg = _arm_segments(body, F)
         width = norm(body["left_shoulder"] - body["right_shoulder"])
         r = HEAD_RADIUS * _template(width[:, None], rate)[0]
         d = body["nose"] - sh_mid

@@ -22,11 +22,11 @@ from ..ik.pepper import (
     TEMPLATE_SECONDS,
     _template,
     arm4_geometry,
-    body_frame,
     solve_arm4,
+    world_parts,
 )
-from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns, segment_vectors, to_frame
-from ..ik.subproblems import norm, unit
+from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns, segment_vectors
+from ..ik.subproblems import unit
 
 
 class ArmAngles:
@@ -92,22 +92,12 @@ class PepperAngles:
 
     def _raw(self, x):
         """The frame's body-frame segments and the raw head and hip angles (T = 1)."""
-        body = {k: x[i][None] @ _WORLD_TO_BODY.T for k, i in self.col.items()}
-        sh_mid = 0.5 * (body["left_shoulder"] + body["right_shoulder"])
-        torso = sh_mid - 0.5 * (body["left_hip"] + body["right_hip"])
-        F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
-        seg = [(to_frame(F, body[f"{s}_elbow"] - body[f"{s}_shoulder"]),
-                to_frame(F, body[f"{s}_wrist"] - body[f"{s}_elbow"])) for s in ("left", "right")]
-        n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
-        up = torso / norm(torso)[:, None]
-        return {"seg": seg, "yaw": np.arctan2(n[:, 1], n[:, 0]),
-                "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
-                "roll": np.arctan2(-up[:, 1], up[:, 2]), "pitch": np.arctan2(up[:, 0], up[:, 2])}
+        return world_parts({k: x[i][None] @ _WORLD_TO_BODY.T for k, i in self.col.items()})
 
     def _angles(self, r):
         cols = []
         for k, ((_, axes, p_u, p_f), lim, (u, f)) in enumerate(zip(self.geo, self.lim,
-                                                                     r["seg"])):
+                                                                     r["seg"].values())):
             q, _ = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, unit(u) @ self.R_bt.T,
                               unit(f) @ self.R_bt.T, singular_deg=self.singular_deg,
                               causal=True, prev=self.prev[k])
