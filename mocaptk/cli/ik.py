@@ -61,16 +61,9 @@ def run(args: argparse.Namespace) -> int:
     out = write_trajectory(traj, args.output, force=args.force)
     if rrd or spawn:
         from ..robot import load_robot
-        from ..viz import Recording
+        from ..viz import log_trajectory
 
-        with Recording(rrd, spawn=spawn) as rec:
-            if data.space in ("lab", "world"):
-                rec.markers(data)
-            rec.joints_stage(traj, "ik")
-            robot = load_robot(args.robot)
-            rec.limits(robot.limits(), traj.joint_names, traj.time)
-            if np.isfinite(traj.positions).all():
-                rec.robot(robot, traj)
+        log_trajectory(traj, load_robot(args.robot), path=rrd, spawn=spawn, markers=data)
     print(summary(traj), file=sys.stderr)
     print(f"wrote {out} ({traj.n_frames} frames x {traj.n_joints} joints of {traj.robot}, "
           "radians)", file=sys.stderr)

@@ -47,16 +47,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def _save_rrd(path, rt, commands) -> None:
     """The streamed commands as a Rerun recording (stage ``streamed``, robot time)."""
     from ..trajectory import JointTrajectory
-    from ..viz import Recording
+    from ..viz import log_trajectory
 
     if not commands:
         return
     traj = JointTrajectory(np.array([c["q"] for c in commands]), rt.names,
                            np.array([c["t"] for c in commands]), rt.robot.name)
-    with Recording(path) as rec:
-        rec.joints_stage(traj, "streamed")
-        rec.limits(rt.limits, rt.names, traj.time)
-        rec.robot(rt.robot, traj)
+    log_trajectory(traj, rt.robot, path=path, stage="streamed")
     print(f"wrote {path}", file=sys.stderr)
 
 

@@ -34,9 +34,12 @@ def log_markers(markers, rebuilt=None, *, path=None, spawn=False, markerset="aut
     return rec.path
 
 
-def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik"):
-    """Log one joint trajectory (and the robot moving, when it is known)."""
+def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", markers=None):
+    """Log one joint trajectory (and the robot moving, when it is known; and the markers
+    it came from, when given)."""
     with Recording(path, spawn=spawn) as rec:
+        if markers is not None and markers.space in ("lab", "world"):
+            rec.markers(markers)
         rec.joints_stage(traj, stage)
         if robot is not None:
             rec.limits(robot.limits(), traj.joint_names, traj.time)

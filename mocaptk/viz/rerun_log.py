@@ -201,6 +201,10 @@ class Recording:
                   if m.existJointName(n)]
         when = played if played is not None else capture
         Q = np.stack([np.interp(when, traj.time, traj.positions[:, j]) for j, _ in joints], 1)
+        pose = np.isfinite(Q).all(axis=1)  # frames without angles show no robot
+        Q, when, capture = Q[pose], when[pose], capture[pose]
+        if played is not None:
+            played = played[pose]
         q = np.tile(pin.neutral(m), (len(when), 1))
         q[:, [i for _, i in joints]] = Q
         n = m.njoints
