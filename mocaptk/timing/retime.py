@@ -35,12 +35,6 @@ HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that an
                         # interpolation of the output samples stays inside them too
 
 
-def _path(ts, qs):
-    import toppra as ta
-
-    return ta.SplineInterpolator(ts, qs)
-
-
 class _Timed:
     """The path played with toppra's parameterisation, evaluated for many instants at once
     (toppra's own parametriser loops in Python): constant path acceleration between grid
@@ -69,21 +63,12 @@ class _Timed:
         s = np.minimum(self.grid[i] + self.sd0[i] * tau + 0.5 * a * tau * tau, self.grid[-1])
         return s, sd, a
 
-    def __call__(self, t, order=0):
-        return self.evaluate(t)[order]
-
-    def evaluate(self, t):
-        """(positions, velocities, accelerations) at times ``t``, each (N, dof)."""
+    def evaluate(self, t, *, positions: bool = True):
+        """(positions or None, velocities, accelerations) at times ``t``, each (N, dof)."""
         s, sd, a = self._state(t)
         d1 = self.path(s, 1)
-        return (self.path(s), d1 * sd[:, None],
+        return (self.path(s) if positions else None, d1 * sd[:, None],
                 d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None])
-
-    def rates(self, t):
-        """(velocities, accelerations) at times ``t``."""
-        s, sd, a = self._state(t)
-        d1 = self.path(s, 1)
-        return d1 * sd[:, None], d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None]
 
 
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
@@ -118,20 +103,21 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         raise MocaptkError("time-parameterisation needs at least 2 frames")
     ta.setup_logging("WARNING")
     lim = limits.select(traj.joint_names)
-    rate = rate or rate_of(traj)
+    in_rate = rate_of(traj)
+    rate = rate or in_rate
     s = traj.time - traj.time[0]
     q = traj.positions
     vcap = 1.0 if timing == "human" else 1e9
     # the path's knots: every sample up to KNOT_RATE per second (the motion was low-passed
     # well below that; more knots only let the spline follow sample noise, which toppra
     # would then crawl through)
-    step = max(1, round(rate_of(traj) / KNOT_RATE))
+    step = max(1, round(in_rate / KNOT_RATE))
     idx = np.r_[np.arange(0, len(s) - 1, step), len(s) - 1]
     # every sample near both ends, so that starting and stopping at rest takes one sample,
     # not one knot interval
     idx = np.unique(np.r_[idx, np.arange(min(step, len(s))), np.arange(max(len(s) - step, 0),
                                                                          len(s))])
-    path = _path(s[idx], np.column_stack([q[idx], s[idx]]))
+    path = ta.SplineInterpolator(s[idx], np.column_stack([q[idx], s[idx]]))
     n_grid = min(len(idx), MAX_GRIDPOINTS)
     grid = s[idx] if n_grid == len(idx) else np.linspace(s[0], s[-1], n_grid)
     scale_v, scale_a, tries = SAFETY, SAFETY, []
@@ -140,16 +126,17 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         # dense check: toppra overshoots between its grid points
         dur = float(out.duration)
         td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
-        vd, ad = out.rates(td)
+        _, vd, ad = out.evaluate(td, positions=False)
         rv = float(np.max(np.abs(vd[:, :-1]) / (lim.velocity * HEADROOM)))
         ra = float(np.max(np.abs(ad[:, :-1]) / (lim.acceleration * HEADROOM)))
         k = max(1.0, rv, np.sqrt(ra))
-        tries.append((k * dur, k, out, dur))
+        tries.append((k * dur, k, out))
         if k <= 1.0 + 1e-9:
             break
         # solve again with the limits tightened by what it overshot
         scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
-    _, k, out, dur = min(tries, key=lambda x: x[0])
+    _, k, out = min(tries, key=lambda x: x[0])
+    dur = out.duration
     n_out = int(np.floor(dur * k * rate + 1e-9)) + 1
     tau = np.arange(n_out) / rate
     if tau[-1] < dur * k - 0.25 / rate:   # end exactly at the end, not a sliver after
