@@ -52,14 +52,12 @@ def run(args: argparse.Namespace) -> int:
 
     print(f"retarget {args.input} -> {robot.name}", file=sys.stderr)
     result = retarget(data, robot, config=cfg, progress=progress)
-    lc = cfg["limits"]
-    limits = robot.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
-    out = export(result.final, args.output, limits, fmt=args.out_fmt,
+    out = export(result.final, args.output, result.limits, fmt=args.out_fmt,
                  rates=cfg["export"]["rates"], force=args.force)
     if rrd or spawn:
         from ..viz import log_retarget
 
-        log_retarget(result, robot, data, path=rrd, spawn=spawn, limits=limits)
+        log_retarget(result, robot, data, path=rrd, spawn=spawn)
     if args.report:
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps({"input": str(args.input), "output": str(out),

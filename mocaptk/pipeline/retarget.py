@@ -18,7 +18,7 @@ import numpy as np
 from ..errors import MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .config import defaults
+from .config import defaults, merge
 from .fidelity import fidelity
 
 
@@ -34,6 +34,7 @@ class RetargetResult:
         stages: The trajectory after each stage: ``ik``, ``smoothed``, ``scaled``,
             ``filtered``, ``retimed`` (those that ran).
         rebuilt: The markers after the gap rebuild (the input when nothing was missing).
+        limits: The robot's limits the run used (the profiles the configuration chose).
     """
 
     final: JointTrajectory
@@ -42,6 +43,7 @@ class RetargetResult:
     seconds: dict = field(default_factory=dict)
     stages: dict = field(default_factory=dict)
     rebuilt: Markers | None = None
+    limits: object = None
 
 
 def _holes(traj: JointTrajectory) -> JointTrajectory:
@@ -66,6 +68,12 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
     return traj
 
 
+# choices checked before any work is done
+CHOICES = {("smooth", "filter"): ("butterworth", "moving_average", "none"),
+           ("scale", "method"): ("cosine", "none"),
+           ("timing", "method"): ("toppra", "decimate", "none")}
+
+
 def retarget(markers: Markers, robot, *, config: dict | None = None,
              progress=None) -> RetargetResult:
     """Run the whole pipeline on ``markers`` for ``robot`` (a name, a path or a Robot).
@@ -80,9 +88,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     from ..robot import load_robot
     from ..timing import decimate, retime, with_home_moves
 
-    cfg = defaults()
-    for section, values in (config or {}).items():
-        cfg.setdefault(section, {}).update(values)
+    cfg = merge(defaults(), config or {}, "retarget configuration")
+    for (section, key), allowed in CHOICES.items():
+        if cfg[section][key] not in allowed:
+            raise MocaptkError(f"[{section}] {key} must be {', '.join(allowed)}, not "
+                               f"{cfg[section][key]!r}")
     rob = load_robot(robot) if isinstance(robot, str) else robot
     lc = cfg["limits"]
     limits = rob.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
@@ -111,21 +121,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     kept = {"ik": ik}
     s = cfg["smooth"]
     if s["filter"] == "butterworth":
-        traj = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"], order=s["order"])
+        traj = kept["smoothed"] = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"],
+                                        order=s["order"])
     elif s["filter"] == "moving_average":
-        traj = stage("smooth", moving_average, traj, taps=s["taps"])
-    elif s["filter"] != "none":
-        raise MocaptkError(f"[smooth] filter must be butterworth, moving_average or none, "
-                           f"not {s['filter']!r}")
-    if s["filter"] != "none":
-        kept["smoothed"] = traj
+        traj = kept["smoothed"] = stage("smooth", moving_average, traj, taps=s["taps"])
     if cfg["scale"]["method"] == "cosine":
-        traj = stage("scale", cosine_scale, traj, rob, limits, human=cfg["scale"]["human"])
-    elif cfg["scale"]["method"] != "none":
-        raise MocaptkError(f"[scale] method must be cosine or none, not "
-                           f"{cfg['scale']['method']!r}")
-    if cfg["scale"]["method"] == "cosine":
-        kept["scaled"] = traj
+        traj = kept["scaled"] = stage("scale", cosine_scale, traj, rob, limits,
+                                      human=cfg["scale"]["human"])
     p = cfg["pollard"]
     if p["enabled"]:
         traj = stage("pollard", pollard, traj, limits, direction=p["direction"], ks=p["ks"],
@@ -138,10 +140,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
     elif tm["method"] == "decimate":
         traj = stage("timing", decimate, traj, int(tm["decimate"]))
-    elif tm["method"] != "none":
-        raise MocaptkError(f"[timing] method must be toppra, decimate or none, not "
-                           f"{tm['method']!r}")
-    if tm["method"] == "none":
+    else:
         traj = traj.replace(source_time=traj.time.copy())
     if cfg["moves"]["home"] and tm["method"] == "toppra":
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
@@ -149,4 +148,4 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
     kept["retimed"] = traj
     report = stage("fidelity", fidelity, ik, traj, limits)
-    return RetargetResult(traj, ik, report, seconds, kept, m)
+    return RetargetResult(traj, ik, report, seconds, kept, m, limits)

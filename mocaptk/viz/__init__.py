@@ -18,7 +18,7 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
             rec.markers(raw, result.rebuilt, ms)
         for stage, traj in result.stages.items():
             rec.joints_stage(traj, stage)
-        lim = limits or robot.limits()
+        lim = limits or result.limits or robot.limits()
         rec.limits(lim, result.ik.joint_names, result.ik.time)
         rec.robot(robot, result.final)
         rec.report("fidelity", fidelity_table(result.fidelity))
