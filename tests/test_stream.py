@@ -176,4 +176,5 @@ def test_stream_logs_to_rerun(tmp_path):
     for ch in RrdReader(str(rrd)).stream():
         if not ch.is_static:
             rows[ch.entity_path] = rows.get(ch.entity_path, 0) + ch.to_record_batch().num_rows
-    assert rows["/joints/streamed/l_elbow"] == 237 and "/robot" in rows
+    assert rows["/joints/streamed/l_elbow"] == 237
+    assert any(e.startswith("/robot/") and e.endswith("/l_elbow") for e in rows)

@@ -55,8 +55,12 @@ def wave_run(tmp_path_factory):
 def test_every_stage_is_logged_with_its_rows(wave_run):
     raw, result, path = wave_run
     rows, static = chunks(path)
-    for ent in ("/markers/raw", "/markers/rebuilt", "/skeleton", "/robot"):
+    for ent in ("/markers/raw", "/markers/rebuilt", "/skeleton"):
         assert ent in rows, ent
+    icub = load_robot("icub").pin_model
+    for i in range(1, icub.njoints):  # every joint of the model has its frame in the tree
+        assert any(e.endswith("/" + icub.names[i]) and e.startswith("/robot/") for e in
+                   set(rows) | set(static)), icub.names[i]
     assert "/report/fidelity" in static
     for stage in ("ik", "smoothed", "scaled", "filtered", "retimed"):
         for j in result.ik.joint_names:
@@ -102,6 +106,43 @@ def test_missing_markers_are_absent_from_raw_exactly_where_missing(wave_run):
     np.testing.assert_array_equal(filled, raw.missing & ~result_missing(wave_run))
 
 
+def test_robot_frames_compose_to_pinocchio_forward_kinematics(wave_run):
+    """The viewer composes the logged link transforms down the /robot tree: at any logged
+    instant that must put every joint where Pinocchio's FK of the commanded angles does."""
+    import pinocchio as pin
+
+    _, result, path = wave_run
+    rows, static = chunks(path)
+    m = load_robot("icub").pin_model
+    d = m.createData()
+    final = result.final
+    paths = {0: "/robot"}
+    for i in range(1, m.njoints):
+        paths[i] = f"{paths[int(m.parents[i])]}/{m.names[i]}"
+    driven = paths[m.getJointId("l_elbow")]
+    when = column(rows[driven], "robot_time")
+    for k in (0, len(when) // 3, len(when) - 1):
+        t = when[k].total_seconds() if hasattr(when[k], "total_seconds") else when[k] / 1e9
+        q = pin.neutral(m)
+        for name in final.joint_names:
+            if m.existJointName(name):
+                q[m.joints[m.getJointId(name)].idx_q] = np.interp(t, final.time,
+                                                                  final.joint(name))
+        pin.forwardKinematics(m, d, q)
+        R, p = {0: np.eye(3)}, {0: np.zeros(3)}
+        for i in range(1, m.njoints):
+            ent = paths[i]
+            src = rows if ent in rows else static
+            at = column(src[ent], "robot_time").index(when[k]) if ent in rows else 0
+            tr = np.array(column(src[ent], "Transform3D:translation")[at][0])
+            x, y, z, w = column(src[ent], "Transform3D:quaternion")[at][0]
+            Ri = pin.Quaternion(w, x, y, z).toRotationMatrix()
+            parent = int(m.parents[i])
+            R[i], p[i] = R[parent] @ Ri, p[parent] + R[parent] @ tr
+            np.testing.assert_allclose(p[i], d.oMi[i].translation, atol=1e-5)  # float32
+            np.testing.assert_allclose(R[i], d.oMi[i].rotation, atol=1e-5)
+
+
 def result_missing(run):
     return run[1].rebuilt.missing
 
@@ -125,11 +166,12 @@ def test_cli_rrd_options_and_view(tmp_path):
     assert main(["retarget", str(src), "--robot", "pepper", "-o", str(out), "--rrd",
                  str(rrd)]) == 0
     rows, _ = chunks(rrd)
-    assert "/robot" in rows and "/joints/retimed/HeadYaw" in rows
+    assert any(e.startswith("/robot/") for e in rows) and "/joints/retimed/HeadYaw" in rows
     view = tmp_path / "v.rrd"
     assert main(["view", str(out), "--rrd", str(view)]) == 0
     rows, _ = chunks(view)
-    assert "/joints/retimed/LShoulderPitch" in rows and "/robot" in rows
+    assert "/joints/retimed/LShoulderPitch" in rows
+    assert any(e.endswith("/LShoulderPitch") and e.startswith("/robot/") for e in rows)
     assert sum(b.num_rows for b in rows["/joints/retimed/LShoulderPitch"]) == read(out).n_frames
     # an existing recording is not overwritten without --force, and nothing half-written
     assert main(["view", str(out), "--rrd", str(view)]) == 2
