@@ -71,15 +71,20 @@ class MovingAverage:
 
     def __init__(self, n_joints: int, *, taps: int = 4):
         self.b = np.full(taps, 1.0 / taps)
+        self._b_mid = self.b[1:-1, None]
         self.zi = None
         self.n = n_joints
 
     def step(self, q: np.ndarray) -> np.ndarray:
-        """The filtered frame, shape (J,): a new array."""
-        q = np.asarray(q, dtype=float).reshape(1, self.n)
+        """The filtered frame, shape (J,): a new array. The same arithmetic as
+        ``lfilter`` (transposed direct form II) on one sample, without its call cost."""
+        q = np.asarray(q, dtype=float).reshape(self.n)
         if len(self.b) == 1:
-            return q[0].copy()
-        if self.zi is None:
-            self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * q
-        out, self.zi = signal.lfilter(self.b, [1.0], q, axis=0, zi=self.zi)
-        return out[0]
+            return q.copy()
+        z = self.zi
+        if z is None:
+            z = self.zi = signal.lfilter_zi(self.b, [1.0])[:, None] * q
+        out = self.b[0] * q + z[0]
+        z[:-1] = self._b_mid * q + z[1:]
+        z[-1] = self.b[-1] * q
+        return out

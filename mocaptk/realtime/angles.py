@@ -13,10 +13,13 @@ available; None inside it marks a frame with no answer (the target is held).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..errors import DataError
-from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix, solve_arm
+from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix
+from ..ik.arm7_frame import frame_chain, segment_frame, solve_arm_frame, thorax_axes
 from ..ik.pepper import (
     _WORLD_TO_BODY,
     TEMPLATE_SECONDS,
@@ -25,18 +28,20 @@ from ..ik.pepper import (
     solve_arm4,
     world_parts,
 )
-from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns, segment_vectors
+from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
 from ..ik.subproblems import unit
 
 
 class ArmAngles:
-    """Arms of iCub or a URDF arm from markers (``labels`` order), one frame at a time."""
+    """Arms of iCub or a URDF arm from markers (``labels`` order), one frame at a time, by
+    the per-frame (plain float) version of the frame-chain IK."""
 
     def __init__(self, robot, labels, limits, *, arm="both", shoulder_offset=0.0,
                  elbow_width=0.0, singular_deg=SINGULAR_DEG):
         self.sides = ("left", "right") if arm == "both" else (arm,)
-        self.chains = [arm_chain(robot, s, limits=limits) for s in self.sides]
-        self.names = tuple(j for c in self.chains for j in c.joints)
+        self.chains = [frame_chain(arm_chain(robot, s, limits=limits)) for s in self.sides]
+        self.names = tuple(j for s in self.sides for j in arm_chain(robot, s,
+                                                                    limits=limits).joints)
         need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
         self.col, missing = marker_columns(labels, need)
         if missing:
@@ -44,24 +49,23 @@ class ArmAngles:
                             f"{', '.join(labels)}")
         self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
         self.singular_deg = singular_deg
-        self.prev = None
+        self.prev = [None] * len(self.sides)
 
     def push(self, x: np.ndarray) -> list:
-        p = {n: x[i][None] for n, i in self.col.items()}
+        rows = x.tolist()
+        p = {n: rows[i] for n, i in self.col.items()}
+        axes = thorax_axes(p)
         out = []
         for k, (side, chain) in enumerate(zip(self.sides, self.chains)):
-            v = segment_vectors(p, side[0].upper(), shoulder_offset=self.shoulder_offset,
-                                elbow_width=self.elbow_width)
-            vec = (v.upper, v.fore, v.bar, v.hand)
-            prev = None if self.prev is None else self.prev[7 * k:7 * k + 7]
-            q, _ = solve_arm(chain, *vec, singular_deg=self.singular_deg, causal=True,
-                             prev=prev)
-            out.append(q[0])
-        q = np.concatenate(out)
-        if not np.isfinite(q).all():
+            vec = segment_frame(p, side[0].upper(), self.shoulder_offset, self.elbow_width,
+                                axes)
+            q = solve_arm_frame(chain, *vec, prev=self.prev[k], singular_deg=self.singular_deg)
+            out += q
+        if not all(map(math.isfinite, out)):
             return [None]
-        self.prev = q
-        return [q]
+        for k in range(len(self.sides)):
+            self.prev[k] = out[7 * k:7 * k + 7]
+        return [np.array(out)]
 
 
 class PepperAngles:

@@ -61,20 +61,24 @@ class RealtimeRetargeter:
         self.rate = float(rate)
         self.dt_out = 1.0 / float(rate_out or rate)
         limits = rob.limits()
-        if rob.name == "pepper":
-            self.angles = PepperAngles(rob, self.labels, limits, self.rate,
-                                       singular_deg=singular_deg)
-        else:
-            self.angles = ArmAngles(rob, self.labels, limits, arm=arm,
-                                    shoulder_offset=shoulder_offset, elbow_width=elbow_width,
-                                    singular_deg=singular_deg)
+
+        def angles(labels):
+            if rob.name == "pepper":
+                return PepperAngles(rob, labels, limits, self.rate, singular_deg=singular_deg)
+            return ArmAngles(rob, labels, limits, arm=arm, shoulder_offset=shoulder_offset,
+                             elbow_width=elbow_width, singular_deg=singular_deg)
+
+        # the filler keeps only the markers the angles need and their rigid donors
+        filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
+        self.filler, self.keep = filler.subset(sorted(set(angles(self.labels).col.values())))
+        self.angles = angles([self.labels[i] for i in self.keep])
         self.names = self.angles.names
         self.limits = limits.select(self.names)
-        self.filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
         self.smooth = MovingAverage(len(self.names), taps=taps)
         b0, b1 = table_ranges(rob, self.names) if scale else (np.full(len(self.names), np.nan),) * 2
-        self.scaled = np.isfinite(b0)
-        self.b0, self.b1 = b0, b1
+        self.scaled = np.flatnonzero(np.isfinite(b0))  # the joints with a human range
+        self.cosine = (b0[self.scaled], b1[self.scaled], self.limits.lower[self.scaled],
+                       self.limits.upper[self.scaled])
         self.vmax = self.limits.velocity / self.rate
         self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
         self.theta = None
@@ -93,10 +97,8 @@ class RealtimeRetargeter:
     def adapt(self, q: np.ndarray) -> np.ndarray:
         """The adapted target (before ruckig) for one frame's joint angles."""
         s = self.smooth.step(q)
-        if self.scaled.any():
-            s[self.scaled] = cosine_map(s[self.scaled], self.b0[self.scaled],
-                                        self.b1[self.scaled], self.limits.lower[self.scaled],
-                                        self.limits.upper[self.scaled])
+        if self.scaled.size:
+            s[self.scaled] = cosine_map(s[self.scaled], *self.cosine)
         # the forward Pollard filter (SPEC 5), from rest on the first frame; as off-line,
         # the output of frame k follows the samples up to frame k - 1
         if self.theta is None:
@@ -118,7 +120,7 @@ class RealtimeRetargeter:
         if not math.isfinite(t) or t <= self.last_t:
             return []  # late or duplicate: keep going toward the current target
         self.last_t = t
-        filled = self.filler.step(x)
+        filled = self.filler.step(x[self.keep])
         for q in self.angles.push(filled):
             if q is not None:
                 self.target = self.adapt(q)

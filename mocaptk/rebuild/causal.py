@@ -58,8 +58,27 @@ class CausalFiller:
         self._decay = float(np.exp(-1.0 / (damping * self.rate))) if damping > 0 else 0.0
         self._max_gap = frames_of(max_gap, self.rate)
         self._alpha = float(smoothing)
+        self._markerset = ms
         self.markerset = ms.name if ms else None
+        self._options = {"blend": blend, "damping": damping, "max_gap": max_gap,
+                         "smoothing": smoothing}
+        self._measured = np.zeros(M, dtype=np.int8)
+        self._measured.flags.writeable = False
         self.reset()
+
+    def subset(self, columns) -> tuple[CausalFiller, np.ndarray]:
+        """A filler for just the markers ``columns`` need: those columns and every member
+        of a cluster that holds one of them (its rigid donors). Its output for those
+        markers is this filler's, at the cost of the markers kept. Returns the filler and
+        the columns it keeps (sorted), to take from each frame."""
+        need = np.zeros(len(self.labels), dtype=bool)
+        need[list(columns)] = True
+        if self._members.shape[0]:
+            need |= self._members[self._members[:, need].any(axis=1)].any(axis=0)
+        keep = np.flatnonzero(need)
+        sub = CausalFiller([self.labels[i] for i in keep], self.rate,
+                           markerset=self._markerset, **self._options)
+        return sub, keep
 
     def reset(self) -> None:
         """Forget the past (start of a new take)."""
@@ -74,7 +93,8 @@ class CausalFiller:
         self._ref = np.full((C, M, 3), np.nan)  # last frame each cluster was whole
         self._ref_age = np.zeros(C, dtype=np.int64)  # frames since then
         self._rigid_offset = np.zeros((M, 3))
-        self.filled = np.zeros(M, dtype=np.int8)
+        self.filled = self._measured
+        self._steady = False  # last frame whole and nothing blending back
 
     def step(self, frame: np.ndarray) -> np.ndarray:
         """Take one frame, shape (M, 3) in metres with NaN where missing; return it filled.
@@ -87,6 +107,8 @@ class CausalFiller:
         x = np.asarray(frame, dtype=np.float64)
         if x.shape != self._last.shape:
             raise DataError(f"frame must have shape {self._last.shape}, got {x.shape}")
+        if self._steady and np.isfinite(x).all():
+            return self._step_whole(x)
         seen = np.isfinite(x).all(axis=1)
         out = x.copy()
         codes = np.zeros(len(self.labels), dtype=np.int8)
@@ -126,7 +148,20 @@ class CausalFiller:
         self._prev_seen = seen
         self._last = out
         self.filled = codes
+        self._steady = bool(seen.all()) and not self._blend_left.any()
         return out
+
+    def _step_whole(self, x: np.ndarray) -> np.ndarray:
+        """:meth:`step` when this frame and the last are whole and nothing blends back:
+        the same updates, without the masks (the common case, kept cheap for real time)."""
+        a = self._alpha
+        self._vel = (1 - a) * self._vel + a * (x - self._prev)
+        if self._members.shape[0]:
+            self._ref[:] = x[None, :, :]
+            self._ref_age[:] = 0
+        self._prev = self._last = x.copy()
+        self.filled = self._measured
+        return x.copy()
 
     def _fill_missing(self, x, seen, miss, out, codes) -> None:
         idx = np.flatnonzero(miss)
