@@ -9,6 +9,7 @@ import sys
 import warnings
 
 import numpy as np
+import pytest
 from conftest import C3D, ROOT
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -129,20 +130,24 @@ def test_stream_replay_fast():
     assert "frames/s" in r.stderr
 
 
-def test_pepper_streaming_from_world_landmarks_equals_the_offline_causal_pipeline():
+@pytest.mark.parametrize("space, size", [("world", None), ("image", (1280, 720))])
+def test_pepper_streaming_from_landmarks_equals_the_offline_causal_pipeline(space, size):
     from conftest import SAMPLES
 
     from mocaptk.ik.pepper import pepper_angles
 
-    m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(SAMPLES / "arm_head_exercise.mediapipe.json", space=space)
     m = m.replace(rate=1.0 / float(np.median(np.diff(m.time))))  # one clock for both
     pepper = load_robot("pepper")
-    rt = RealtimeRetargeter(pepper, m.labels, m.rate, record=True)
+    rt = RealtimeRetargeter(pepper, m.labels, m.rate, record=True, space=space,
+                            image_size=size)
     commands = []
     for i in range(m.n_frames):
         commands += rt.step(float(m.time[i]), m.positions[i])
     lim = pepper.limits()
-    ik = pepper_angles(fill_causal(m), pepper, causal=True)
+    ik = pepper_angles(fill_causal(m), pepper, causal=True, image_size=size)
     assert np.isfinite(ik.positions).all()
     offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), pepper, lim),
                             lim, direction="forward"), lim)
@@ -152,18 +157,24 @@ def test_pepper_streaming_from_world_landmarks_equals_the_offline_causal_pipelin
     assert len(commands) == m.n_frames
 
 
-def test_stream_cli_landmarks_for_pepper():
+@pytest.mark.parametrize("space", ["world", "image"])
+def test_stream_cli_landmarks_for_pepper(space):
     from conftest import SAMPLES
 
-    m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(SAMPLES / "arm_head_exercise.mediapipe.json", space=space)
     lines = [json.dumps({"t": float(m.time[i]), "landmarks": [] if np.isnan(p).all() else
                          [[float(a) for a in r] + [1.0] for r in p]})
              for i, p in enumerate(m.positions[:40])]
-    r = run_cli("--robot", "pepper", "--source", "landmarks", "--rate", 30,
+    extra = ("--space", "image", "--image-size", 1280, 720) if space == "image" else ()
+    r = run_cli("--robot", "pepper", "--source", "landmarks", "--rate", 30, *extra,
                 stdin="\n".join(lines) + "\n")
     assert r.returncode == 0, r.stderr
     out = [json.loads(x) for x in r.stdout.splitlines()]
     assert len(out) == 40 and "HeadYaw" in out[-1]["q"]
+    # past the half-second calibration the robot leaves its home pose
+    assert out[-1]["q"] != out[0]["q"]
 
 
 def test_stream_logs_to_rerun(tmp_path):

@@ -3,7 +3,8 @@
 Input, one object per line: ``{"t": seconds, "markers": {"LSHO": [x, y, z] or null,
 ...}}`` (metres, or ``--units mm``), or with ``--source landmarks`` (Pepper)
 ``{"t": seconds, "landmarks": [[x, y, z, visibility] x 33]}`` (MediaPipe world
-landmarks; an empty list or null: no detection). Output, one line per command, flushed:
+landmarks, or image landmarks with ``--space image --image-size W H``; an empty list or
+null: no detection). Output, one line per command, flushed:
 ``{"t": seconds, "q": {joint: rad}, "qd": {joint: rad/s}}``. A malformed line is reported
 on standard error with its number and skipped. ``--replay FILE`` feeds a recording at its
 own rate (``--fast``: as fast as possible) instead of standard input.
@@ -30,13 +31,19 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--robot", default="icub", metavar="icub|pepper|PATH",
                    help="a robot with arms in its retarget map, or pepper (default icub)")
     p.add_argument("--source", default="markers", choices=("markers", "landmarks"),
-                   help="input lines carry markers (default) or 33 MediaPipe world landmarks")
+                   help="input lines carry markers (default) or 33 MediaPipe landmarks")
     p.add_argument("--arm", default="both", choices=("left", "right", "both"))
     p.add_argument("--labels", help="marker labels, comma-separated, in a fixed order "
                                     "(default: the first frame's keys)")
     p.add_argument("--rate", type=float, default=100.0, help="input frame rate, Hz")
     p.add_argument("--rate-out", type=float, help="command rate, Hz (default: the input's)")
     p.add_argument("--units", default="m", choices=tuple(_SCALE), help="marker units")
+    p.add_argument("--space", choices=("world", "image", "pixels"),
+                   help="landmarks: MediaPipe world (metres, the default), image "
+                        "(normalised; needs --image-size) or pixels; with --replay, the "
+                        "recording's own unless given")
+    p.add_argument("--image-size", type=int, nargs=2, metavar=("W", "H"),
+                   help="the video's size in pixels, for normalised image landmarks")
     p.add_argument("--replay", metavar="FILE", help="feed this recording instead of stdin")
     p.add_argument("--fast", action="store_true", help="with --replay: no waiting")
     p.add_argument("--rrd", metavar="FILE", help="also save the commands (and the robot "
@@ -99,9 +106,10 @@ def run(args: argparse.Namespace) -> int:
     if args.replay:
         from ..io import read_markers
 
-        m = read_markers(args.replay)
+        m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
         rt = RealtimeRetargeter(args.robot, m.labels, m.rate, arm=args.arm,
-                                rate_out=args.rate_out)
+                                rate_out=args.rate_out, image_size=args.image_size,
+                                space=m.space if m.space in ("image", "pixels") else "world")
         start = time.perf_counter()
         n = 0
         for i in range(m.n_frames):
@@ -142,7 +150,8 @@ def run(args: argparse.Namespace) -> int:
             frame = _frame(obj, labels, args.source) * scale
             if rt is None:
                 rt = RealtimeRetargeter(args.robot, labels, args.rate, arm=args.arm,
-                                        rate_out=args.rate_out)
+                                        rate_out=args.rate_out, space=args.space or "world",
+                                        image_size=args.image_size)
         except MocaptkError:
             raise
         except (ValueError, KeyError, TypeError) as exc:

@@ -20,16 +20,19 @@ import numpy as np
 from ..errors import DataError
 from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix
 from ..ik.arm7_frame import frame_chain, segment_frame, solve_arm_frame, thorax_axes
-from ..ik.pepper import (
-    _WORLD_TO_BODY,
-    TEMPLATE_SECONDS,
-    _template,
-    arm4_geometry,
-    solve_arm4,
-    world_parts,
+from ..ik.frame_math import mat_vec, unit
+from ..ik.pepper import TEMPLATE_SECONDS, arm4_geometry
+from ..ik.pepper_frame import (
+    IMAGE_TEMPLATE,
+    arm4,
+    body_points,
+    image_parts_frame,
+    image_raw,
+    image_template_values,
+    solve_arm4_frame,
+    world_parts_frame,
 )
 from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
-from ..ik.subproblems import unit
 
 
 class ArmAngles:
@@ -69,65 +72,88 @@ class ArmAngles:
 
 
 class PepperAngles:
-    """Pepper's 12 angles from MediaPipe world landmarks (33, 3), one frame at a time."""
+    """Pepper's 12 angles from MediaPipe landmarks (33, 3), one frame at a time, by the
+    per-frame (plain float) versions of the off-line steps. ``space`` ``"world"``
+    (metres), ``"image"`` (normalised: ``image_size`` (W, H) makes them pixels) or
+    ``"pixels"``; image landmarks take their depth and head and hip references from the
+    initial pose, as off-line."""
 
     LANDMARKS = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
                  "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",
                  "right_hip")
 
-    def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG):
+    def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
+                 space: str = "world", image_size=None):
         column = {s.lower(): i for i, s in enumerate(labels)}
         missing = [n for n in self.LANDMARKS if n not in column]
         if missing:
             raise DataError(f"Pepper's angles need landmarks {', '.join(missing)}")
+        if space not in ("world", "image", "pixels"):
+            raise DataError(f"landmark space must be world, image or pixels, not {space!r}")
+        if space == "image" and image_size is None:
+            raise DataError("image landmarks are normalised by the image's width and height; "
+                            "give image_size (--image-size W H) to make them pixels")
+        self.space = space
+        self.scale = tuple(map(float, image_size[:2])) if space == "image" else (1.0, 1.0)
+        self.keys = IMAGE_TEMPLATE if space != "world" else ("elev", "roll", "pitch")
         self.col = {n: column[n] for n in self.LANDMARKS}
-        self.R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
-                                f"robot {robot.name!r} retarget.toml [body] axes")
-        self.geo = [arm4_geometry(robot, s) for s in ("left", "right")]
-        self.lim = [limits.select(g[0]) for g in self.geo]
-        self.names = tuple(j for g in self.geo for j in g[0]) + tuple(
+        R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
+                           f"robot {robot.name!r} retarget.toml [body] axes")
+        self.R_bt = tuple(tuple(float(x) for x in r) for r in R_bt)
+        geo = [arm4_geometry(robot, s) for s in ("left", "right")]
+        self.arms = []
+        for joints, axes, p_u, p_f in geo:
+            lim = limits.select(joints)
+            self.arms.append(arm4(axes, p_u, p_f, lim.lower, lim.upper))
+        self.names = tuple(j for g in geo for j in g[0]) + tuple(
             robot.retarget["head"]["joints"]) + tuple(robot.retarget["hip"]["joints"])
         self.rate = rate
         self.n_template = max(1, round(TEMPLATE_SECONDS * rate))
         self.buffer: list = []
+        self.firsts: dict = {k: [] for k in self.keys}  # the first finite values of each
         self.template = None
         self.singular_deg = singular_deg
         self.prev = [None, None]
 
     def _raw(self, x):
-        """The frame's body-frame segments and the raw head and hip angles (T = 1)."""
-        return world_parts({k: x[i][None] @ _WORLD_TO_BODY.T for k, i in self.col.items()})
+        rows = x.tolist()
+        if self.space == "world":
+            return world_parts_frame(body_points(rows, self.col))
+        return image_raw(rows, self.col, self.scale)
 
     def _angles(self, r):
-        cols = []
-        for k, ((_, axes, p_u, p_f), lim, (u, f)) in enumerate(zip(self.geo, self.lim,
-                                                                     r["seg"].values())):
-            q, _ = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, unit(u) @ self.R_bt.T,
-                              unit(f) @ self.R_bt.T, singular_deg=self.singular_deg,
-                              causal=True, prev=self.prev[k])
-            if np.isfinite(q).all():
-                self.prev[k] = q[0]
-            cols.append(q[0])
         t = self.template
-        cols.append(np.array([r["yaw"][0], t["elev"] - r["elev"][0]]))
-        cols.append(np.array([r["roll"][0] - t["roll"], r["pitch"][0] - t["pitch"]]))
-        q = np.concatenate(cols)
-        return q if np.isfinite(q).all() else None
+        if self.space == "world":
+            seg = r["seg"]
+            rest = [r["yaw"], t["elev"] - r["elev"], r["roll"] - t["roll"],
+                    r["pitch"] - t["pitch"]]
+        else:
+            parts = image_parts_frame(r, t)
+            seg, rest = parts["seg"], [*parts["head"], *parts["hip"]]
+        out = []
+        for k, (arm, (u, f)) in enumerate(zip(self.arms, seg.values())):
+            q = solve_arm4_frame(arm, mat_vec(self.R_bt, unit(u)), mat_vec(self.R_bt, unit(f)),
+                                 self.prev[k], self.singular_deg)
+            if all(map(math.isfinite, q)):
+                self.prev[k] = q
+            out += q
+        out += rest
+        return np.array(out) if all(map(math.isfinite, out)) else None
 
     def push(self, x: np.ndarray) -> list:
         r = self._raw(x)
         if self.template is None:
+            # the initial pose: the median of the first n finite values of each measure,
+            # as the off-line template; no angles until every one is known
             self.buffer.append(r)
-            good = [b for b in self.buffer if np.isfinite(b["elev"]).all()
-                    and np.isfinite(b["roll"]).all()]
-            if len(good) < self.n_template:
+            values = (image_template_values(r) if self.space != "world" else
+                      {k: r[k] for k in self.keys})
+            for k, v in values.items():
+                if math.isfinite(v) and len(self.firsts[k]) < self.n_template:
+                    self.firsts[k].append(v)
+            if any(len(v) < self.n_template for v in self.firsts.values()):
                 return []
-            # the initial pose: the same frames and medians as the off-line template
-            def stack(key):
-                return np.concatenate([b[key] for b in self.buffer])[:, None]
-
-            self.template = {k: float(_template(stack(k), self.rate)[0])
-                             for k in ("elev", "roll", "pitch")}
+            self.template = {k: float(np.median(v)) for k, v in self.firsts.items()}
             out = [self._angles(b) for b in self.buffer]
             self.buffer = []
             return out

@@ -45,6 +45,8 @@ class RealtimeRetargeter:
         ks: Pollard stiffness per frame^2.
         scale: Cosine range scaling from the robot's human-range table.
         shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
+        space, image_size: Pepper from landmarks: ``"world"`` (metres), ``"image"``
+            (normalised; ``image_size`` (W, H) in pixels) or ``"pixels"``.
         record: Keep every adapted target in :attr:`targets` (tests, off-line checks).
     """
 
@@ -52,7 +54,7 @@ class RealtimeRetargeter:
                  rate_out: float | None = None, taps: int = 4, ks: float = KS,
                  scale: bool = True, shoulder_offset: float = 0.0, elbow_width: float = 0.0,
                  singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None,
-                 record: bool = False):
+                 space: str = "world", image_size=None, record: bool = False):
         from ..robot import load_robot
 
         rob = load_robot(robot) if isinstance(robot, str) else robot
@@ -64,7 +66,8 @@ class RealtimeRetargeter:
 
         def angles(labels):
             if rob.name == "pepper":
-                return PepperAngles(rob, labels, limits, self.rate, singular_deg=singular_deg)
+                return PepperAngles(rob, labels, limits, self.rate, singular_deg=singular_deg,
+                                    space=space, image_size=image_size)
             return ArmAngles(rob, labels, limits, arm=arm, shoulder_offset=shoulder_offset,
                              elbow_width=elbow_width, singular_deg=singular_deg)
 
