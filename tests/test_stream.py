@@ -189,3 +189,27 @@ def test_stream_logs_to_rerun(tmp_path):
             rows[ch.entity_path] = rows.get(ch.entity_path, 0) + ch.to_record_batch().num_rows
     assert rows["/joints/streamed/l_elbow"] == 237
     assert any(e.startswith("/robot/") and e.endswith("/l_elbow") for e in rows)
+
+
+@pytest.mark.parametrize("source", ["landmarks", "markers"])
+def test_nao_streaming_equals_the_offline_causal_pipeline(source):
+    from conftest import SAMPLES
+
+    from mocaptk.ik.nao import nao_angles
+
+    m = quiet(SAMPLES / "arm_head_exercise.mediapipe.json" if source == "landmarks"
+              else C3D / "pycgm_Movement_trial.c3d")  # full-body Plug-in Gait
+    m = m.replace(rate=1.0 / float(np.median(np.diff(m.time))))
+    nao = load_robot("nao")
+    rt = RealtimeRetargeter(nao, m.labels, m.rate, record=True, space=m.space)
+    commands = []
+    for i in range(m.n_frames):
+        commands += rt.step(float(m.time[i]), m.positions[i])
+    lim = nao.limits()
+    ik = nao_angles(fill_causal(m), nao, causal=True)
+    assert np.isfinite(ik.positions).all() and rt.names == ik.joint_names
+    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), nao, lim),
+                            lim, direction="forward"), lim)
+    np.testing.assert_allclose(np.array(rt.targets), offline.positions, rtol=0, atol=1e-12)
+    within_limits(commands, rt.limits, rt.dt_out)
+    assert len(commands) == m.n_frames

@@ -28,8 +28,8 @@ _SCALE = {"m": 1.0, "cm": 0.01, "mm": 0.001}
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--robot", default="icub", metavar="icub|pepper|PATH",
-                   help="a robot with arms in its retarget map, or pepper (default icub)")
+    p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
+                   help="a robot with arms in its retarget map, pepper or nao (default icub)")
     p.add_argument("--source", default="markers", choices=("markers", "landmarks"),
                    help="input lines carry markers (default) or 33 MediaPipe landmarks")
     p.add_argument("--arm", default="both", choices=("left", "right", "both"))
@@ -109,7 +109,7 @@ def run(args: argparse.Namespace) -> int:
         m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
         rt = RealtimeRetargeter(args.robot, m.labels, m.rate, arm=args.arm,
                                 rate_out=args.rate_out, image_size=args.image_size,
-                                space=m.space if m.space in ("image", "pixels") else "world")
+                                space=m.space)
         start = time.perf_counter()
         n = 0
         for i in range(m.n_frames):

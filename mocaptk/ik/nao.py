@@ -96,9 +96,11 @@ def _leg(F, hip, knee, ankle, heel, toe):
     return np.stack([roll, pitch, knee_a, ankle, -roll], axis=1)
 
 
-def nao_angles(markers: Markers, robot="nao", *,
-               singular_deg: float = SINGULAR_DEG) -> JointTrajectory:
-    """NAO's 24 body joint angles (radians, not clamped; hands left out).
+def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_DEG,
+               causal: bool = False) -> JointTrajectory:
+    """NAO's 24 body joint angles (radians, not clamped; hands left out). ``causal``: an
+    arm angle undefined at a singular pose is held from the last frame (as in real time)
+    instead of interpolated between its neighbours.
 
     Returns:
         Joints in NAO's order (``HeadYaw`` ... ``RElbowRoll``, ``*HipYawPitch`` and
@@ -121,7 +123,7 @@ def nao_angles(markers: Markers, robot="nao", *,
         u = unit(to_frame(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
         f = unit(to_frame(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
         qa, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
-                              singular_deg=singular_deg)
+                              singular_deg=singular_deg, causal=causal)
         singular |= sing
         q.update(zip(joints, qa.T))
         legs = _leg(F, p[k + "hip"], p[k + "kne"], p[k + "ank"], p[k + "hee"], p[k + "toe"])
@@ -138,4 +140,4 @@ def nao_angles(markers: Markers, robot="nao", *,
     Q = np.stack([q[j] for j in names], axis=1)
     return trajectory(markers, rob, names, Q, lim, singular=singular,
                       stage={"method": "vector angles (paper 002)", "input": space,
-                             "singular_deg": singular_deg})
+                             "singular_deg": singular_deg, "causal": causal})

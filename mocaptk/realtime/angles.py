@@ -20,7 +20,9 @@ import numpy as np
 from ..errors import DataError
 from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix
 from ..ik.arm7_frame import frame_chain, segment_frame, solve_arm_frame, thorax_axes
-from ..ik.frame_math import mat_vec, unit
+from ..ik.frame_math import diff, in_frame, mat_vec, unit
+from ..ik.nao import _MP
+from ..ik.nao_frame import PIG, head_frame, leg_frame, skeleton_frame, torso_frame
 from ..ik.pepper import TEMPLATE_SECONDS, arm4_geometry
 from ..ik.pepper_frame import (
     IMAGE_TEMPLATE,
@@ -158,3 +160,86 @@ class PepperAngles:
             self.buffer = []
             return out
         return [self._angles(r)]
+
+
+class NaoAngles:
+    """NAO's body angles from MediaPipe world landmarks or full-body Plug-in Gait markers,
+    one frame at a time, by the per-frame (plain float) versions of ``nao_angles``' steps.
+    From landmarks the head pitch is read against the first half second, as off-line:
+    no angles until that calibration is complete."""
+
+    def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
+                 space: str = "world"):
+        column = {s.upper(): i for i, s in enumerate(labels)}
+        self.space = "world" if space == "world" else "lab"
+        need = list(_MP.values()) if self.space == "world" else list(PIG)
+        missing = [n for n in need if n.upper() not in column]
+        if missing:
+            raise DataError(f"NAO's angles need {', '.join(missing)}, not among "
+                            f"{', '.join(labels)}")
+        self.col = {n: column[n.upper()] for n in need}
+        R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
+                           f"robot {robot.name!r} retarget.toml [body] axes")
+        self.R_bt = tuple(tuple(float(x) for x in r) for r in R_bt)
+        self.arms, parts = [], {}
+        for side in ("left", "right"):
+            joints, axes, p_u, p_f = arm4_geometry(robot, side)
+            lim = limits.select(joints)
+            self.arms.append((joints, arm4(axes, p_u, p_f, lim.lower, lim.upper)))
+            parts[side] = tuple(robot.retarget["legs"][side]["joints"])
+        self.legs = parts
+        self.zero = tuple(robot.retarget["zero"]["joints"])
+        self.tied = dict(robot.retarget.get("tied", {}))
+        have = {"HeadYaw", "HeadPitch", *self.zero, *self.tied}
+        for joints, _ in self.arms:
+            have.update(joints)
+        for joints in parts.values():
+            have.update(joints)
+        self.names = tuple(j for j in robot.joint_names if j in have)
+        self.rate = rate
+        self.n_template = max(1, round(TEMPLATE_SECONDS * rate)) if self.space == "world" else 0
+        self.buffer: list = []
+        self.firsts: list = []
+        self.base = None if self.space == "world" else 0.0
+        self.singular_deg = singular_deg
+        self.prev = [None, None]
+
+    def _raw(self, x):
+        p = skeleton_frame(x.tolist(), self.col, self.space)
+        F = torso_frame(p)
+        return p, F, head_frame(F, p)
+
+    def _angles(self, raw):
+        p, F, (yaw, elev) = raw
+        q = {"HeadYaw": yaw, "HeadPitch": self.base - elev}
+        for k, ((joints, arm), s) in enumerate(zip(self.arms, ("l", "r"))):
+            u = mat_vec(self.R_bt, unit(in_frame(F, diff(p[s + "elb"], p[s + "sho"]))))
+            f = mat_vec(self.R_bt, unit(in_frame(F, diff(p[s + "wri"], p[s + "elb"]))))
+            qa = solve_arm4_frame(arm, u, f, self.prev[k], self.singular_deg)
+            if all(map(math.isfinite, qa)):
+                self.prev[k] = qa
+            q.update(zip(joints, qa))
+        for side, s in (("left", "l"), ("right", "r")):
+            q.update(zip(self.legs[side], leg_frame(F, *(p[s + n] for n in (
+                "hip", "kne", "ank", "hee", "toe")))))
+        for j in self.zero:
+            q[j] = 0.0
+        for j, src in self.tied.items():
+            q[j] = q[src]
+        out = [q[j] for j in self.names]
+        return np.array(out) if all(map(math.isfinite, out)) else None
+
+    def push(self, x: np.ndarray) -> list:
+        raw = self._raw(x)
+        if self.base is None:  # the initial pose's nose elevation, as the off-line template
+            self.buffer.append(raw)
+            elev = raw[2][1]
+            if math.isfinite(elev) and len(self.firsts) < self.n_template:
+                self.firsts.append(elev)
+            if len(self.firsts) < self.n_template:
+                return []
+            self.base = float(np.median(self.firsts))
+            out = [self._angles(b) for b in self.buffer]
+            self.buffer = []
+            return out
+        return [self._angles(raw)]

@@ -27,7 +27,7 @@ from ..errors import DataError
 from ..ik.arm7 import SINGULAR_DEG
 from ..rebuild import CausalFiller
 from ..timing.moves import Tracker, home_pose
-from .angles import ArmAngles, PepperAngles
+from .angles import ArmAngles, NaoAngles, PepperAngles
 
 
 class RealtimeRetargeter:
@@ -35,7 +35,8 @@ class RealtimeRetargeter:
 
     Args:
         robot: A :class:`~mocaptk.robot.Robot` with arms in its retarget map (iCub or a
-            URDF arm; markers) or Pepper (MediaPipe world landmarks), or its name.
+            URDF arm; Plug-in Gait markers), Pepper (MediaPipe landmarks) or NAO
+            (MediaPipe world landmarks or full-body Plug-in Gait markers), or its name.
         labels: Marker or landmark labels in the order of the frames given to :meth:`step`.
         rate: Input frame rate [Hz].
         arm: ``"left"``, ``"right"`` or ``"both"``.
@@ -45,8 +46,9 @@ class RealtimeRetargeter:
         ks: Pollard stiffness per frame^2.
         scale: Cosine range scaling from the robot's human-range table.
         shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
-        space, image_size: Pepper from landmarks: ``"world"`` (metres), ``"image"``
-            (normalised; ``image_size`` (W, H) in pixels) or ``"pixels"``.
+        space, image_size: The input's space: ``"world"`` (MediaPipe world landmarks,
+            metres), ``"image"`` (normalised; ``image_size`` (W, H) in pixels; Pepper),
+            ``"pixels"`` (Pepper) or ``"lab"`` (markers; NAO from Plug-in Gait).
         record: Keep every adapted target in :attr:`targets` (tests, off-line checks).
     """
 
@@ -68,6 +70,9 @@ class RealtimeRetargeter:
             if rob.name == "pepper":
                 return PepperAngles(rob, labels, limits, self.rate, singular_deg=singular_deg,
                                     space=space, image_size=image_size)
+            if rob.name == "nao":
+                return NaoAngles(rob, labels, limits, self.rate, singular_deg=singular_deg,
+                                 space=space)
             return ArmAngles(rob, labels, limits, arm=arm, shoulder_offset=shoulder_offset,
                              elbow_width=elbow_width, singular_deg=singular_deg)
 

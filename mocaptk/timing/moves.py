@@ -111,13 +111,14 @@ class Tracker:
         self.inp.max_acceleration = list(map(float, limits.acceleration))
         self.inp.max_jerk = list(map(float, limits.jerk))
         self.lower, self.upper = limits.lower, limits.upper
+        self._zeros = [0.0] * n
 
     def step(self, target: np.ndarray, target_velocity: np.ndarray | None = None) -> np.ndarray:
         """Advance one cycle toward ``target`` (clamped into the range first)."""
         goal = np.clip(target, self.lower, self.upper)
-        self.inp.target_position = list(map(float, goal))
-        self.inp.target_velocity = list(map(float, target_velocity)) if (
-            target_velocity is not None) else [0.0] * len(goal)
+        self.inp.target_position = goal.tolist()
+        self.inp.target_velocity = (np.asarray(target_velocity, dtype=float).tolist()
+                                    if target_velocity is not None else self._zeros)
         try:
             self.otg.update(self.inp, self.out)
         except self._error:  # ruckig's rare failure to synchronise the joints in time:

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
-"""`make bench`: real-time step time (in-process, p50 / p99 / max over a whole recording)
-beside the input's real-time budget, and `mocaptk stream --replay --fast` throughput
+"""`make bench`: real-time step time (in-process, p50 / p99 / max over a whole recording,
+streamed PASSES times) beside the input's real-time budget, and `mocaptk stream --replay --fast` throughput
 through the pipes."""
 
 from __future__ import annotations
@@ -22,16 +22,24 @@ from mocaptk.realtime import RealtimeRetargeter  # noqa: E402
 DATA = ROOT.parent / "shared" / "data" / "c3d"
 
 
+PASSES = 5  # each recording is streamed this many times (a fresh retargeter each time)
+
+
 def _steps(robot, m, name) -> None:
-    rt = RealtimeRetargeter(robot, m.labels, m.rate)
-    ts = []
-    for i in range(m.n_frames):
-        t0 = time.perf_counter()
-        rt.step(float(m.time[i]), m.positions[i])
-        ts.append(time.perf_counter() - t0)
-    us = np.array(ts[1:]) * 1e6
-    print(f"  {name:34s} {m.n_markers:3d} points: p50 {np.percentile(us, 50):6.0f} us, "
-          f"p99 {np.percentile(us, 99):6.0f} us, max {us.max():6.0f} us; budget "
+    us = []
+    for _ in range(PASSES):
+        rt = RealtimeRetargeter(robot, m.labels, m.rate, space=m.space)
+        ts = []
+        for i in range(m.n_frames):
+            t0 = time.perf_counter()
+            rt.step(float(m.time[i]), m.positions[i])
+            ts.append(time.perf_counter() - t0)
+        us += ts[1:]  # the first frame primes the filters
+    us = np.array(us) * 1e6
+    gaps = np.isnan(m.positions[:, rt.keep]).any(axis=(1, 2)).mean()
+    print(f"  {name:34s} {m.n_markers:3d} points ({100 * gaps:2.0f} % of frames with a "
+          f"used one missing): p50 {np.percentile(us, 50):5.0f} us, p99 "
+          f"{np.percentile(us, 99):5.0f} us, max {us.max():6.0f} us; budget "
           f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz (goal p99 250 us)")
 
 
@@ -47,6 +55,9 @@ def main() -> None:
                  ROOT.parent / "shared" / "data" / "mediapipe" / "2dto3d_pose_world_data.json"):
         m = read_markers(path)
         _steps("pepper", m, path.name)
+    print("Real-time step (NAO from MediaPipe world landmarks, in-process)")
+    m = read_markers(ROOT / "sample_data" / "arm_head_exercise.mediapipe.json")
+    _steps("nao", m, "arm_head_exercise.mediapipe.json")
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, str(ROOT / "cli.py"), "stream", "--replay",
                         str(DATA / "pycgm_Movement_trial.c3d"), "--fast"],
