@@ -97,12 +97,25 @@ def sub2(w1, w2, c12, n, nn, p, q):
     g2 = ((px * px + py * py + pz * pz) - alpha ** 2 - beta ** 2 - 2 * alpha * beta * c12) / nn
     g = _sqrt(g2) if g2 > 0.0 else (_NAN if _isnan(g2) else 0.0)
     bx, by, bz = alpha * w1x + beta * w2x, alpha * w1y + beta * w2y, alpha * w1z + beta * w2z
-    c = (bx + g * nx, by + g * ny, bz + g * nz)
-    c_ = (bx - g * nx, by - g * ny, bz - g * nz)
+    # the angles of sub1(w1, c, q) and sub1(w2, p, c) for c = base +- g n: the
+    # projections of q on w1's plane and of p on w2's plane are shared by both
+    dq = w1x * qx + w1y * qy + w1z * qz
+    qpx, qpy, qpz = qx - dq * w1x, qy - dq * w1y, qz - dq * w1z
+    dp = w2x * px + w2y * py + w2z * pz
+    ppx, ppy, ppz = px - dp * w2x, py - dp * w2y, pz - dp * w2z
+    kx, ky, kz = w2y * ppz - w2z * ppy, w2z * ppx - w2x * ppz, w2x * ppy - w2y * ppx
+    a1, a2 = [], []
+    for sg in (g, -g):
+        cx, cy, cz = bx + sg * nx, by + sg * ny, bz + sg * nz
+        d = w1x * cx + w1y * cy + w1z * cz
+        ax, ay, az = cx - d * w1x, cy - d * w1y, cz - d * w1z
+        a1.append(_atan2((w1y * az - w1z * ay) * qpx + (w1z * ax - w1x * az) * qpy
+                         + (w1x * ay - w1y * ax) * qpz, ax * qpx + ay * qpy + az * qpz))
+        d = w2x * cx + w2y * cy + w2z * cz
+        ex, ey, ez = cx - d * w2x, cy - d * w2y, cz - d * w2z
+        a2.append(_atan2(kx * ex + ky * ey + kz * ez, ppx * ex + ppy * ey + ppz * ez))
     cx, cy, cz = w1y * qz - w1z * qy, w1z * qx - w1x * qz, w1x * qy - w1y * qx
-    return ((sub1_angle(w1, c, q), sub1_angle(w1, c_, q)),
-            (sub1_angle(w2, p, c), sub1_angle(w2, p, c_)),
-            _sqrt(cx * cx + cy * cy + cz * cz))
+    return a1, a2, _sqrt(cx * cx + cy * cy + cz * cz)
 
 
 def violation1(a, j):
