@@ -52,33 +52,23 @@ def wrap(a, centre):
     return centre + (a - centre + math.pi) % _TWO_PI - math.pi
 
 
+def plane(w, v):
+    """``v`` minus its component along the unit axis ``w``."""
+    d = w[0] * v[0] + w[1] * v[1] + w[2] * v[2]
+    return (v[0] - d * w[0], v[1] - d * w[1], v[2] - d * w[2])
+
+
 def sub1(w, p, q):
     """:func:`.subproblems.sub1`: (angle, conditioning)."""
-    wx, wy, wz = w
-    px, py, pz = p
-    qx, qy, qz = q
-    dp = wx * px + wy * py + wz * pz
-    dq = wx * qx + wy * qy + wz * qz
-    ax, ay, az = px - dp * wx, py - dp * wy, pz - dp * wz
-    bx, by, bz = qx - dq * wx, qy - dq * wy, qz - dq * wz
-    a = _atan2((wy * az - wz * ay) * bx + (wz * ax - wx * az) * by + (wx * ay - wy * ax) * bz,
-               ax * bx + ay * by + az * bz)
-    na = _sqrt(ax * ax + ay * ay + az * az)
-    nb = _sqrt(bx * bx + by * by + bz * bz)
-    return a, (na if na < nb or _isnan(na) else nb)
+    a, b = plane(w, p), plane(w, q)
+    na, nb = norm(a), norm(b)
+    return _atan2(dot(cross(w, a), b), dot(a, b)), (na if na < nb or _isnan(na) else nb)
 
 
 def sub1_angle(w, p, q):
     """The angle of :func:`sub1` alone."""
-    wx, wy, wz = w
-    px, py, pz = p
-    qx, qy, qz = q
-    dp = wx * px + wy * py + wz * pz
-    dq = wx * qx + wy * qy + wz * qz
-    ax, ay, az = px - dp * wx, py - dp * wy, pz - dp * wz
-    bx, by, bz = qx - dq * wx, qy - dq * wy, qz - dq * wz
-    return _atan2((wy * az - wz * ay) * bx + (wz * ax - wx * az) * by + (wx * ay - wy * ax) * bz,
-                  ax * bx + ay * by + az * bz)
+    a, b = plane(w, p), plane(w, q)
+    return _atan2(dot(cross(w, a), b), dot(a, b))
 
 
 def sub2(w1, w2, c12, n, nn, p, q):
