@@ -67,3 +67,32 @@ def test_bad_frame_shape_is_refused():
     f = CausalFiller(["A", "B"], 100.0, markerset=None)
     with pytest.raises(DataError, match=r"\(2, 3\)"):
         f.step(np.zeros((3, 3)))
+
+
+def test_the_whole_frame_path_equals_the_general_one():
+    """The cheap path for whole frames must do exactly what the general step does."""
+
+    class General(CausalFiller):
+        def step(self, frame):
+            self._steady = False  # never take the whole-frame path
+            return super().step(frame)
+
+    m = gappy_sample()
+    fast, slow = CausalFiller(m.labels, m.rate), General(m.labels, m.rate)
+    used = 0
+    for x in m.positions:
+        used += fast._steady and bool(np.isfinite(x).all())
+        np.testing.assert_array_equal(fast.step(x), slow.step(x))
+        np.testing.assert_array_equal(fast.filled, slow.filled)
+    assert used > m.n_frames // 3  # the cheap path was taken
+
+
+def test_a_subset_filler_gives_the_full_fillers_output_for_its_markers():
+    m = gappy_sample()
+    full = CausalFiller(m.labels, m.rate)
+    want = [m.labels.index(s) for s in ("LELB", "LWRA", "RFIN")]
+    sub, keep = full.subset(want)
+    assert set(want) <= set(keep) and len(keep) < m.n_markers
+    where = [list(keep).index(i) for i in want]
+    for x in m.positions:
+        np.testing.assert_array_equal(sub.step(x[keep])[where], full.step(x)[want])

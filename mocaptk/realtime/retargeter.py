@@ -1,11 +1,13 @@
 """Real-time retargeting: one frame in, one safe robot command out (paper 001's real-time
 approach; the off-line pipeline's stages with nothing that looks ahead).
 
-Per frame: the causal gap filler (:class:`~mocaptk.rebuild.CausalFiller`), the
-frame-chain IK for the arms (an angle undefined at a singular pose is held from the last
-frame), the causal moving average with its state carried, cosine range scaling from the
-human range table, the forward Pollard filter (starting at rest), the position guard,
-then one ruckig tracking step at the output rate (jerk-limited; positions clamped
+Per frame: the causal gap filler (:class:`~mocaptk.rebuild.CausalFiller`, kept to the
+markers the angles use and their rigid donors), the joint angles (the frame-chain IK for
+arms, Pepper's and NAO's vector-angle methods; each in plain floats, see
+:mod:`mocaptk.ik.frame_math`; an angle undefined at a singular pose is held from the
+last frame), the causal moving average with its state carried, cosine range scaling from
+the human range table, the forward Pollard filter (starting at rest), the position
+guard, then one ruckig tracking step at the output rate (jerk-limited; positions clamped
 outside ruckig, which ignores them).
 
 Late frames (not newer than the last one accepted), duplicates and frames in which the IK
