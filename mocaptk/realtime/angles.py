@@ -44,9 +44,9 @@ class ArmAngles:
     def __init__(self, robot, labels, limits, *, arm="both", shoulder_offset=0.0,
                  elbow_width=0.0, singular_deg=SINGULAR_DEG):
         self.sides = ("left", "right") if arm == "both" else (arm,)
-        self.chains = [frame_chain(arm_chain(robot, s, limits=limits)) for s in self.sides]
-        self.names = tuple(j for s in self.sides for j in arm_chain(robot, s,
-                                                                    limits=limits).joints)
+        chains = [arm_chain(robot, s, limits=limits) for s in self.sides]
+        self.chains = [frame_chain(c) for c in chains]
+        self.names = tuple(j for c in chains for j in c.joints)
         need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
         self.col, missing = marker_columns(labels, need)
         if missing:
@@ -73,6 +73,57 @@ class ArmAngles:
         return [np.array(out)]
 
 
+class InitialPose:
+    """The initial pose, as the off-line template (``pepper._template``): the median of
+    the first ``n`` finite values of each measure. Frames are kept until every measure
+    has its ``n`` values; then they are handed back, to be turned into angles in order."""
+
+    def __init__(self, n: int, keys):
+        self.n = n
+        self.firsts = {k: [] for k in keys}
+        self.frames: list = []
+        self.template: dict | None = {} if not self.firsts or n == 0 else None
+
+    def add(self, frame, values: dict) -> list:
+        """Keep ``frame`` (with its measures ``values``); return the kept frames once the
+        template is complete (then :attr:`template` is set), else []."""
+        self.frames.append(frame)
+        for k, v in values.items():
+            if math.isfinite(v) and len(self.firsts[k]) < self.n:
+                self.firsts[k].append(v)
+        if any(len(v) < self.n for v in self.firsts.values()):
+            return []
+        self.template = {k: float(np.median(v)) for k, v in self.firsts.items()}
+        out, self.frames = self.frames, []
+        return out
+
+
+def _arms4(robot, limits):
+    """The body-axes matrix (rows) and each side's (joints, :class:`Arm4`) of a
+    pitch-roll-yaw-roll-armed robot (Pepper, NAO)."""
+    R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
+                       f"robot {robot.name!r} retarget.toml [body] axes")
+    arms = []
+    for side in ("left", "right"):
+        joints, axes, p_u, p_f = arm4_geometry(robot, side)
+        lim = limits.select(joints)
+        arms.append((joints, arm4(axes, p_u, p_f, lim.lower, lim.upper)))
+    return tuple(tuple(float(x) for x in r) for r in R_bt), arms
+
+
+def _arm4_angles(arms, R_bt, segments, prev, singular_deg) -> list:
+    """Both arms' angles from their (upper arm, forearm) body-frame vectors; ``prev``
+    (a list per arm) is updated with each arm's last finite angles."""
+    out = []
+    for k, ((_, arm), (u, f)) in enumerate(zip(arms, segments)):
+        q = solve_arm4_frame(arm, mat_vec(R_bt, unit(u)), mat_vec(R_bt, unit(f)), prev[k],
+                             singular_deg)
+        if all(map(math.isfinite, q)):
+            prev[k] = q
+        out += q
+    return out
+
+
 class PepperAngles:
     """Pepper's 12 angles from MediaPipe landmarks (33, 3), one frame at a time, by the
     per-frame (plain float) versions of the off-line steps. ``space`` ``"world"``
@@ -97,23 +148,12 @@ class PepperAngles:
                             "give image_size (--image-size W H) to make them pixels")
         self.space = space
         self.scale = tuple(map(float, image_size[:2])) if space == "image" else (1.0, 1.0)
-        self.keys = IMAGE_TEMPLATE if space != "world" else ("elev", "roll", "pitch")
         self.col = {n: column[n] for n in self.LANDMARKS}
-        R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
-                           f"robot {robot.name!r} retarget.toml [body] axes")
-        self.R_bt = tuple(tuple(float(x) for x in r) for r in R_bt)
-        geo = [arm4_geometry(robot, s) for s in ("left", "right")]
-        self.arms = []
-        for joints, axes, p_u, p_f in geo:
-            lim = limits.select(joints)
-            self.arms.append(arm4(axes, p_u, p_f, lim.lower, lim.upper))
-        self.names = tuple(j for g in geo for j in g[0]) + tuple(
+        self.R_bt, self.arms = _arms4(robot, limits)
+        self.names = tuple(j for joints, _ in self.arms for j in joints) + tuple(
             robot.retarget["head"]["joints"]) + tuple(robot.retarget["hip"]["joints"])
-        self.rate = rate
-        self.n_template = max(1, round(TEMPLATE_SECONDS * rate))
-        self.buffer: list = []
-        self.firsts: dict = {k: [] for k in self.keys}  # the first finite values of each
-        self.template = None
+        self.pose = InitialPose(max(1, round(TEMPLATE_SECONDS * rate)),
+                                IMAGE_TEMPLATE if space != "world" else ("elev", "roll", "pitch"))
         self.singular_deg = singular_deg
         self.prev = [None, None]
 
@@ -124,7 +164,7 @@ class PepperAngles:
         return image_raw(rows, self.col, self.scale)
 
     def _angles(self, r):
-        t = self.template
+        t = self.pose.template
         if self.space == "world":
             seg = r["seg"]
             rest = [r["yaw"], t["elev"] - r["elev"], r["roll"] - t["roll"],
@@ -132,33 +172,16 @@ class PepperAngles:
         else:
             parts = image_parts_frame(r, t)
             seg, rest = parts["seg"], [*parts["head"], *parts["hip"]]
-        out = []
-        for k, (arm, (u, f)) in enumerate(zip(self.arms, seg.values())):
-            q = solve_arm4_frame(arm, mat_vec(self.R_bt, unit(u)), mat_vec(self.R_bt, unit(f)),
-                                 self.prev[k], self.singular_deg)
-            if all(map(math.isfinite, q)):
-                self.prev[k] = q
-            out += q
+        out = _arm4_angles(self.arms, self.R_bt, seg.values(), self.prev, self.singular_deg)
         out += rest
         return np.array(out) if all(map(math.isfinite, out)) else None
 
     def push(self, x: np.ndarray) -> list:
         r = self._raw(x)
-        if self.template is None:
-            # the initial pose: the median of the first n finite values of each measure,
-            # as the off-line template; no angles until every one is known
-            self.buffer.append(r)
+        if self.pose.template is None:  # no angles until the initial pose is known
             values = (image_template_values(r) if self.space != "world" else
-                      {k: r[k] for k in self.keys})
-            for k, v in values.items():
-                if math.isfinite(v) and len(self.firsts[k]) < self.n_template:
-                    self.firsts[k].append(v)
-            if any(len(v) < self.n_template for v in self.firsts.values()):
-                return []
-            self.template = {k: float(np.median(v)) for k, v in self.firsts.items()}
-            out = [self._angles(b) for b in self.buffer]
-            self.buffer = []
-            return out
+                      {k: r[k] for k in ("elev", "roll", "pitch")})
+            return [self._angles(b) for b in self.pose.add(r, values)]
         return [self._angles(r)]
 
 
@@ -178,29 +201,20 @@ class NaoAngles:
             raise DataError(f"NAO's angles need {', '.join(missing)}, not among "
                             f"{', '.join(labels)}")
         self.col = {n: column[n.upper()] for n in need}
-        R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
-                           f"robot {robot.name!r} retarget.toml [body] axes")
-        self.R_bt = tuple(tuple(float(x) for x in r) for r in R_bt)
-        self.arms, parts = [], {}
-        for side in ("left", "right"):
-            joints, axes, p_u, p_f = arm4_geometry(robot, side)
-            lim = limits.select(joints)
-            self.arms.append((joints, arm4(axes, p_u, p_f, lim.lower, lim.upper)))
-            parts[side] = tuple(robot.retarget["legs"][side]["joints"])
-        self.legs = parts
+        self.R_bt, self.arms = _arms4(robot, limits)
+        self.legs = {side: tuple(robot.retarget["legs"][side]["joints"])
+                     for side in ("left", "right")}
         self.zero = tuple(robot.retarget["zero"]["joints"])
         self.tied = dict(robot.retarget.get("tied", {}))
         have = {"HeadYaw", "HeadPitch", *self.zero, *self.tied}
         for joints, _ in self.arms:
             have.update(joints)
-        for joints in parts.values():
+        for joints in self.legs.values():
             have.update(joints)
         self.names = tuple(j for j in robot.joint_names if j in have)
-        self.rate = rate
-        self.n_template = max(1, round(TEMPLATE_SECONDS * rate)) if self.space == "world" else 0
-        self.buffer: list = []
-        self.firsts: list = []
-        self.base = None if self.space == "world" else 0.0
+        # from landmarks HeadPitch is read against the initial pose's nose elevation
+        self.pose = InitialPose(max(1, round(TEMPLATE_SECONDS * rate)),
+                                ("elev",) if self.space == "world" else ())
         self.singular_deg = singular_deg
         self.prev = [None, None]
 
@@ -211,14 +225,12 @@ class NaoAngles:
 
     def _angles(self, raw):
         p, F, (yaw, elev) = raw
-        q = {"HeadYaw": yaw, "HeadPitch": self.base - elev}
-        for k, ((joints, arm), s) in enumerate(zip(self.arms, ("l", "r"))):
-            u = mat_vec(self.R_bt, unit(in_frame(F, diff(p[s + "elb"], p[s + "sho"]))))
-            f = mat_vec(self.R_bt, unit(in_frame(F, diff(p[s + "wri"], p[s + "elb"]))))
-            qa = solve_arm4_frame(arm, u, f, self.prev[k], self.singular_deg)
-            if all(map(math.isfinite, qa)):
-                self.prev[k] = qa
-            q.update(zip(joints, qa))
+        q = {"HeadYaw": yaw, "HeadPitch": self.pose.template.get("elev", 0.0) - elev}
+        seg = [(in_frame(F, diff(p[s + "elb"], p[s + "sho"])),
+                in_frame(F, diff(p[s + "wri"], p[s + "elb"]))) for s in ("l", "r")]
+        angles = _arm4_angles(self.arms, self.R_bt, seg, self.prev, self.singular_deg)
+        for k, (joints, _) in enumerate(self.arms):
+            q.update(zip(joints, angles[4 * k:4 * k + 4]))
         for side, s in (("left", "l"), ("right", "r")):
             q.update(zip(self.legs[side], leg_frame(F, *(p[s + n] for n in (
                 "hip", "kne", "ank", "hee", "toe")))))
@@ -231,15 +243,6 @@ class NaoAngles:
 
     def push(self, x: np.ndarray) -> list:
         raw = self._raw(x)
-        if self.base is None:  # the initial pose's nose elevation, as the off-line template
-            self.buffer.append(raw)
-            elev = raw[2][1]
-            if math.isfinite(elev) and len(self.firsts) < self.n_template:
-                self.firsts.append(elev)
-            if len(self.firsts) < self.n_template:
-                return []
-            self.base = float(np.median(self.firsts))
-            out = [self._angles(b) for b in self.buffer]
-            self.buffer = []
-            return out
+        if self.pose.template is None:
+            return [self._angles(b) for b in self.pose.add(raw, {"elev": raw[2][1]})]
         return [self._angles(raw)]
