@@ -30,6 +30,23 @@ def quiet(path):
         return read_markers(path)
 
 
+def offline_causal(ik, robot):
+    """The off-line pipeline with the real-time settings: causal moving average, cosine
+    scaling, forward Pollard filter, guard."""
+    lim = robot.limits()
+    assert np.isfinite(ik.positions).all()
+    return guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), robot, lim), lim,
+                         direction="forward"), lim).positions
+
+
+def stream_all(rt, m):
+    """Every command of ``rt`` fed ``m`` frame by frame."""
+    commands = []
+    for i in range(m.n_frames):
+        commands += rt.step(float(m.time[i]), m.positions[i])
+    return commands
+
+
 def test_streaming_equals_the_offline_pipeline_with_causal_settings():
     m = quiet(C3D / "pycgm_Movement_trial.c3d")
     rt = RealtimeRetargeter(ICUB, m.labels, m.rate)
@@ -37,12 +54,8 @@ def test_streaming_equals_the_offline_pipeline_with_causal_settings():
     for i in range(m.n_frames):
         rt.step(float(m.time[i]), m.positions[i])
         targets.append(rt.target.copy())
-    lim = ICUB.limits()
     ik = arm_angles(fill_causal(m), ICUB, causal=True)
-    assert np.isfinite(ik.positions).all()
-    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), ICUB, lim),
-                            lim, direction="forward"), lim)
-    np.testing.assert_allclose(np.array(targets), offline.positions, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(targets), offline_causal(ik, ICUB), rtol=0, atol=1e-12)
 
 
 def within_limits(commands, lim, dt):
@@ -143,15 +156,10 @@ def test_pepper_streaming_from_landmarks_equals_the_offline_causal_pipeline(spac
     pepper = load_robot("pepper")
     rt = RealtimeRetargeter(pepper, m.labels, m.rate, record=True, space=space,
                             image_size=size)
-    commands = []
-    for i in range(m.n_frames):
-        commands += rt.step(float(m.time[i]), m.positions[i])
-    lim = pepper.limits()
+    commands = stream_all(rt, m)
     ik = pepper_angles(fill_causal(m), pepper, causal=True, image_size=size)
-    assert np.isfinite(ik.positions).all()
-    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), pepper, lim),
-                            lim, direction="forward"), lim)
-    np.testing.assert_allclose(np.array(rt.targets), offline.positions, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(np.array(rt.targets), offline_causal(ik, pepper), rtol=0,
+                               atol=1e-12)
     within_limits(commands, rt.limits, rt.dt_out)
     # the first half second calibrates the initial pose: the robot holds its home
     assert len(commands) == m.n_frames
@@ -202,14 +210,10 @@ def test_nao_streaming_equals_the_offline_causal_pipeline(source):
     m = m.replace(rate=1.0 / float(np.median(np.diff(m.time))))
     nao = load_robot("nao")
     rt = RealtimeRetargeter(nao, m.labels, m.rate, record=True, space=m.space)
-    commands = []
-    for i in range(m.n_frames):
-        commands += rt.step(float(m.time[i]), m.positions[i])
-    lim = nao.limits()
+    commands = stream_all(rt, m)
     ik = nao_angles(fill_causal(m), nao, causal=True)
-    assert np.isfinite(ik.positions).all() and rt.names == ik.joint_names
-    offline = guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), nao, lim),
-                            lim, direction="forward"), lim)
-    np.testing.assert_allclose(np.array(rt.targets), offline.positions, rtol=0, atol=1e-12)
+    assert rt.names == ik.joint_names
+    np.testing.assert_allclose(np.array(rt.targets), offline_causal(ik, nao), rtol=0,
+                               atol=1e-12)
     within_limits(commands, rt.limits, rt.dt_out)
     assert len(commands) == m.n_frames
