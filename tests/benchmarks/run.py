@@ -125,7 +125,6 @@ if __name__ == "__main__":
     print()
     import ik
     import pipeline
-    import stream
     import viz
 
     ik.main()
@@ -133,5 +132,9 @@ if __name__ == "__main__":
     pipeline.main()
     print()
     viz.main()
-    print()
-    stream.main()
+    print(flush=True)
+    # the real-time step in a process of its own, as `mocaptk stream` runs: the heap the
+    # benchmarks above leave behind would time the garbage collector, not the step
+    import subprocess
+
+    subprocess.run([sys.executable, str(Path(__file__).with_name("stream.py"))], check=True)
