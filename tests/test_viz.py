@@ -192,3 +192,33 @@ def test_headless_viewer_renders_the_blueprint(wave_run, tmp_path):
     assert {n for c, n in kinds if c == "TimeSeries"} == set(result.ik.joint_names)
     problems = [r for v in state.views for r in v.reports]
     assert problems == [], problems  # no visualiser errors or warnings in any view
+
+
+def test_stream_log_writes_as_the_stream_runs(tmp_path):
+    from rerun.chunk import RrdReader
+
+    from mocaptk.viz import StreamLog
+
+    icub = load_robot("icub")
+    names = list(icub.limits().joint_names[:4])
+    path = tmp_path / "live.rrd"
+
+    def rows(p):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a file still being written has no footer
+            return sum(c.to_record_batch().num_rows for c in RrdReader(str(p)).stream()
+                       if c.entity_path == f"/joints/streamed/{names[0]}" and not c.is_static)
+
+    log = StreamLog(icub, names, path=path, every=0.5)
+    for k in range(120):
+        log.add({"t": 0.01 * k, "q": np.full(4, 0.01 * k)})
+    log.rec.rec.flush()
+    part = path.with_name(path.name + ".part")
+    assert rows(part) == 102  # two batches of 0.5 s are on disk before the end
+    log.close()
+    assert not part.exists() and rows(path) == 120
+    # a stream that fails leaves nothing behind
+    with pytest.raises(RuntimeError), StreamLog(icub, names, path=tmp_path / "x.rrd") as log:
+        log.add({"t": 0.0, "q": np.zeros(4)})
+        raise RuntimeError("input died")
+    assert not list(tmp_path.glob("x.rrd*"))

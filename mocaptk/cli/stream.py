@@ -7,7 +7,8 @@ landmarks, or image landmarks with ``--space image --image-size W H``; an empty 
 null: no detection). Output, one line per command, flushed:
 ``{"t": seconds, "q": {joint: rad}, "qd": {joint: rad/s}}``. A malformed line is reported
 on standard error with its number and skipped. ``--replay FILE`` feeds a recording at its
-own rate (``--fast``: as fast as possible) instead of standard input.
+own rate (``--fast``: as fast as possible) instead of standard input. ``--rrd FILE`` logs
+the commands to Rerun as the stream runs; Ctrl-C ends the stream and completes it.
 """
 
 from __future__ import annotations
@@ -46,22 +47,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="the video's size in pixels, for normalised image landmarks")
     p.add_argument("--replay", metavar="FILE", help="feed this recording instead of stdin")
     p.add_argument("--fast", action="store_true", help="with --replay: no waiting")
-    p.add_argument("--rrd", metavar="FILE", help="also save the commands (and the robot "
-                                                 "moving) as a Rerun recording at the end")
+    p.add_argument("--rrd", metavar="FILE", help="also log the commands (and the robot "
+                                                 "moving) to a Rerun recording as it runs")
     p.add_argument("--force", action="store_true", help="overwrite an existing --rrd")
-
-
-def _save_rrd(path, rt, commands) -> None:
-    """The streamed commands as a Rerun recording (stage ``streamed``, robot time)."""
-    from ..trajectory import JointTrajectory
-    from ..viz import log_trajectory
-
-    if not commands:
-        return
-    traj = JointTrajectory(np.array([c["q"] for c in commands]), rt.names,
-                           np.array([c["t"] for c in commands]), rt.robot.name)
-    log_trajectory(traj, rt.robot, path=path, stage="streamed")
-    print(f"wrote {path}", file=sys.stderr)
 
 
 def _command(names, c) -> str:
@@ -97,39 +85,44 @@ def _frame(obj: dict, labels, source: str) -> np.ndarray:
 def run(args: argparse.Namespace) -> int:
     from ..realtime import RealtimeRetargeter
 
-    out = sys.stdout
     if args.rrd:
         from ..io.atomic import check_output
 
         check_output(args.rrd, inputs=[args.replay], force=args.force)
-    kept: list = []  # commands kept for --rrd
-    if args.replay:
-        from ..io import read_markers
+    out = _Output(args.rrd)
+    try:
+        if args.replay:
+            from ..io import read_markers
 
-        m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
-        rt = RealtimeRetargeter(args.robot, m.labels, m.rate, arm=args.arm,
-                                rate_out=args.rate_out, image_size=args.image_size,
-                                space=m.space)
-        start = time.perf_counter()
-        n = 0
-        for i in range(m.n_frames):
-            if not args.fast:
-                wait = (m.time[i] - m.time[0]) - (time.perf_counter() - start)
-                if wait > 0:
-                    time.sleep(wait)
-            for c in rt.step(float(m.time[i]), m.positions[i]):
-                out.write(_command(rt.names, c) + "\n")
-                n += 1
-                if args.rrd:
-                    kept.append(c)
-            out.flush()
-        elapsed = time.perf_counter() - start
-        print(f"stream: {m.n_frames} frames in {elapsed:.2f} s "
-              f"({m.n_frames / max(elapsed, 1e-9):.0f} frames/s), {n} commands",
-              file=sys.stderr)
-        if args.rrd:
-            _save_rrd(args.rrd, rt, kept)
-        return 0
+            m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
+            rt = RealtimeRetargeter(args.robot, m.labels, m.rate, arm=args.arm,
+                                    rate_out=args.rate_out, image_size=args.image_size,
+                                    space=m.space)
+            start = time.perf_counter()
+            for i in range(m.n_frames):
+                if not args.fast:
+                    wait = (m.time[i] - m.time[0]) - (time.perf_counter() - start)
+                    if wait > 0:
+                        time.sleep(wait)
+                out.write(rt, rt.step(float(m.time[i]), m.positions[i]))
+            elapsed = time.perf_counter() - start
+            print(f"stream: {m.n_frames} frames in {elapsed:.2f} s "
+                  f"({m.n_frames / max(elapsed, 1e-9):.0f} frames/s), {out.n} commands",
+                  file=sys.stderr)
+        else:
+            _stdin(args, out)
+    except KeyboardInterrupt:  # the usual end of a live stream: finish what was logged
+        print("stream: interrupted", file=sys.stderr)
+    except BaseException:
+        out.abort()  # no half-written recording
+        raise
+    out.close()
+    return 0
+
+
+def _stdin(args, out) -> None:
+    from ..realtime import RealtimeRetargeter
+
     scale = _SCALE[args.units]
     labels = args.labels.split(",") if args.labels else None
     if args.source == "landmarks":
@@ -157,11 +150,33 @@ def run(args: argparse.Namespace) -> int:
         except (ValueError, KeyError, TypeError) as exc:
             print(f"mocaptk: warning: stdin line {lineno}: {exc}; skipped", file=sys.stderr)
             continue
-        for c in rt.step(t, frame):
-            out.write(_command(rt.names, c) + "\n")
-            if args.rrd:
-                kept.append(c)
-        out.flush()
-    if args.rrd and rt is not None:
-        _save_rrd(args.rrd, rt, kept)
-    return 0
+        out.write(rt, rt.step(t, frame))
+
+
+class _Output:
+    """Commands to standard output (a line each, flushed per frame) and, with ``--rrd``,
+    to a Rerun recording as the stream runs (:class:`~mocaptk.viz.StreamLog`)."""
+
+    def __init__(self, rrd):
+        self.rrd, self.log, self.n = rrd, None, 0
+
+    def write(self, rt, commands) -> None:
+        for c in commands:
+            sys.stdout.write(_command(rt.names, c) + "\n")
+            self.n += 1
+            if self.rrd:
+                if self.log is None:
+                    from ..viz import StreamLog
+
+                    self.log = StreamLog(rt.robot, rt.names, path=self.rrd)
+                self.log.add(c)
+        sys.stdout.flush()
+
+    def close(self) -> None:
+        if self.log is not None:
+            self.log.close()
+            print(f"wrote {self.rrd}", file=sys.stderr)
+
+    def abort(self) -> None:
+        if self.log is not None:
+            self.log.abort()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import numpy as np
+
 from .rerun_log import STAGES, Recording
 
 
@@ -47,6 +49,66 @@ def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", mark
     return rec.path
 
 
+class StreamLog:
+    """A real-time stream's commands logged to Rerun as they come (stage ``streamed``
+    and the robot moving), a batch every ``every`` seconds of stream time; the recording
+    is complete (footer, blueprint, renamed into place) at :meth:`close`.
+
+    >>> with StreamLog(robot, names, path="stream.rrd") as log:   # doctest: +SKIP
+    ...     for command in commands:
+    ...         log.add(command)
+    """
+
+    def __init__(self, robot, names, *, path=None, spawn=False, every: float = 0.5):
+        self.robot, self.names, self.every = robot, tuple(names), float(every)
+        self.rec = Recording(path, spawn=spawn)
+        self.pending: list = []
+        self.count = 0
+        self.span = None  # (first, last) command time
+
+    def add(self, command: dict) -> None:
+        """One command ``{"t", "q", ...}`` (``q`` in :attr:`names` order)."""
+        self.pending.append(command)
+        if command["t"] - self.pending[0]["t"] >= self.every:
+            self.flush()
+
+    def flush(self) -> None:
+        """Log the commands not yet logged."""
+        from ..trajectory import JointTrajectory
+
+        if not self.pending:
+            return
+        t = np.array([c["t"] for c in self.pending])
+        traj = JointTrajectory(np.array([c["q"] for c in self.pending]), self.names, t,
+                               self.robot.name)
+        self.rec.joints_stage(traj, "streamed")
+        self.rec.robot(self.robot, traj)
+        self.span = (t[0] if self.span is None else self.span[0], t[-1])
+        self.count += len(self.pending)
+        self.pending = []
+
+    def close(self):
+        """Log what is left, the limits, and write the recording."""
+        self.flush()
+        if self.span is not None:
+            self.rec.limits(self.robot.limits(), self.names, np.array(self.span))
+        return self.rec.close()
+
+    def abort(self) -> None:
+        """Drop the recording (nothing half-written is left)."""
+        self.rec.__exit__(RuntimeError, None, None)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if kind is None:
+            self.close()
+        else:
+            self.abort()
+        return False
+
+
 def _markerset(markers, spec, resolve):
     try:
         return resolve(spec, markers.labels)
@@ -54,4 +116,4 @@ def _markerset(markers, spec, resolve):
         return None
 
 
-__all__ = ["STAGES", "Recording", "log_markers", "log_retarget", "log_trajectory"]
+__all__ = ["STAGES", "Recording", "StreamLog", "log_markers", "log_retarget", "log_trajectory"]

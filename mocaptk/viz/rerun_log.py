@@ -81,6 +81,7 @@ class Recording:
         self.joints: list[str] = []
         self.stages: list[str] = []
         self.has_robot = False
+        self._links = None  # the robot's link tree, once logged
         self.rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
     # ------------------------------------------------------------ markers
@@ -170,15 +171,17 @@ class Recording:
     # ------------------------------------------------------------ joints
     def joints_stage(self, traj: JointTrajectory, stage: str) -> None:
         """One stage's joint angles on the capture clock (``retimed``: on the robot's).
-        Every joint of the stage goes in one Arrow batch (one entity per joint)."""
+        Every joint of the stage goes in one Arrow batch (one entity per joint). Calling it
+        again with later samples of the same stage appends them (a stream)."""
+        ents = [f"/joints/{stage}/{name}" for name in traj.joint_names]
         if stage not in self.stages:
             self.stages.append(stage)
+            colour = STAGE_COLOURS.get(stage, (255, 255, 255))
+            self._static(ents, self.rr.SeriesLines(colors=[colour], names=[stage],
+                                                   widths=[1.5]))
         for j in traj.joint_names:
             if j not in self.joints:
                 self.joints.append(j)
-        ents = [f"/joints/{stage}/{name}" for name in traj.joint_names]
-        colour = STAGE_COLOURS.get(stage, (255, 255, 255))
-        self._static(ents, self.rr.SeriesLines(colors=[colour], names=[stage], widths=[1.5]))
         if stage == "retimed":
             self._retimed(traj, ents)
             return
@@ -264,7 +267,8 @@ class Recording:
         kinematics; a point at each joint and a segment to each child draw the links.
         ROBOT_RATE poses per second of capture. A re-timed trajectory is sampled at capture
         instants (through its ``source_time``) and logged on both ``time`` and
-        ``robot_time``."""
+        ``robot_time``. Calling it again with a later part of a trajectory appends its
+        poses (a stream); the links are drawn once."""
         rr = self.rr
         src = traj.source_time
         body = np.isfinite(src) if src is not None else np.ones(traj.n_frames, bool)
@@ -275,9 +279,12 @@ class Recording:
         else:
             capture = np.arange(traj.time[0], traj.time[-1], 1.0 / ROBOT_RATE)
             played = None
-        links = robot_links(robot.pin_model)
+        first = self._links is None  # the links are drawn with the first poses
+        links = robot_links(robot.pin_model) if first else self._links
         driven = [(j, links[n]) for j, n in enumerate(traj.joint_names) if n in links]
         when = played if played is not None else capture
+        if len(when) == 0 or not driven:
+            return
         Q = np.stack([np.interp(when, traj.time, traj.positions[:, j]) for j, _ in driven], 1)
         pose = np.isfinite(Q).all(axis=1)  # frames without angles show no robot
         Q, capture = Q[pose], capture[pose]
@@ -285,7 +292,7 @@ class Recording:
             played = played[pose]
         moving = {link.name for _, link in driven}
         static = {}
-        for link in links.values():
+        for link in links.values() if first else ():
             static[link.path] = [rr.Points3D([[0.0, 0.0, 0.0]], labels=[link.name], radii=[0.012],
                                              colors=[ROBOT_JOINT_COLOUR], show_labels=False)]
             if link.children:
@@ -296,7 +303,9 @@ class Recording:
                 static[link.path].append(rr.Transform3D(translation=link.translation,
                                                         quaternion=link.quaternion))
         self._static_each(static)
-        self.robot_eye = _eye(robot.pin_model)
+        if first:
+            self._links = links
+            self.robot_eye = _eye(robot.pin_model)
         if self.rate is None:
             self.rate, self.t0 = ROBOT_RATE, float(capture[0])
         idx = self._capture_index(capture, extra=[rr.TimeColumn("robot_time", duration=played)]
