@@ -217,3 +217,31 @@ def test_nao_streaming_equals_the_offline_causal_pipeline(source):
                                atol=1e-12)
     within_limits(commands, rt.limits, rt.dt_out)
     assert len(commands) == m.n_frames
+
+
+def test_ctrl_c_ends_a_live_stream_and_completes_its_recording(tmp_path):
+    import signal
+    import time
+
+    from rerun.chunk import RrdReader
+
+    m = quiet(C3D / "btk_shd01.c3d")
+    rrd = tmp_path / "live.rrd"
+    proc = subprocess.Popen([sys.executable, str(ROOT / "cli.py"), "stream", "--rate", "250",
+                             "--rrd", str(rrd)], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    for i in range(100):
+        frame = {s: (None if np.isnan(p).any() else [float(a) for a in p])
+                 for s, p in zip(m.labels, m.positions[i])}
+        proc.stdin.write(json.dumps({"t": float(m.time[i]), "markers": frame}) + "\n")
+    proc.stdin.flush()
+    got = [proc.stdout.readline() for _ in range(100)]  # every frame answered ...
+    assert all(g.startswith("{") for g in got)
+    time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)  # ... and the input still open: the user stops it
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 0, err
+    assert "interrupted" in err and rrd.exists()
+    rows = sum(c.to_record_batch().num_rows for c in RrdReader(str(rrd)).stream()
+               if c.entity_path == "/joints/streamed/l_elbow" and not c.is_static)
+    assert rows == 100
