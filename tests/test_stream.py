@@ -245,3 +245,48 @@ def test_ctrl_c_ends_a_live_stream_and_completes_its_recording(tmp_path):
     rows = sum(c.to_record_batch().num_rows for c in RrdReader(str(rrd)).stream()
                if c.entity_path == "/joints/streamed/l_elbow" and not c.is_static)
     assert rows == 100
+
+
+def test_a_retarget_configuration_streams_in_its_causal_form():
+    from mocaptk import MocaptkError, MocaptkWarning
+
+    cfg = {"smooth": {"filter": "moving_average", "taps": 3},
+           "limits": {"position": "paper", "velocity": "paper"},
+           "pollard": {"ks": 0.2, "acceleration": True}, "guard": {"margin_deg": 2.0}}
+    m = quiet(C3D / "pycgm_Movement_trial.c3d")
+    rt = RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, cfg, record=True)
+    commands = stream_all(rt, m)
+    lim = ICUB.limits(position="paper", velocity="paper")
+    ik = arm_angles(fill_causal(m), ICUB, causal=True, position_limits="paper")
+    smoothed = moving_average(ik, taps=3, zero_phase=False)
+    want = guard(pollard(cosine_scale(smoothed, ICUB, lim), lim, direction="forward", ks=0.2,
+                         acceleration=True), lim, margin=np.radians(2.0)).positions
+    np.testing.assert_allclose(np.array(rt.targets), want, rtol=0, atol=1e-12)
+    within_limits(commands, rt.limits, rt.dt_out)
+    assert np.allclose(rt.limits.upper, lim.select(rt.names).upper)
+    with pytest.warns(MocaptkWarning, match="Butterworth"):
+        RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, {})
+    with pytest.raises(MocaptkError, match="human"):
+        RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, {"scale": {"human": "recording"}})
+
+
+def test_stream_cli_takes_a_retarget_configuration(tmp_path):
+    cfg = tmp_path / "rt.toml"
+    cfg.write_text('[smooth]\nfilter = "moving_average"\ntaps = 2\n'
+                   '[limits]\nposition = "paper"\n')
+    r = run_cli("--replay", C3D / "btk_shd01.c3d", "--fast", "--config", cfg)
+    assert r.returncode == 0, r.stderr
+    got = [json.loads(x) for x in r.stdout.splitlines()]
+    m = quiet(C3D / "btk_shd01.c3d")
+    rt = RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, {
+        "smooth": {"filter": "moving_average", "taps": 2}, "limits": {"position": "paper"}})
+    want = stream_all(rt, m)
+    assert len(got) == len(want)
+    np.testing.assert_allclose([list(got[-1]["q"].values())], [want[-1]["q"]], atol=1e-6)
+    assert main_error("--replay", C3D / "btk_shd01.c3d", "--config", tmp_path / "none.toml")
+
+
+def main_error(*args):
+    """The CLI refuses with one line naming the problem (exit status 2)."""
+    r = run_cli(*args)
+    return r.returncode == 2 and r.stderr.strip().startswith("mocaptk: error:")

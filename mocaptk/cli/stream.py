@@ -33,7 +33,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="a robot with arms in its retarget map, pepper or nao (default icub)")
     p.add_argument("--source", default="markers", choices=("markers", "landmarks"),
                    help="input lines carry markers (default) or 33 MediaPipe landmarks")
-    p.add_argument("--arm", default="both", choices=("left", "right", "both"))
+    p.add_argument("--arm", choices=("left", "right", "both"),
+                   help="iCub / URDF arms (default both, or the configuration's)")
+    p.add_argument("--config", action="append", default=[], metavar="TOML",
+                   help="a retarget configuration (mocaptk config init): its parameters in "
+                        "their causal form; several merge in order")
     p.add_argument("--labels", help="marker labels, comma-separated, in a fixed order "
                                     "(default: the first frame's keys)")
     p.add_argument("--rate", type=float, default=100.0, help="input frame rate, Hz")
@@ -82,9 +86,23 @@ def _frame(obj: dict, labels, source: str) -> np.ndarray:
     return frame
 
 
-def run(args: argparse.Namespace) -> int:
+def _retargeter(args, labels, rate, **options):
+    """The real-time retargeter the options ask for (``--config``: from a retarget
+    configuration; else the real-time defaults)."""
     from ..realtime import RealtimeRetargeter
 
+    common = {"rate_out": args.rate_out, "image_size": args.image_size, **options}
+    if args.config:
+        from ..pipeline import load_config
+
+        cfg = load_config(args.config)
+        if args.arm:
+            cfg["ik"]["arm"] = args.arm
+        return RealtimeRetargeter.from_config(args.robot, labels, rate, cfg, **common)
+    return RealtimeRetargeter(args.robot, labels, rate, arm=args.arm or "both", **common)
+
+
+def run(args: argparse.Namespace) -> int:
     if args.rrd:
         from ..io.atomic import check_output
 
@@ -95,9 +113,7 @@ def run(args: argparse.Namespace) -> int:
             from ..io import read_markers
 
             m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
-            rt = RealtimeRetargeter(args.robot, m.labels, m.rate, arm=args.arm,
-                                    rate_out=args.rate_out, image_size=args.image_size,
-                                    space=m.space)
+            rt = _retargeter(args, m.labels, m.rate, space=m.space)
             start = time.perf_counter()
             for i in range(m.n_frames):
                 if not args.fast:
@@ -121,8 +137,6 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _stdin(args, out) -> None:
-    from ..realtime import RealtimeRetargeter
-
     scale = _SCALE[args.units]
     labels = args.labels.split(",") if args.labels else None
     if args.source == "landmarks":
@@ -142,9 +156,7 @@ def _stdin(args, out) -> None:
                 labels = list(markers) if isinstance(markers, dict) else None
             frame = _frame(obj, labels, args.source) * scale
             if rt is None:
-                rt = RealtimeRetargeter(args.robot, labels, args.rate, arm=args.arm,
-                                        rate_out=args.rate_out, space=args.space or "world",
-                                        image_size=args.image_size)
+                rt = _retargeter(args, labels, args.rate, space=args.space or "world")
         except MocaptkError:
             raise
         except (ValueError, KeyError, TypeError) as exc:

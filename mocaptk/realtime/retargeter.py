@@ -18,14 +18,15 @@ command is never NaN and never leaves the position, velocity, acceleration or je
 from __future__ import annotations
 
 import math
+import warnings
 
 import numpy as np
 
-from ..adapt.guard import guard_bounds
+from ..adapt.guard import MARGIN, guard_bounds
 from ..adapt.pollard import KS, pollard_update
 from ..adapt.scale import cosine_map, table_ranges
 from ..adapt.smooth import MovingAverage
-from ..errors import DataError
+from ..errors import DataError, MocaptkError, MocaptkWarning
 from ..ik.arm7 import SINGULAR_DEG
 from ..rebuild import CausalFiller
 from ..timing.moves import Tracker, home_pose
@@ -51,14 +52,23 @@ class RealtimeRetargeter:
         space, image_size: The input's space: ``"world"`` (MediaPipe world landmarks,
             metres), ``"image"`` (normalised; ``image_size`` (W, H) in pixels; Pepper),
             ``"pixels"`` (Pepper) or ``"lab"`` (markers; NAO from Plug-in Gait).
+        limits: The robot's :class:`~mocaptk.robot.Limits` to respect (default: its
+            default profiles).
+        pollard, acceleration: The forward Pollard filter on (velocity-limited) and also
+            acceleration-limited.
+        guard_margin: The position guard's margin inside each end of the range [rad].
         record: Keep every adapted target in :attr:`targets` (tests, off-line checks).
+
+    :meth:`from_config` takes these from a ``mocaptk retarget`` configuration instead.
     """
 
     def __init__(self, robot, labels, rate: float, *, arm: str = "both",
                  rate_out: float | None = None, taps: int = 4, ks: float = KS,
                  scale: bool = True, shoulder_offset: float = 0.0, elbow_width: float = 0.0,
                  singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None,
-                 space: str = "world", image_size=None, record: bool = False):
+                 space: str = "world", image_size=None, limits=None, pollard: bool = True,
+                 acceleration: bool = False, guard_margin: float = MARGIN,
+                 record: bool = False):
         from ..robot import load_robot
 
         rob = load_robot(robot) if isinstance(robot, str) else robot
@@ -66,7 +76,7 @@ class RealtimeRetargeter:
         self.labels = tuple(labels)
         self.rate = float(rate)
         self.dt_out = 1.0 / float(rate_out or rate)
-        limits = rob.limits()
+        limits = limits if limits is not None else rob.limits()
 
         def angles(labels):
             if rob.name == "pepper":
@@ -89,10 +99,12 @@ class RealtimeRetargeter:
         self.scaled = np.flatnonzero(np.isfinite(b0))  # the joints with a human range
         self.cosine = (b0[self.scaled], b1[self.scaled], self.limits.lower[self.scaled],
                        self.limits.upper[self.scaled])
+        self.pollard = pollard
         self.vmax = self.limits.velocity / self.rate
+        self.amax = self.limits.acceleration / self.rate ** 2 if acceleration else None
         self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
         self.theta = None
-        self.g_lo, self.g_hi = guard_bounds(self.limits)
+        self.g_lo, self.g_hi = guard_bounds(self.limits, guard_margin)
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
@@ -111,14 +123,49 @@ class RealtimeRetargeter:
             s[self.scaled] = cosine_map(s[self.scaled], *self.cosine)
         # the forward Pollard filter (SPEC 5), from rest on the first frame; as off-line,
         # the output of frame k follows the samples up to frame k - 1
+        if not self.pollard:
+            return np.clip(s, self.g_lo, self.g_hi)
         if self.theta is None:
             self.theta, self.vF = s.copy(), np.zeros_like(s)
             self.last, self.last2 = s, s
         else:
+            a = self.amax
             self.theta, self.vF = pollard_update(self.theta, self.vF, self.last, self.last2,
-                                                 self.c1, self.c2, -self.vmax, self.vmax)
+                                                 self.c1, self.c2, -self.vmax, self.vmax,
+                                                 None if a is None else -a, a)
             self.last2, self.last = self.last, s
         return np.clip(self.theta, self.g_lo, self.g_hi)
+
+    @classmethod
+    def from_config(cls, robot, labels, rate: float, config: dict | None = None, **options):
+        """A retargeter with the parameters of a ``mocaptk retarget`` configuration
+        (:func:`~mocaptk.pipeline.load_config`), each stage in its causal form: the causal
+        filler for the rebuild, the moving average for either smoother (Butterworth's is
+        zero-phase; a warning says so), the forward Pollard filter, ruckig instead of
+        toppra. ``options`` (``rate_out``, ``space``, ...) are passed on."""
+        from ..pipeline.config import defaults, merge
+        from ..robot import load_robot
+
+        cfg = merge(defaults(), config or {}, "retarget configuration")
+        rob = load_robot(robot) if isinstance(robot, str) else robot
+        if cfg["smooth"]["filter"] == "butterworth":
+            warnings.warn("real time smooths with the causal moving average ([smooth] taps); "
+                          "the Butterworth filter is zero-phase, off-line only",
+                          MocaptkWarning, stacklevel=2)
+        if cfg["scale"]["method"] == "cosine" and cfg["scale"]["human"] != "table":
+            raise MocaptkError("real time scales from the human-range table: [scale] human "
+                               f"= {cfg['scale']['human']!r} needs the whole recording")
+        lc = cfg["limits"]
+        return cls(rob, labels, rate, arm=cfg["ik"]["arm"],
+                   taps=1 if cfg["smooth"]["filter"] == "none" else int(cfg["smooth"]["taps"]),
+                   ks=float(cfg["pollard"]["ks"]), scale=cfg["scale"]["method"] == "cosine",
+                   shoulder_offset=float(cfg["ik"]["shoulder_offset"]),
+                   elbow_width=float(cfg["ik"]["elbow_width"]),
+                   limits=rob.limits(position=lc["position"] or None,
+                                     velocity=lc["velocity"] or None),
+                   pollard=bool(cfg["pollard"]["enabled"]),
+                   acceleration=bool(cfg["pollard"]["acceleration"]),
+                   guard_margin=math.radians(cfg["guard"]["margin_deg"]), **options)
 
     # ------------------------------------------------------------ the step
     def step(self, t: float, frame: np.ndarray) -> list[dict]:
