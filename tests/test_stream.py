@@ -290,3 +290,24 @@ def main_error(*args):
     """The CLI refuses with one line naming the problem (exit status 2)."""
     r = run_cli(*args)
     return r.returncode == 2 and r.stderr.strip().startswith("mocaptk: error:")
+
+
+def test_a_plain_urdf_arm_streams_and_equals_the_offline_causal_pipeline():
+    """Franka Panda (example-robot-data) from the left arm's Plug-in Gait markers."""
+    from test_robot_models import erd
+
+    from mocaptk import MocaptkError
+    from mocaptk.robot.chain import urdf_arm
+
+    panda = load_robot(str(erd("panda_description/urdf/panda.urdf")))
+    m = quiet(C3D / "pycgm_Movement_trial.c3d")
+    rt = RealtimeRetargeter(panda, m.labels, m.rate, base="panda_link0", tip="panda_hand",
+                            record=True)
+    commands = stream_all(rt, m)
+    arm = urdf_arm(panda, base="panda_link0", tip="panda_hand", side="left")
+    ik = arm_angles(fill_causal(m), arm, arm="left", causal=True)
+    np.testing.assert_allclose(np.array(rt.targets), offline_causal(ik, arm), rtol=0,
+                               atol=1e-12)
+    within_limits(commands, rt.limits, rt.dt_out)
+    with pytest.raises(MocaptkError, match="base and tip"):
+        RealtimeRetargeter(panda, m.labels, m.rate)

@@ -35,6 +35,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="input lines carry markers (default) or 33 MediaPipe landmarks")
     p.add_argument("--arm", choices=("left", "right", "both"),
                    help="iCub / URDF arms (default both, or the configuration's)")
+    p.add_argument("--base", metavar="LINK", help="URDF arm: the link the arm hangs from")
+    p.add_argument("--tip", metavar="LINK", help="URDF arm: the hand link")
     p.add_argument("--config", action="append", default=[], metavar="TOML",
                    help="a retarget configuration (mocaptk config init): its parameters in "
                         "their causal form; several merge in order")
@@ -96,10 +98,12 @@ def _retargeter(args, labels, rate, **options):
         from ..pipeline import load_config
 
         cfg = load_config(args.config)
-        if args.arm:
-            cfg["ik"]["arm"] = args.arm
+        for key in ("arm", "base", "tip"):
+            if getattr(args, key):
+                cfg["ik"][key] = getattr(args, key)
         return RealtimeRetargeter.from_config(args.robot, labels, rate, cfg, **common)
-    return RealtimeRetargeter(args.robot, labels, rate, arm=args.arm or "both", **common)
+    return RealtimeRetargeter(args.robot, labels, rate, arm=args.arm or "both", base=args.base,
+                              tip=args.tip, **common)
 
 
 def run(args: argparse.Namespace) -> int:

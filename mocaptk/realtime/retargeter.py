@@ -49,6 +49,8 @@ class RealtimeRetargeter:
         ks: Pollard stiffness per frame^2.
         scale: Cosine range scaling from the robot's human-range table.
         shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
+        base, tip: A plain URDF arm: the links it hangs from and ends in (its 7 joints
+            between them), driven by the ``arm`` side's markers (``both``: the left).
         space, image_size: The input's space: ``"world"`` (MediaPipe world landmarks,
             metres), ``"image"`` (normalised; ``image_size`` (W, H) in pixels; Pepper),
             ``"pixels"`` (Pepper) or ``"lab"`` (markers; NAO from Plug-in Gait).
@@ -68,10 +70,12 @@ class RealtimeRetargeter:
                  singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None,
                  space: str = "world", image_size=None, limits=None, pollard: bool = True,
                  acceleration: bool = False, guard_margin: float = MARGIN,
-                 record: bool = False):
+                 base: str | None = None, tip: str | None = None, record: bool = False):
         from ..robot import load_robot
 
         rob = load_robot(robot) if isinstance(robot, str) else robot
+        if rob.name not in ("pepper", "nao") and not rob.retarget.get("arms"):
+            rob, arm = _urdf_arm(rob, base, tip, arm)
         self.robot = rob
         self.labels = tuple(labels)
         self.rate = float(rate)
@@ -165,7 +169,8 @@ class RealtimeRetargeter:
                                      velocity=lc["velocity"] or None),
                    pollard=bool(cfg["pollard"]["enabled"]),
                    acceleration=bool(cfg["pollard"]["acceleration"]),
-                   guard_margin=math.radians(cfg["guard"]["margin_deg"]), **options)
+                   guard_margin=math.radians(cfg["guard"]["margin_deg"]),
+                   base=cfg["ik"]["base"] or None, tip=cfg["ik"]["tip"] or None, **options)
 
     # ------------------------------------------------------------ the step
     def step(self, t: float, frame: np.ndarray) -> list[dict]:
@@ -192,3 +197,21 @@ class RealtimeRetargeter:
             out.append({"t": self.next_out, "q": q, "qd": self.velocity})
             self.next_out += self.dt_out
         return out
+
+
+def _urdf_arm(robot, base, tip, arm):
+    """A plain URDF arm as a one-arm robot (``robot.chain.urdf_arm``), checked to fit the
+    analytic chain: the numerical solver is not a per-frame real-time step."""
+    from ..ik.arm7 import arm_chain, pattern_problems
+    from ..robot.chain import urdf_arm
+
+    if not (base and tip):
+        raise MocaptkError(f"{robot.urdf}: a URDF arm needs its base and tip links "
+                           "(--base LINK --tip LINK)")
+    side = "left" if arm == "both" else arm
+    rob = urdf_arm(robot, base=base, tip=tip, side=side)
+    problems = pattern_problems(arm_chain(rob, side))
+    if problems:
+        raise MocaptkError(f"{robot.urdf}: real time needs the analytic arm chain, which does "
+                           f"not fit this arm: {'; '.join(problems)}")
+    return rob, side
