@@ -184,7 +184,7 @@ class _Output:
                 if self.log is None:
                     from ..viz import StreamLog
 
-                    self.log = StreamLog(rt.robot, rt.names, path=self.rrd)
+                    self.log = StreamLog(rt.robot, rt.names, limits=rt.limits, path=self.rrd)
                 self.log.add(c)
         sys.stdout.flush()
 

@@ -51,16 +51,19 @@ def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", mark
 
 class StreamLog:
     """A real-time stream's commands logged to Rerun as they come (stage ``streamed``
-    and the robot moving), a batch every ``every`` seconds of stream time; the recording
-    is complete (footer, blueprint, renamed into place) at :meth:`close`.
+    and the robot moving), a batch every ``every`` seconds of stream time, with the
+    ``limits`` the stream respects; the recording is complete (footer, blueprint, renamed
+    into place) at :meth:`close`.
 
     >>> with StreamLog(robot, names, path="stream.rrd") as log:   # doctest: +SKIP
     ...     for command in commands:
     ...         log.add(command)
     """
 
-    def __init__(self, robot, names, *, path=None, spawn=False, every: float = 0.5):
+    def __init__(self, robot, names, *, limits=None, path=None, spawn=False,
+                 every: float = 0.5):
         self.robot, self.names, self.every = robot, tuple(names), float(every)
+        self.limits = limits if limits is not None else robot.limits()
         self.rec = Recording(path, spawn=spawn)
         self.pending: list = []
         self.count = 0
@@ -91,12 +94,12 @@ class StreamLog:
         """Log what is left, the limits, and write the recording."""
         self.flush()
         if self.span is not None:
-            self.rec.limits(self.robot.limits(), self.names, np.array(self.span))
+            self.rec.limits(self.limits, self.names, np.array(self.span))
         return self.rec.close()
 
     def abort(self) -> None:
         """Drop the recording (nothing half-written is left)."""
-        self.rec.__exit__(RuntimeError, None, None)
+        self.rec.abort()
 
     def __enter__(self):
         return self

@@ -376,13 +376,17 @@ class Recording:
     def __enter__(self):
         return self
 
+    def abort(self) -> None:
+        """Drop the recording: nothing half-written is left."""
+        self.rec.disconnect()
+        if self.tmp and self.tmp.exists():
+            self.tmp.unlink()
+
     def __exit__(self, kind, value, tb):
         if kind is None:
             self.close()
         else:
-            self.rec.disconnect()
-            if self.tmp and self.tmp.exists():
-                self.tmp.unlink()
+            self.abort()
         return False
 
 
