@@ -2,7 +2,8 @@
 step). numpy's per-call cost (about a microsecond) is what a single frame spends its time
 on, so this is the same algorithm, step for step and in the same floating-point order, on
 3-tuples: :func:`solve_arm_frame` equals ``solve_arm(..., causal=True, prev=...)`` on one
-frame (the tests hold it to 1e-12 rad on real recordings and random poses).
+frame (tests: within 1e-9 rad frame by frame through every singular branch on random
+poses, under 3e-11 seen; 1e-12 through the whole streaming pipeline on real recordings).
 
 Vectors are 3-tuples of floats; NaN follows numpy's rules (a missing direction makes the
 frame's angles NaN, an undefined angle is held from ``prev``).
