@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .rerun_log import STAGES, Recording
+from .rerun_log import STAGES, ClosesOnExit, Recording
 
 
 def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto",
@@ -49,7 +49,7 @@ def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", mark
     return rec.path
 
 
-class StreamLog:
+class StreamLog(ClosesOnExit):
     """A real-time stream's commands logged to Rerun as they come (stage ``streamed``
     and the robot moving), a batch every ``every`` seconds of stream time, with the
     ``limits`` the stream respects; the recording is complete (footer, blueprint, renamed
@@ -101,15 +101,6 @@ class StreamLog:
         """Drop the recording (nothing half-written is left)."""
         self.rec.abort()
 
-    def __enter__(self):
-        return self
-
-    def __exit__(self, kind, value, tb):
-        if kind is None:
-            self.close()
-        else:
-            self.abort()
-        return False
 
 
 def _markerset(markers, spec, resolve):

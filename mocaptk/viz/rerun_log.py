@@ -57,7 +57,22 @@ def _vectors(v: np.ndarray):
         type=pa.list_(pa.field("item", pa.float32(), nullable=False), v.shape[1]))
 
 
-class Recording:
+class ClosesOnExit:
+    """A context manager that calls ``close()`` on a clean exit and ``abort()`` on an
+    error (nothing half-written is kept)."""
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if kind is None:
+            self.close()
+        else:
+            self.abort()
+        return False
+
+
+class Recording(ClosesOnExit):
     """A Rerun recording of one mocaptk run, saved to ``path`` (an .rrd) and/or shown in
     a spawned viewer. Use as a context manager; the file is written to a temporary name
     and renamed on a clean exit."""
@@ -373,21 +388,12 @@ class Recording:
                 subprocess.Popen([sys.executable, "-m", "rerun", str(self.path)])
         return self.path
 
-    def __enter__(self):
-        return self
-
     def abort(self) -> None:
         """Drop the recording: nothing half-written is left."""
         self.rec.disconnect()
         if self.tmp and self.tmp.exists():
             self.tmp.unlink()
 
-    def __exit__(self, kind, value, tb):
-        if kind is None:
-            self.close()
-        else:
-            self.abort()
-        return False
 
 
 def _index_columns(idx) -> tuple[list, list]:
