@@ -102,7 +102,6 @@ class StreamLog(ClosesOnExit):
         self.rec.abort()
 
 
-
 def _markerset(markers, spec, resolve):
     try:
         return resolve(spec, markers.labels)

@@ -395,7 +395,6 @@ class Recording(ClosesOnExit):
             self.tmp.unlink()
 
 
-
 def _index_columns(idx) -> tuple[list, list]:
     """Arrow fields and arrays of Rerun time columns, marked as indexes."""
     import pyarrow as pa
