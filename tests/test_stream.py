@@ -311,3 +311,16 @@ def test_a_plain_urdf_arm_streams_and_equals_the_offline_causal_pipeline():
     within_limits(commands, rt.limits, rt.dt_out)
     with pytest.raises(MocaptkError, match="base and tip"):
         RealtimeRetargeter(panda, m.labels, m.rate)
+
+
+def test_inputs_a_robot_cannot_stream_from_are_refused_with_the_reason():
+    from mocaptk import DataError
+
+    c3d = quiet(C3D / "pycgm_Movement_trial.c3d")
+    with pytest.raises(DataError, match="Pepper from MediaPipe landmarks"):
+        RealtimeRetargeter("pepper", c3d.labels, c3d.rate, space="lab")
+    with pytest.raises(DataError, match="3D skeleton"):
+        RealtimeRetargeter("nao", c3d.labels, c3d.rate, space="image")
+    # through the CLI: one line naming the problem
+    assert main_error("--robot", "pepper", "--replay", C3D / "pycgm_Movement_trial.c3d",
+                      "--fast")

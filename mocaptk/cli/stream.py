@@ -160,7 +160,8 @@ def _stdin(args, out) -> None:
                 labels = list(markers) if isinstance(markers, dict) else None
             frame = _frame(obj, labels, args.source) * scale
             if rt is None:
-                rt = _retargeter(args, labels, args.rate, space=args.space or "world")
+                rt = _retargeter(args, labels, args.rate, space=args.space or (
+                    "world" if args.source == "landmarks" else "lab"))
         except MocaptkError:
             raise
         except (ValueError, KeyError, TypeError) as exc:

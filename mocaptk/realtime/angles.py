@@ -137,12 +137,13 @@ class PepperAngles:
 
     def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
                  space: str = "world", image_size=None):
+        if space not in ("world", "image", "pixels"):
+            raise DataError(f"real time drives Pepper from MediaPipe landmarks (world, image "
+                            f"or pixels), not {space!r} input")
         column = {s.lower(): i for i, s in enumerate(labels)}
         missing = [n for n in self.LANDMARKS if n not in column]
         if missing:
             raise DataError(f"Pepper's angles need landmarks {', '.join(missing)}")
-        if space not in ("world", "image", "pixels"):
-            raise DataError(f"landmark space must be world, image or pixels, not {space!r}")
         if space == "image" and image_size is None:
             raise DataError("image landmarks are normalised by the image's width and height; "
                             "give image_size (--image-size W H) to make them pixels")
@@ -193,8 +194,11 @@ class NaoAngles:
 
     def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
                  space: str = "world"):
+        if space not in ("world", "lab"):
+            raise DataError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
+                            f"Plug-in Gait markers), not {space!r} input")
         column = {s.upper(): i for i, s in enumerate(labels)}
-        self.space = "world" if space == "world" else "lab"
+        self.space = space
         need = list(_MP.values()) if self.space == "world" else list(PIG)
         missing = [n for n in need if n.upper() not in column]
         if missing:
