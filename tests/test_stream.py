@@ -289,7 +289,8 @@ def test_stream_cli_takes_a_retarget_configuration(tmp_path):
 def main_error(*args):
     """The CLI refuses with one line naming the problem (exit status 2)."""
     r = run_cli(*args)
-    return r.returncode == 2 and r.stderr.strip().startswith("mocaptk: error:")
+    last = r.stderr.strip().splitlines()[-1]  # after any reader warnings
+    return r.returncode == 2 and last.startswith("mocaptk: error:")
 
 
 def test_a_plain_urdf_arm_streams_and_equals_the_offline_causal_pipeline():
@@ -322,5 +323,7 @@ def test_inputs_a_robot_cannot_stream_from_are_refused_with_the_reason():
     with pytest.raises(DataError, match="3D skeleton"):
         RealtimeRetargeter("nao", c3d.labels, c3d.rate, space="image")
     # through the CLI: one line naming the problem
-    assert main_error("--robot", "pepper", "--replay", C3D / "pycgm_Movement_trial.c3d",
-                      "--fast")
+    r = run_cli("--robot", "pepper", "--replay", C3D / "pycgm_Movement_trial.c3d", "--fast")
+    assert r.returncode == 2
+    assert r.stderr.strip().splitlines()[-1].startswith(
+        f"mocaptk: error: {C3D / 'pycgm_Movement_trial.c3d'}: real time drives Pepper")

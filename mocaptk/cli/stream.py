@@ -117,7 +117,12 @@ def run(args: argparse.Namespace) -> int:
             from ..io import read_markers
 
             m = read_markers(args.replay, **({"space": args.space} if args.space else {}))
-            rt = _retargeter(args, m.labels, m.rate, space=m.space)
+            try:
+                rt = _retargeter(args, m.labels, m.rate, space=m.space)
+            except MocaptkError as exc:
+                if exc.path:
+                    raise
+                raise type(exc)(exc.message, path=args.replay) from None
             start = time.perf_counter()
             for i in range(m.n_frames):
                 if not args.fast:
