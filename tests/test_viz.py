@@ -62,6 +62,9 @@ def test_every_stage_is_logged_with_its_rows(wave_run):
         assert any(e.endswith("/" + icub.names[i]) and e.startswith("/robot/") for e in
                    set(rows) | set(static)), icub.names[i]
     assert "/report/fidelity" in static
+    gaps = column(static["/report/gaps"], "TextDocument:text")[0][0]
+    n_gaps = len(result.rebuild_report.fills)
+    assert n_gaps > 0 and f"gaps: {n_gaps} in" in gaps  # the rebuild's own figures
     for stage in ("ik", "smoothed", "scaled", "filtered", "retimed"):
         for j in result.ik.joint_names:
             assert f"/joints/{stage}/{j}" in rows, (stage, j)

@@ -66,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
     if rrd or spawn:
         from ..viz import log_markers
 
-        log_markers(data, cleaned, path=rrd, spawn=spawn, markerset=args.markerset)
+        log_markers(data, cleaned, path=rrd, spawn=spawn, markerset=args.markerset,
+                    report=report)
     print(report.summary(), file=sys.stderr)
     print(f"wrote {out} ({cleaned.n_frames} frames x {cleaned.n_markers} markers, "
           f"{int(cleaned.missing.sum())} samples still missing)", file=sys.stderr)

@@ -35,6 +35,8 @@ class RetargetResult:
             ``filtered``, ``retimed`` (those that ran).
         rebuilt: The markers after the gap rebuild (the input when nothing was missing).
         limits: The robot's limits the run used (the profiles the configuration chose).
+        rebuild_report: The gap rebuild's :class:`~mocaptk.rebuild.RebuildReport`, or
+            None when nothing was rebuilt.
     """
 
     final: JointTrajectory
@@ -44,6 +46,7 @@ class RetargetResult:
     stages: dict = field(default_factory=dict)
     rebuilt: Markers | None = None
     limits: object = None
+    rebuild_report: object = None
 
 
 def _holes(traj: JointTrajectory) -> JointTrajectory:
@@ -106,11 +109,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         seconds[name] = time.perf_counter() - t0
         return out
 
-    m = markers
+    m, gaps = markers, None
     if cfg["rebuild"]["enabled"] and m.missing.any():
         gap = cfg["rebuild"]["max_gap"]
-        m, _ = stage("rebuild", rebuild, m, method=cfg["rebuild"]["method"],
-                     max_gap=None if str(gap).lower() in ("none", "") else gap)
+        m, gaps = stage("rebuild", rebuild, m, method=cfg["rebuild"]["method"],
+                        max_gap=None if str(gap).lower() in ("none", "") else gap)
     ik_cfg = cfg["ik"]
     ik = stage("ik", joint_angles, m, rob, arm=ik_cfg["arm"], solver=ik_cfg["solver"],
                method=ik_cfg["method"], base=ik_cfg["base"] or None, tip=ik_cfg["tip"] or None,
@@ -148,4 +151,4 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
     kept["retimed"] = traj
     report = stage("fidelity", fidelity, ik, traj, limits)
-    return RetargetResult(traj, ik, report, seconds, kept, m, limits)
+    return RetargetResult(traj, ik, report, seconds, kept, m, limits, gaps)

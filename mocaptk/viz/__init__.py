@@ -10,7 +10,7 @@ from .rerun_log import STAGES, ClosesOnExit, Recording
 def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto",
                  limits=None) -> object:
     """Log a whole ``retarget`` run: markers raw and rebuilt, skeleton, every stage's
-    joints, the limits, the robot animated and the fidelity report."""
+    joints, the limits, the robot animated, the fidelity and the gap reports."""
     from ..pipeline import fidelity_table
     from ..rebuild.combine import resolve_markerset
 
@@ -24,16 +24,30 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
         rec.limits(lim, result.ik.joint_names, result.ik.time)
         rec.robot(robot, result.final)
         rec.report("fidelity", fidelity_table(result.fidelity))
+        rec.report("gaps", _gap_text(raw, result.rebuild_report))
     return rec.path
 
 
-def log_markers(markers, rebuilt=None, *, path=None, spawn=False, markerset="auto"):
-    """Log markers (and their rebuilt version) alone."""
+def log_markers(markers, rebuilt=None, *, path=None, spawn=False, markerset="auto",
+                report=None):
+    """Log markers (and their rebuilt version, and the rebuild's ``report``) alone."""
     from ..rebuild.combine import resolve_markerset
 
     with Recording(path, spawn=spawn) as rec:
         rec.markers(markers, rebuilt, _markerset(markers, markerset, resolve_markerset))
+        rec.report("gaps", _gap_text(markers, report))
     return rec.path
+
+
+def _gap_text(raw, report) -> str:
+    """The gap figures: the rebuild's summary, or what was missing when nothing was."""
+    if report is not None:
+        return report.summary()
+    missing = raw.missing
+    if not missing.any():
+        return f"no marker missing ({raw.n_frames} frames x {raw.n_markers} markers)"
+    return (f"{int(missing.sum())} of {missing.size} samples missing "
+            f"({100 * missing.mean():.2f} %); nothing was rebuilt")
 
 
 def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", markers=None):
