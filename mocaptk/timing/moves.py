@@ -29,24 +29,32 @@ def home_pose(robot, limits, names) -> np.ndarray:
     return np.clip(q, *guard_bounds(lim))
 
 
+def _at_rest(inp, start, limits, *, headroom: float = 1.0):
+    """A ruckig input at rest at ``start``, with the velocity and acceleration limits
+    (times ``headroom``) and the jerk limits."""
+    n = len(start)
+    inp.current_position = list(map(float, start))
+    inp.current_velocity = [0.0] * n
+    inp.current_acceleration = [0.0] * n
+    inp.max_velocity = list(map(float, limits.velocity * headroom))
+    inp.max_acceleration = list(map(float, limits.acceleration * headroom))
+    inp.max_jerk = list(map(float, limits.jerk))
+    return inp
+
+
 def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
     """Rest-to-rest jerk-limited move sampled at ``rate``: (time from 0, positions,
     velocities, accelerations), the last sample exactly at ``goal``."""
     from ruckig import InputParameter, Result, Ruckig, Trajectory
 
     n = len(start)
-    otg, inp, traj = Ruckig(n), InputParameter(n), Trajectory(n)
-    inp.current_position = list(map(float, start))
-    inp.current_velocity = [0.0] * n
-    inp.current_acceleration = [0.0] * n
+    otg, traj = Ruckig(n), Trajectory(n)
+    # 1 % below the limits, as toppra's timing: any smooth interpolation of the samples
+    # then stays inside them
+    inp = _at_rest(InputParameter(n), start, limits, headroom=HEADROOM)
     inp.target_position = list(map(float, goal))
     inp.target_velocity = [0.0] * n
     inp.target_acceleration = [0.0] * n
-    # 1 % below the limits, as toppra's timing: any smooth interpolation of the samples
-    # then stays inside them
-    inp.max_velocity = list(map(float, limits.velocity * HEADROOM))
-    inp.max_acceleration = list(map(float, limits.acceleration * HEADROOM))
-    inp.max_jerk = list(map(float, limits.jerk))
     result = otg.calculate(inp, traj)
     if result not in (Result.Working, Result.Finished):
         raise MocaptkError(f"ruckig could not plan the move: {result}")
@@ -103,13 +111,8 @@ class Tracker:
 
         n = len(start)
         self._error = RuckigError
-        self.otg, self.inp, self.out = Ruckig(n, dt), InputParameter(n), OutputParameter(n)
-        self.inp.current_position = list(map(float, start))
-        self.inp.current_velocity = [0.0] * n
-        self.inp.current_acceleration = [0.0] * n
-        self.inp.max_velocity = list(map(float, limits.velocity))
-        self.inp.max_acceleration = list(map(float, limits.acceleration))
-        self.inp.max_jerk = list(map(float, limits.jerk))
+        self.otg, self.out = Ruckig(n, dt), OutputParameter(n)
+        self.inp = _at_rest(InputParameter(n), start, limits)
         self.lower, self.upper = limits.lower, limits.upper
         self._zeros = [0.0] * n
 
