@@ -80,7 +80,6 @@ class StreamLog(ClosesOnExit):
         self.limits = limits if limits is not None else robot.limits()
         self.rec = Recording(path, spawn=spawn)
         self.pending: list = []
-        self.count = 0
         self.span = None  # (first, last) command time
 
     def add(self, command: dict) -> None:
@@ -101,7 +100,6 @@ class StreamLog(ClosesOnExit):
         self.rec.joints_stage(traj, "streamed")
         self.rec.robot(self.robot, traj)
         self.span = (t[0] if self.span is None else self.span[0], t[-1])
-        self.count += len(self.pending)
         self.pending = []
 
     def close(self):

@@ -181,7 +181,7 @@ class Recording(ClosesOnExit):
                 column = pa.ListArray.from_arrays(offsets, values)
                 fields.append(_data_field(ent, descr[name], column.type))
                 arrays.append(column)
-        self.rec.send_record_batch(pa.RecordBatch.from_arrays(arrays, schema=pa.schema(fields)))
+        self._send(fields, arrays)
 
     # ------------------------------------------------------------ joints
     def joints_stage(self, traj: JointTrajectory, stage: str) -> None:
@@ -249,8 +249,18 @@ class Recording(ClosesOnExit):
             fields.append(_data_field(ent, descr, v.type))
             arrays.append(v)
         if n:
-            self.rec.send_record_batch(pa.RecordBatch.from_arrays(arrays,
-                                                                  schema=pa.schema(fields)))
+            self._send(fields, arrays)
+
+    def _send(self, fields: list, arrays: list, *, static: bool = False) -> None:
+        """One Arrow batch of columns (``fields``, ``arrays``): Rerun makes a chunk per
+        entity; ``static`` for a batch without index columns."""
+        import pyarrow as pa
+
+        batch = pa.RecordBatch.from_arrays(arrays, schema=pa.schema(fields))
+        if static:
+            self.rec.send_record_batch(batch, index=None)
+        else:
+            self.rec.send_record_batch(batch)
 
     def _static(self, ents: list[str], archetype) -> None:
         """The same static ``archetype`` (styling) on every entity of ``ents``, in one batch."""
@@ -270,8 +280,7 @@ class Recording(ClosesOnExit):
                     fields.append(_data_field(ent, batch.component_descriptor(), one_row.type))
                     arrays.append(one_row)
         if arrays:
-            self.rec.send_record_batch(pa.RecordBatch.from_arrays(arrays, schema=pa.schema(fields)),
-                                       index=None)
+            self._send(fields, arrays, static=True)
 
 
     # ------------------------------------------------------------ robot
@@ -330,7 +339,6 @@ class Recording(ClosesOnExit):
 
     def _transforms(self, idx, poses: dict) -> None:
         """Per entity, rows of (translation (n, 3), quaternion xyzw (n, 4)): one batch."""
-        import pyarrow as pa
 
         rr = self.rr
         descr = {b.component_descriptor().component: b.component_descriptor()
@@ -343,8 +351,7 @@ class Recording(ClosesOnExit):
                 fields.append(_data_field(ent, descr[name], values.type))
                 arrays.append(values)
         if poses and len(arrays[0]):
-            self.rec.send_record_batch(pa.RecordBatch.from_arrays(arrays,
-                                                                  schema=pa.schema(fields)))
+            self._send(fields, arrays)
 
     # ------------------------------------------------------------ reports, layout
     def report(self, title: str, text: str) -> None:
@@ -426,6 +433,7 @@ class Link(NamedTuple):
     path: str
     translation: np.ndarray  # (3,) parent-from-joint at the neutral pose
     quaternion: np.ndarray  # (4,) xyzw
+    rotation: np.ndarray  # (3, 3) the same rotation as a matrix
     angular: np.ndarray  # (3,) rotation axis in the joint frame (revolute), else 0
     linear: np.ndarray  # (3,) sliding axis in the joint frame (prismatic), else 0
     children: list
@@ -433,8 +441,7 @@ class Link(NamedTuple):
     def at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Translations (n, 3) and quaternions (n, 4) of the joint at angles ``q`` (n,):
         the neutral placement times the joint's motion (exp of its axis times ``q``)."""
-        R0 = _quat_matrix(self.quaternion)
-        t = self.translation + (q[:, None] * self.linear) @ R0.T
+        t = self.translation + (q[:, None] * self.linear) @ self.rotation.T
         half = 0.5 * q[:, None]
         motion = np.concatenate([np.sin(half) * self.angular, np.cos(half)], axis=1)
         return t, _quat_mul(self.quaternion, motion)
@@ -458,8 +465,8 @@ def robot_links(model) -> dict[str, Link]:
         children = [np.array(d.liMi[c].translation) for c in range(1, model.njoints)
                     if int(model.parents[c]) == i]
         links[name] = Link(name, paths[i], np.array(M.translation),
-                           np.array(pin.Quaternion(M.rotation).coeffs()), S[3:, 0], S[:3, 0],
-                           children)
+                           np.array(pin.Quaternion(M.rotation).coeffs()), np.array(M.rotation),
+                           S[3:, 0], S[:3, 0], children)
     return links
 
 
@@ -484,14 +491,6 @@ def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aw * by - ax * bz + ay * bw + az * bx,
                      aw * bz + ax * by - ay * bx + az * bw,
                      aw * bw - ax * bx - ay * by - az * bz], axis=-1)
-
-
-def _quat_matrix(q: np.ndarray) -> np.ndarray:
-    """Rotation matrix of an xyzw quaternion."""
-    x, y, z, w = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def _edges(markerset, names) -> list[tuple[int, int]]:
