@@ -18,9 +18,8 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
     :func:`~mocaptk.ik.arm.arm_angles` (``arm``, ``solver``, Plug-in Gait
     measurements; a URDF needs ``base`` and ``tip`` links).
     """
-    from ..errors import MocaptkError
     from ..robot import load_robot
-    from ..robot.chain import urdf_arm
+    from ..robot.chain import one_arm
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
     if rob.name == "pepper":
@@ -34,10 +33,6 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
     from .arm import arm_angles
 
     if not rob.retarget.get("arms"):
-        if not (base and tip):
-            raise MocaptkError(f"{rob.urdf}: a URDF arm needs its base and tip links "
-                               "(--base LINK --tip LINK)")
-        side = "left" if arm == "both" else arm
-        rob, arm = urdf_arm(rob, base=base, tip=tip, side=side), side
+        rob, arm = one_arm(rob, base, tip, arm)
     return arm_angles(markers, rob, arm=arm, solver=solver, shoulder_offset=shoulder_offset,
                       elbow_width=elbow_width, position_limits=position_limits)

@@ -200,16 +200,12 @@ class RealtimeRetargeter:
 
 
 def _urdf_arm(robot, base, tip, arm):
-    """A plain URDF arm as a one-arm robot (``robot.chain.urdf_arm``), checked to fit the
+    """A plain URDF arm as a one-arm robot (``robot.chain.one_arm``), checked to fit the
     analytic chain: the numerical solver is not a per-frame real-time step."""
     from ..ik.arm7 import arm_chain, pattern_problems
-    from ..robot.chain import urdf_arm
+    from ..robot.chain import one_arm
 
-    if not (base and tip):
-        raise MocaptkError(f"{robot.urdf}: a URDF arm needs its base and tip links "
-                           "(--base LINK --tip LINK)")
-    side = "left" if arm == "both" else arm
-    rob = urdf_arm(robot, base=base, tip=tip, side=side)
+    rob, side = one_arm(robot, base, tip, arm)
     problems = pattern_problems(arm_chain(rob, side))
     if problems:
         raise MocaptkError(f"{robot.urdf}: real time needs the analytic arm chain, which does "

@@ -45,3 +45,14 @@ def urdf_arm(robot: Robot, *, base: str, tip: str, side: str = "left",
                 "arms": {side: {"joints": chain, "hand": tip,
                                 "bar": {"axis": chain[5], "sign": 1}}}}
     return dataclasses.replace(robot, retarget=retarget)
+
+
+def one_arm(robot: Robot, base: str | None, tip: str | None, arm: str = "both"):
+    """A plain URDF ``robot`` (no arms in its retarget map) as a one-arm robot for the IK:
+    its 7 joints from ``base`` to ``tip``, driven by the ``arm`` side's markers (``both``:
+    the left). Returns (the robot, the side)."""
+    if not (base and tip):
+        raise MocaptkError(f"{robot.urdf}: a URDF arm needs its base and tip links "
+                           "(--base LINK --tip LINK)")
+    side = "left" if arm == "both" else arm
+    return urdf_arm(robot, base=base, tip=tip, side=side), side
