@@ -2,13 +2,16 @@
 
 * :class:`ArmAngles`: iCub (or a URDF arm) from Plug-in Gait markers, the frame-chain IK
   with undefined angles held from the last frame.
-* :class:`PepperAngles`: Pepper from MediaPipe world landmarks (paper 000 by the exact
-  model inverse). The head pitch and the hips are read relative to the initial pose, so
-  the first half second (TEMPLATE_SECONDS of frames with the landmarks) is a calibration:
-  no angles until it is complete, then those frames and every later one, in order.
+* :class:`PepperAngles`: Pepper from MediaPipe world or image landmarks (paper 000 by the
+  exact model inverse). The head pitch and the hips are read relative to the initial
+  pose, so the first half second (TEMPLATE_SECONDS of frames with the landmarks) is a
+  calibration: no angles until it is complete, then those frames and every later one, in
+  order.
+* :class:`NaoAngles`: NAO's body from world landmarks or full-body Plug-in Gait markers.
 
 ``push(frame)`` returns the list of angle vectors (possibly empty) that the frame makes
-available; None inside it marks a frame with no answer (the target is held).
+available; None inside it marks a frame with no answer (the target is held). ``col``
+maps each marker or landmark used to its column in the frames ``push`` is given.
 """
 
 from __future__ import annotations

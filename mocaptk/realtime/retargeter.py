@@ -82,20 +82,23 @@ class RealtimeRetargeter:
         self.dt_out = 1.0 / float(rate_out or rate)
         limits = limits if limits is not None else rob.limits()
 
-        def angles(labels):
-            if rob.name == "pepper":
-                return PepperAngles(rob, labels, limits, self.rate, singular_deg=singular_deg,
-                                    space=space, image_size=image_size)
-            if rob.name == "nao":
-                return NaoAngles(rob, labels, limits, self.rate, singular_deg=singular_deg,
-                                 space=space)
-            return ArmAngles(rob, labels, limits, arm=arm, shoulder_offset=shoulder_offset,
-                             elbow_width=elbow_width, singular_deg=singular_deg)
-
-        # the filler keeps only the markers the angles need and their rigid donors
+        if rob.name == "pepper":
+            self.angles = PepperAngles(rob, self.labels, limits, self.rate,
+                                       singular_deg=singular_deg, space=space,
+                                       image_size=image_size)
+        elif rob.name == "nao":
+            self.angles = NaoAngles(rob, self.labels, limits, self.rate,
+                                    singular_deg=singular_deg, space=space)
+        else:
+            self.angles = ArmAngles(rob, self.labels, limits, arm=arm,
+                                    shoulder_offset=shoulder_offset, elbow_width=elbow_width,
+                                    singular_deg=singular_deg)
+        # the filler keeps only the markers the angles need and their rigid donors; the
+        # angles then read their markers from the kept columns
         filler = CausalFiller(self.labels, self.rate, **(filler_options or {}))
-        self.filler, self.keep = filler.subset(sorted(set(angles(self.labels).col.values())))
-        self.angles = angles([self.labels[i] for i in self.keep])
+        self.filler, self.keep = filler.subset(sorted(set(self.angles.col.values())))
+        kept = {int(c): k for k, c in enumerate(self.keep)}
+        self.angles.col = {n: kept[c] for n, c in self.angles.col.items()}
         self.names = self.angles.names
         self.limits = limits.select(self.names)
         self.smooth = MovingAverage(len(self.names), taps=taps)
