@@ -28,8 +28,8 @@ import numpy as np
 from ..errors import DataError, MocaptkError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .arm7 import SINGULAR_DEG, axes_matrix
-from .pepper import _WORLD_TO_BODY, _template, arm4_geometry, body_frame, solve_arm4
+from .arm7 import SINGULAR_DEG
+from .pepper import _WORLD_TO_BODY, _template, arm4_geometry, body_axes, body_frame, solve_arm4
 from .result import trajectory
 from .segments import to_frame
 from .subproblems import unit
@@ -40,6 +40,12 @@ for _s, _n in (("l", "left"), ("r", "right")):
                 f"{_s}wri": f"{_n}_wrist", f"{_s}hip": f"{_n}_hip", f"{_s}kne": f"{_n}_knee",
                 f"{_s}ank": f"{_n}_ankle", f"{_s}hee": f"{_n}_heel",
                 f"{_s}toe": f"{_n}_foot_index"})
+
+
+#: the full-body Plug-in Gait markers (and bone outputs) of the skeleton
+PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "RFHD",
+       "LBHD", "RBHD", "LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO", "LHEE", "RHEE",
+       "LTOE", "RTOE")
 
 
 def _skeleton(markers: Markers) -> tuple[dict, str]:
@@ -59,9 +65,7 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
     if markers.space != "lab":
         raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
                            f"Plug-in Gait markers), not space {markers.space!r}")
-    pig = get(["LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "RFHD",
-               "LBHD", "RBHD", "LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO", "LHEE", "RHEE",
-               "LTOE", "RTOE"])
+    pig = get(list(PIG))
     p = {"lear": 0.5 * (pig["LBHD"] + pig["LFHD"]), "rear": 0.5 * (pig["RBHD"] + pig["RFHD"]),
          "nose": 0.5 * (pig["LFHD"] + pig["RFHD"])}
     for s in ("L", "R"):
@@ -109,8 +113,7 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     from ..robot import load_robot
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
-    R_bt = axes_matrix(rob.retarget.get("body", {}).get("axes", {}),
-                       f"robot {rob.name!r} retarget.toml [body] axes")
+    R_bt = body_axes(rob)
     p, space = _skeleton(markers)
     T = markers.n_frames
     F = body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))

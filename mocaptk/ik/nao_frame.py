@@ -6,13 +6,8 @@ from __future__ import annotations
 import math
 
 from .frame_math import diff, in_frame, mat_vec, mean2, unit
-from .nao import _MP
+from .nao import _MP, PIG
 from .pepper_frame import _W
-
-#: Plug-in Gait markers of the skeleton (``nao._skeleton``, lab markers)
-PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "RFHD",
-       "LBHD", "RBHD", "LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO", "LHEE", "RHEE",
-       "LTOE", "RTOE")
 
 
 def skeleton_frame(rows, col: dict, space: str) -> dict:

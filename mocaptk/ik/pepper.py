@@ -81,17 +81,26 @@ def _template(x: np.ndarray, rate: float) -> np.ndarray:
     return np.median(x[idx], axis=0)
 
 
+#: the MediaPipe landmarks Pepper's angles use
+LANDMARKS = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
+             "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip", "right_hip")
+
+
+def body_axes(robot) -> np.ndarray:
+    """The robot's body axes (``[body] axes`` of its retarget map) as a matrix: each human
+    body axis in robot axes."""
+    return axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
+                       f"robot {robot.name!r} retarget.toml [body] axes")
+
+
 def _world_points(markers: Markers, image_size=None):
     """(points dict in world-landmark axes, space used) from MediaPipe landmarks."""
-    names = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
-             "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",
-             "right_hip")
     if markers.space == "world":
-        return _landmarks(markers, names), "world"
+        return _landmarks(markers, LANDMARKS), "world"
     if markers.space not in ("image", "pixels"):
         raise MocaptkError(f"Pepper's angles from landmarks need MediaPipe world or image "
                            f"landmarks, not space {markers.space!r}")
-    p = _landmarks(markers, names)
+    p = _landmarks(markers, LANDMARKS)
     if markers.space == "image":
         if image_size is None:
             raise DataError(f"{markers.provenance.get('source', 'the landmarks')}: image "
@@ -220,8 +229,7 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     if method not in METHODS:
         raise MocaptkError(f"method must be one of {', '.join(METHODS)}, not {method!r}")
     rob = load_robot(robot) if isinstance(robot, str) else robot
-    R_bt = axes_matrix(rob.retarget.get("body", {}).get("axes", {}),
-                       f"robot {rob.name!r} retarget.toml [body] axes")
+    R_bt = body_axes(rob)
     seg, head, hip, space = _segments(markers, image_size)
     lim = rob.limits()
     names, cols, singular = [], [], np.zeros(markers.n_frames, dtype=bool)

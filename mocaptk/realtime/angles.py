@@ -21,12 +21,12 @@ import math
 import numpy as np
 
 from ..errors import DataError
-from ..ik.arm7 import SINGULAR_DEG, arm_chain, axes_matrix
+from ..ik.arm7 import SINGULAR_DEG, arm_chain
 from ..ik.arm7_frame import frame_chain, segment_frame, solve_arm_frame, thorax_axes
 from ..ik.frame_math import diff, in_frame, mat_vec, unit
-from ..ik.nao import _MP
-from ..ik.nao_frame import PIG, head_frame, leg_frame, skeleton_frame, torso_frame
-from ..ik.pepper import TEMPLATE_SECONDS, arm4_geometry
+from ..ik.nao import _MP, PIG
+from ..ik.nao_frame import head_frame, leg_frame, skeleton_frame, torso_frame
+from ..ik.pepper import LANDMARKS, TEMPLATE_SECONDS, arm4_geometry, body_axes
 from ..ik.pepper_frame import (
     IMAGE_TEMPLATE,
     arm4,
@@ -104,8 +104,7 @@ class InitialPose:
 def _arms4(robot, limits):
     """The body-axes matrix (rows) and each side's (joints, :class:`Arm4`) of a
     pitch-roll-yaw-roll-armed robot (Pepper, NAO)."""
-    R_bt = axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
-                       f"robot {robot.name!r} retarget.toml [body] axes")
+    R_bt = body_axes(robot)
     arms = []
     for side in ("left", "right"):
         joints, axes, p_u, p_f = arm4_geometry(robot, side)
@@ -134,9 +133,7 @@ class PepperAngles:
     ``"pixels"``; image landmarks take their depth and head and hip references from the
     initial pose, as off-line."""
 
-    LANDMARKS = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
-                 "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip",
-                 "right_hip")
+    LANDMARKS = LANDMARKS
 
     def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
                  space: str = "world", image_size=None):
