@@ -85,7 +85,7 @@ class InitialPose:
         self.n = n
         self.firsts = {k: [] for k in keys}
         self.frames: list = []
-        self.template: dict | None = {} if not self.firsts or n == 0 else None
+        self.template: dict | None = None if self.firsts else {}  # no measures: known
 
     def add(self, frame, values: dict) -> list:
         """Keep ``frame`` (with its measures ``values``); return the kept frames once the
