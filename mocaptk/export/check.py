@@ -17,6 +17,16 @@ class LimitsError(MocaptkError):
     """A command outside the robot's limits (or NaN): nothing was written."""
 
 
+def hermite_velocities(t: np.ndarray, q: np.ndarray, v: np.ndarray, dense: int = DENSE):
+    """(times (N,), velocities (N, J)) between samples at ``dense`` times the rate: the
+    derivative of the cubic Hermite through the positions ``q`` and velocities ``v``
+    (what a controller that interpolates commands smoothly would move at)."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    td = np.linspace(t[0], t[-1], (len(t) - 1) * dense + 1)
+    return td, CubicHermiteSpline(t, q, v, axis=0)(td, 1)
+
+
 def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     """Raise :class:`LimitsError` where a sample is NaN, a position leaves the range or a
     velocity its limit, at ``dense`` times the rate (velocities: the samples' own, or
@@ -30,13 +40,10 @@ def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     v = traj.velocities if traj.velocities is not None else np.gradient(q, t, axis=0)
     qd, vd, td = q, v, t
     if dense > 1 and len(t) > 1:
-        from scipy.interpolate import CubicHermiteSpline
-
         # velocities between the samples: the cubic through positions and velocities;
         # positions: the samples and straight lines between them, as a controller that
         # interpolates commands does (a cubic could bulge past a sample held at a limit)
-        td = np.linspace(t[0], t[-1], (len(t) - 1) * dense + 1)
-        vd = CubicHermiteSpline(t, q, v, axis=0)(td, 1)
+        td, vd = hermite_velocities(t, q, v, dense)
         qd = np.stack([np.interp(td, t, q[:, j]) for j in range(q.shape[1])], axis=1)
     below, above = qd < lim.lower - POSITION_TOL, qd > lim.upper + POSITION_TOL
     if below.any() or above.any():

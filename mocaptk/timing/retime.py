@@ -8,11 +8,13 @@ that is never faster than the human: the human timing wherever it is feasible, s
 only where it is not. ``timing="optimal"`` drops that cap (time-optimal). The robot starts
 and ends at rest.
 
-toppra's parameterisation slightly overshoots between its grid points, so the result is
-sampled densely (ten times the output rate); where a velocity or acceleration exceeds
-its limit, toppra solves again with the limits tightened by the overshoot (up to three
-solves), and what is left is removed by stretching the whole timing by the smallest
-factor that brings it back (velocity scales as 1/k, acceleration as 1/k^2). ``source_time`` holds ``s`` at each
+toppra's parameterisation overshoots between its grid points where the path bends more
+than the grid resolves, so the result is sampled densely (five times the output rate);
+where a velocity or acceleration exceeds its limit, the grid intervals there are split
+and toppra solves again (up to four times; the slow-down stays local), then with the
+limits tightened by the overshoot, and what is left is removed by stretching the whole
+timing by the smallest factor that brings it back (velocity scales as 1/k, acceleration
+as 1/k^2). ``source_time`` holds ``s`` at each
 output sample.
 """
 
@@ -30,9 +32,11 @@ MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly
 KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
 DENSE = 5               # dense check at this many times the output rate (the export
                         # checks the samples again at ten times)
-RESOLVES = 3            # solves with tightened limits before stretching the rest
+REFINES = 4             # solves with the grid refined where the timing overshot
+RESOLVES = 2            # then solves with tightened limits, before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
                         # interpolation of the output samples stays inside them too
+HERMITE_MAX = 0.999     # the cubic Hermite through the output samples stays below this
 
 
 class _Timed:
@@ -121,21 +125,55 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     n_grid = min(len(idx), MAX_GRIDPOINTS)
     grid = s[idx] if n_grid == len(idx) else np.linspace(s[0], s[-1], n_grid)
     scale_v, scale_a, tries = SAFETY, SAFETY, []
-    for _ in range(RESOLVES):
+    vl, al = lim.velocity * HEADROOM, lim.acceleration * HEADROOM
+    for attempt in range(REFINES + RESOLVES):
         out = _solve(path, grid, lim, vcap, scale_v, scale_a)
         # dense check: toppra overshoots between its grid points
         dur = float(out.duration)
         td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
         _, vd, ad = out.evaluate(td, positions=False)
-        rv = float(np.max(np.abs(vd[:, :-1]) / (lim.velocity * HEADROOM)))
-        ra = float(np.max(np.abs(ad[:, :-1]) / (lim.acceleration * HEADROOM)))
+        over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+        rv, ra = float(over_v.max()), float(over_a.max())
         k = max(1.0, rv, np.sqrt(ra))
         tries.append((k * dur, k, out))
         if k <= 1.0 + 1e-9:
             break
-        # solve again with the limits tightened by what it overshot
-        scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
+        bad = (over_v > 1.0).any(1) | (over_a > 1.0).any(1)
+        if attempt < REFINES and len(grid) < MAX_GRIDPOINTS:
+            # where it overshoots, the grid is too coarse for the path's curvature:
+            # split those intervals (and their neighbours) in four and solve again
+            i = np.unique(np.searchsorted(grid, out._state(td[bad])[0]) - 1)
+            i = np.unique(np.clip(np.r_[i - 1, i, i + 1], 0, len(grid) - 2))
+            extra = (grid[i, None] + (grid[i + 1] - grid[i])[:, None] * np.array([.25, .5, .75]))
+            grid = np.unique(np.r_[grid, extra.ravel()])
+        else:
+            # solve again with the limits tightened by what it overshot
+            scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
     _, k, out = min(tries, key=lambda x: x[0])
+    tau, pos, vel, acc = _sample(out, k, rate, lim)
+    # the samples as the export check reads them, with the cubic between them: a last,
+    # small stretch where that interpolation runs over a velocity limit
+    from ..export.check import hermite_velocities
+
+    ratio = float(np.max(np.abs(hermite_velocities(tau, pos[:, :-1], vel[:, :-1])[1])
+                         / lim.velocity)) if len(tau) > 1 else 0.0
+    if ratio > HERMITE_MAX:
+        k *= ratio / HERMITE_MAX
+        tau, pos, vel, acc = _sample(out, k, rate, lim)
+    human = s[-1]
+    return with_stage(
+        traj, "timing",
+        {"method": "toppra", "timing": timing, "rate_hz": rate, "stretch": k,
+         "duration_s": float(tau[-1]), "capture_duration_s": float(human),
+         "velocity": lim.sources["velocity"][0],
+         "acceleration": lim.sources["acceleration"][0]},
+        positions=pos[:, :-1], time=tau + traj.time[0], velocities=vel[:, :-1],
+        accelerations=acc[:, :-1], source_time=pos[:, -1] + traj.time[0], flags={})
+
+
+def _sample(out: _Timed, k: float, rate: float, lim):
+    """(times from 0, positions, velocities, accelerations) of ``out`` stretched by ``k``
+    at ``rate``, the last sample exactly at the end."""
     dur = out.duration
     n_out = int(np.floor(dur * k * rate + 1e-9)) + 1
     tau = np.arange(n_out) / rate
@@ -153,15 +191,7 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     pos[:, :-1] = inside
     vel[:, :-1][held] = 0.0
     acc[:, :-1][held] = 0.0
-    human = s[-1]
-    return with_stage(
-        traj, "timing",
-        {"method": "toppra", "timing": timing, "rate_hz": rate, "stretch": k,
-         "duration_s": float(tau[-1]), "capture_duration_s": float(human),
-         "velocity": lim.sources["velocity"][0],
-         "acceleration": lim.sources["acceleration"][0]},
-        positions=pos[:, :-1], time=tau + traj.time[0], velocities=vel[:, :-1],
-        accelerations=acc[:, :-1], source_time=pos[:, -1] + traj.time[0], flags={})
+    return tau, pos, vel, acc
 
 
 def decimate(traj: JointTrajectory, every: int) -> JointTrajectory:
