@@ -15,8 +15,10 @@ Angles follow in turn, each a Paden-Kahan subproblem, rotating the frame after e
 elbow from the angle between upper arm and forearm; the upper-arm frame from both
 vectors, then shoulder angles 1-2 (subproblem 2 on the upper-arm axis) and 3
 (subproblem 1); forearm rotation from the wrist bar (subproblem 1); the two wrist angles
-from the hand vector (subproblem 2). Each subproblem 2 has two solutions: the one inside
-(or least outside) the joint ranges is kept.
+from the hand vector (subproblem 2). Each subproblem 2 has two solutions: off-line, the
+sequence of branches with the least range violation plus joint jumps over the whole
+recording is kept (:mod:`.branch`); causal solving keeps, frame by frame, the one inside
+(or least outside) the joint ranges. A frame that changes branch is flagged ``branch``.
 
 Singular poses: a straight arm leaves the humeral rotation undefined, an upper arm along
 the first shoulder axis leaves that angle undefined, a hand along the first wrist axis the
@@ -32,6 +34,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import MocaptkError
+from .branch import choose, take
 from .subproblems import cross, dot, norm, rotate, sub1, sub2, sub_angle, unit, wrap_near
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
@@ -231,8 +234,8 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     # elbow: the angle between upper arm and forearm (two solutions, +-; the one in
     # or nearer the elbow's range)
     q4s = wrap_near(sub_angle(w[3], chain.upper, chain.fore, dot(u, f)), mid[3])
-    take = _violation(q4s[:, 1:], lo[3], hi[3]) < _violation(q4s[:, :1], lo[3], hi[3])
-    q4 = np.where(take, q4s[:, 1], q4s[:, 0])
+    q4, b_elbow = _select(q4s[:, :1], q4s[:, 1:], lo[3:4], hi[3:4], causal)
+    q4 = q4[:, 0]
     straight = norm(np.cross(u, f)) < s_thr
     # the upper-arm frame from both segments, then shoulder 1-2 from its long axis
     f0 = rotate(w[3], q4, np.broadcast_to(chain.fore, (T, 3)))
@@ -241,26 +244,32 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     q1s, q2s, _ = sub2(w[0], w[1], np.broadcast_to(w[2], (T, 3)), a3)
     v = _perp(w[2])
     target = np.einsum("tij,j->ti", Rua, v)
-    best = None
+    cands = []
     for j in range(2):
         q1, q2 = q1s[:, j], q2s[:, j]
         back = rotate(w[1], -q2, rotate(w[0], -q1, target))
         q3, _ = sub1(w[2], np.broadcast_to(v, (T, 3)), back)
-        cand = wrap_near(np.stack([q1, q2, q3, q4], 1), mid[:4])
-        cost = _violation(cand[:, :3], lo[:3], hi[:3])
-        if best is None:
-            best, best_cost = cand, cost
-        else:
-            best = np.where((cost < best_cost)[:, None], cand, best)
+        cands.append(wrap_near(np.stack([q1, q2, q3], 1), mid[:3]))
+    q4c = np.clip(q4, lo[3], hi[3])
+
+    def reach_shoulder(c):  # upper arm and forearm of the clamped shoulder and elbow
+        qc = np.column_stack([c, q4c])
+        return (_angle(chain_rotate(w, qc, chain.upper, 3), u)
+                + _angle(chain_rotate(w, qc, chain.fore, 4), f))
+
     q = np.full((T, 7), np.nan)
-    q[:, :4] = best
+    q[:, :3], b_shoulder = _select(cands[0], cands[1], lo[:3], hi[:3], causal,
+                                   reach_shoulder)
+    q[:, 3] = q4
 
     # straight arm: humeral rotation from the neighbours, shoulder 1-2 from the upper arm
     if straight.any():
         q[:, 2] = fill(q[:, 2], straight | ~valid, 2)
         p = rotate(w[2], q[:, 2], np.broadcast_to(chain.upper, (T, 3)))
         q1s, q2s, _ = sub2(w[0], w[1], p, u)
-        q[straight, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[straight]
+        q12, b12 = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2], causal)
+        q[straight, :2] = q12[straight]
+        b_shoulder = np.where(straight, 2 + b12, b_shoulder)
 
     # shoulder singular: the upper-arm axis along the first shoulder axis
     a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
@@ -278,7 +287,10 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     # wrist from the hand vector
     hr = _back(w, q, 5, h)
     q6s, q7s, c6 = sub2(w[5], w[6], np.broadcast_to(chain.hand, (T, 3)), hr)
-    q[:, 5:7] = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:])
+    def reach_wrist(c):  # the hand, after the arm's own angles, of the clamped wrist
+        return _angle(chain_rotate(w[5:], c, chain.hand, 2), hr)
+
+    q[:, 5:7], b_wrist = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:], causal, reach_wrist)
     wr_sing = c6 < s_thr
     if wr_sing.any():
         q[:, 5] = fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]), 5)
@@ -291,15 +303,51 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
              "wrist_singular": (wr_sing | bar_sing) & valid}
     flags["singular"] = flags["straight_arm"] | flags["shoulder_singular"] | flags[
         "wrist_singular"]
+    ok = np.isfinite(q).all(1)
+    changed = np.zeros(T, dtype=bool)
+    for b in (b_elbow, b_shoulder, b_wrist):
+        changed[1:] |= b[1:] != b[:-1]
+    flags["branch"] = changed & ok & np.r_[False, ok[:-1]]
     return q, flags
 
 
-def _pick(a1s, a2s, lo, hi, mid):
-    """The (a1, a2) solution pair inside (or least outside) the ranges, shape (T, 2)."""
+def _select(c0, c1, lo, hi, causal: bool, reach=None):
+    """(chosen (T, k), branch index (T,)) between two candidate solutions (T, k): frame
+    by frame the one inside (or least outside) the ranges when ``causal``; otherwise the
+    sequence of least cost plus jumps over all frames (:func:`.branch.choose`), the cost
+    the range violation plus ``reach(clamped candidate)`` (T,): how far [rad] the pose
+    the robot can take, the candidate clamped into its range, is from the human's."""
+    v0, v1 = _violation(c0, lo, hi), _violation(c1, lo, hi)
+    if causal:
+        idx = (v1 < v0).astype(np.int64)
+        return np.where(idx[:, None] == 1, c1, c0), idx
+    if reach is not None:
+        v0 = v0 + reach(np.clip(c0, lo, hi))
+        v1 = v1 + reach(np.clip(c1, lo, hi))
+    idx = choose(np.stack([c0, c1], 1), np.stack([v0, v1], 1))
+    return take(np.stack([c0, c1], 1), idx), idx
+
+
+def chain_rotate(w: np.ndarray, q: np.ndarray, v: np.ndarray, n: int) -> np.ndarray:
+    """``R1(q1) ... Rn(qn) v`` row-wise: ``w`` (>= n, 3) root axes, ``q`` (T, >= n),
+    ``v`` (3,) or (T, 3): a link-n-fixed zero-pose direction in root axes at ``q``."""
+    out = np.broadcast_to(v, (q.shape[0], 3))
+    for k in range(n - 1, -1, -1):
+        out = rotate(w[k], q[:, k], out)
+    return out
+
+
+def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle [rad] between unit rows; 0 where either is NaN."""
+    c = np.clip(np.einsum("ti,ti->t", a, b), -1.0, 1.0)
+    return np.nan_to_num(np.arccos(c), nan=0.0)
+
+
+def _pick(a1s, a2s, lo, hi, mid, causal: bool = True, reach=None):
+    """(the (a1, a2) solution pair, shape (T, 2), branch index (T,)): see :func:`_select`."""
     c0 = wrap_near(np.stack([a1s[:, 0], a2s[:, 0]], 1), mid)
     c1 = wrap_near(np.stack([a1s[:, 1], a2s[:, 1]], 1), mid)
-    take = _violation(c1, lo, hi) < _violation(c0, lo, hi)
-    return np.where(take[:, None], c1, c0)
+    return _select(c0, c1, lo, hi, causal, reach)
 
 
 def _back(w, q, n: int, v: np.ndarray) -> np.ndarray:

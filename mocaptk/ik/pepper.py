@@ -170,7 +170,7 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
     s_thr = np.sin(np.radians(singular_deg))
     q = np.full((T, 4), np.nan)
     q1s, q2s, c1 = sub2(axes[0], axes[1], np.broadcast_to(p_u, (T, 3)), u)
-    q[:, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])
+    q[:, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[0]
     sh_sing = c1 < s_thr
     if sh_sing.any():
         q[:, 0] = _fill(q[:, 0], sh_sing | ~np.isfinite(q[:, 0]), mid[0], causal=causal,
@@ -179,7 +179,7 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
         q[sh_sing, 1] = wrap_near(q2, mid[1])[sh_sing]
     fb = rotate(axes[1], -q[:, 1], rotate(axes[0], -q[:, 0], f))
     q3s, q4s, c3 = sub2(axes[2], axes[3], np.broadcast_to(p_f, (T, 3)), fb)
-    q[:, 2:] = _pick(q3s, q4s, lo[2:], hi[2:], mid[2:])
+    q[:, 2:] = _pick(q3s, q4s, lo[2:], hi[2:], mid[2:])[0]
     el_sing = c3 < np.sin(np.radians(max(singular_deg, ELBOW_YAW_DEG)))
     if el_sing.any():
         q[:, 2] = _fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2], causal=causal,
@@ -252,6 +252,12 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     return trajectory(markers, rob, names, q, lim, singular=singular,
                       stage={"method": method, "input": space, "singular_deg": singular_deg,
                              "causal": causal})
+
+
+def arm_segments(markers: Markers, *, image_size=None) -> dict:
+    """side -> (upper arm, forearm) directions (T, 3) in the human body frame (x forward,
+    y left, z up), as Pepper's angles see them."""
+    return _segments(markers, image_size)[0]
 
 
 def _arm_segments(body: dict, F: np.ndarray) -> dict:

@@ -1,0 +1,85 @@
+"""The choice between an IK subproblem's solutions (branches), frame after frame.
+
+Each Paden-Kahan subproblem 2 (and the elbow's angle) has two solutions. Chosen frame by
+frame by their distance outside the joint ranges alone, the choice flips whenever two
+poor solutions trade places, and a joint jumps by up to 180 degrees between frames with
+the pose hardly changed. Off-line the branch sequence is instead the one that minimises,
+over the whole recording,
+
+    sum_t  violation_t(b_t)  +  JUMP_WEIGHT * |c_t(b_t) - c_{t-1}(b_{t-1})|_1
+
+(a two-state Viterbi pass, compiled with numba): a branch is left only where staying
+would cost more range violation than the jump it takes. A frame whose chosen branch
+differs from the previous frame's is flagged ``branch``. Causal solving (real time)
+keeps the frame-by-frame choice; :func:`jump_flags` flags its branch changes.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+JUMP_WEIGHT = 0.5   # range violation [rad] worth one radian of joint jump
+JUMP_DEG = 30.0     # a jump larger than this between frames is a branch change
+
+
+@njit(cache=True)
+def _viterbi(cost, jump):  # pragma: no cover - compiled
+    """Branch index (T,) minimising the summed ``cost`` (T, B) plus ``jump`` (T, B, B)
+    (``jump[t, i, j]``: from branch i at t - 1 to branch j at t; row 0 unused)."""
+    T, B = cost.shape
+    total = np.empty((T, B))
+    back = np.zeros((T, B), dtype=np.int64)
+    for j in range(B):
+        total[0, j] = cost[0, j]
+    for t in range(1, T):
+        for j in range(B):
+            best, arg = np.inf, 0
+            for i in range(B):
+                c = total[t - 1, i] + jump[t, i, j]
+                if c < best:
+                    best, arg = c, i
+            total[t, j] = best + cost[t, j]
+            back[t, j] = arg
+    out = np.empty(T, dtype=np.int64)
+    best, arg = np.inf, 0
+    for j in range(B):
+        if total[T - 1, j] < best:
+            best, arg = total[T - 1, j], j
+    out[T - 1] = arg
+    for t in range(T - 1, 0, -1):
+        out[t - 1] = back[t, out[t]]
+    return out
+
+
+def _wrapped(d: np.ndarray) -> np.ndarray:
+    return np.abs((d + np.pi) % (2 * np.pi) - np.pi)
+
+
+def choose(cands: np.ndarray, cost: np.ndarray, *, weight: float = JUMP_WEIGHT
+           ) -> np.ndarray:
+    """The branch per frame (T,) of candidates ``cands`` (T, B, k) [rad] with range
+    costs ``cost`` (T, B): the sequence of least cost plus ``weight`` times the joint
+    jumps. Frames with NaN candidates cost nothing to enter or leave."""
+    T, B = cost.shape
+    if T == 0:
+        return np.zeros(0, dtype=np.int64)
+    jump = np.zeros((T, B, B))
+    if T > 1:
+        d = _wrapped(cands[1:, None, :, :] - cands[:-1, :, None, :]).sum(-1)
+        jump[1:] = weight * np.nan_to_num(d, nan=0.0)
+    return _viterbi(np.nan_to_num(np.ascontiguousarray(cost, dtype=float), nan=0.0), jump)
+
+
+def take(cands: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """``cands[t, idx[t]]`` for every frame: shape (T, k)."""
+    return np.take_along_axis(cands, idx[:, None, None], axis=1)[:, 0]
+
+
+def jump_flags(q: np.ndarray, *, degrees: float = JUMP_DEG) -> np.ndarray:
+    """(T,) True where some joint moved more than ``degrees`` since the previous frame."""
+    out = np.zeros(q.shape[0], dtype=bool)
+    if q.shape[0] > 1:
+        with np.errstate(invalid="ignore"):
+            out[1:] = (np.abs(np.diff(q, axis=0)) > np.radians(degrees)).any(1)
+    return out
