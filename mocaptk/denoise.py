@@ -1,0 +1,53 @@
+"""Marker noise removal before the IK: a zero-lag Butterworth low-pass of the positions.
+
+Biomechanics practice (Winter; Vicon's and Visual3D's pipelines) filters marker
+trajectories, not joint angles, at about 6 Hz: the joint angles are non-linear in the
+markers, and a short segment (the hand: wrist centre to finger marker, a few cm) turns
+millimetres of noise into tens of degrees of direction, which no later filter undoes once
+an angle has wrapped or an IK branch has flipped. Each marker is filtered over each run
+of frames where it is seen (gaps stay gaps); a run too short to pad is left as it is.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import signal
+
+from .errors import MocaptkError
+from .markers import Markers
+
+CUTOFF_HZ = 6.0
+ORDER = 2  # forward-backward: 4th order in effect, as the biomechanics default
+
+
+def _runs(ok: np.ndarray):
+    edges = np.flatnonzero(np.diff(np.r_[0, ok.astype(np.int8), 0]))
+    return zip(edges[::2], edges[1::2])
+
+
+def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER) -> Markers:
+    """``markers`` low-passed at ``cutoff`` [Hz] (Butterworth, forward and backward: no
+    lag); NaN samples stay NaN."""
+    rate = float(markers.rate)
+    if not 0 < cutoff < rate / 2:
+        raise MocaptkError(f"{markers.provenance.get('source', 'the markers')}: marker "
+                           f"cut-off {cutoff} Hz must lie between 0 and half the rate "
+                           f"({rate / 2:.1f} Hz)")
+    sos = signal.butter(order, cutoff, fs=rate, output="sos")
+    pad = 3 * (2 * len(sos) + 1)
+    x = markers.positions
+    out = x.copy()
+    ok = np.isfinite(x).all(2)
+    if ok.all():
+        if len(x) > pad:
+            out = signal.sosfiltfilt(sos, x, axis=0, padlen=pad)
+    else:
+        for m in range(x.shape[1]):
+            for a, b in _runs(ok[:, m]):
+                if b - a > pad:
+                    out[a:b, m] = signal.sosfiltfilt(sos, x[a:b, m], axis=0, padlen=pad)
+    prov = dict(markers.provenance)
+    prov["stages"] = list(prov.get("stages", [])) + [
+        {"denoise": {"filter": "butterworth", "cutoff_hz": cutoff, "order": order,
+                     "zero_phase": True}}]
+    return markers.replace(positions=out, provenance=prov)
