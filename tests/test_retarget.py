@@ -45,15 +45,20 @@ def test_real_recordings_end_to_end(path, robot):
     result = retarget(read_quiet(path), rob)
     final, lim = result.final, rob.limits()
     within_limits_densely(final, lim)
-    assert result.fidelity["median_correlation_unclamped"] >= 0.9
+    # the final pose is as close to the human's as the IK clamped into the range, to 2 deg
+    segs = result.fidelity["segments"]
+    assert segs and all(s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.0
+                        for s in segs.values()), segs
+    assert result.fidelity["headline"].startswith("worst segment")
     # the approach and return moves carry no capture time; the rest plays it forward
     src = final.source_time[np.isfinite(final.source_time)]
     assert np.all(np.diff(src) >= -1e-9)
     assert src[0] == pytest.approx(result.ik.time[0], abs=1e-6)
     assert src[-1] == pytest.approx(result.ik.time[-1], abs=1e-6)
     stages = [next(iter(s)) for s in final.provenance["stages"]]
-    assert stages[-6:] == ["smooth", "scale", "pollard", "guard", "timing", "home_moves"]
-    assert set(result.seconds) >= {"ik", "smooth", "pollard", "timing"}
+    assert stages[-7:] == ["denoise", "ik", "smooth", "saturate", "guard", "timing",
+                           "home_moves"]
+    assert set(result.seconds) >= {"denoise", "ik", "smooth", "saturate", "timing"}
 
 
 @settings(max_examples=12, deadline=None)
@@ -91,8 +96,10 @@ def test_naoqi_output_is_consistent(tmp_path):
         i = lim.index(name)
         assert lim.lower[i] <= min(angles) and max(angles) <= lim.upper[i]
     report = json.loads((tmp_path / "r.json").read_text())
-    assert report["median_correlation_unclamped"] >= 0.9
+    assert report["preserve"] == "pose" and report["timing"]["playback_ratio"] >= 1.0
     assert set(report["joints"]) == set(data["names"])
+    assert set(report["segments"]) == {f"{s}_{g}" for s in ("left", "right")
+                                       for g in ("upper_arm", "forearm")}
 
 
 def test_config_init_and_override(tmp_path, capsys):
@@ -114,7 +121,7 @@ def test_config_init_and_override(tmp_path, capsys):
     assert main(["retarget", str(C3D / "btk_shd01.c3d"), "--config", str(path), "--config",
                  str(trial), "-o", str(out)]) == 0
     err = capsys.readouterr().err
-    assert "median correlation" in err and "time per stage" in err
+    assert "worst segment" in err and "time per stage" in err
     traj = read(out)
     timing = next(s for s in traj.provenance["stages"] if "timing" in s)["timing"]
     assert timing["timing"] == "optimal" and "source_sha256" in traj.provenance

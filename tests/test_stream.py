@@ -14,7 +14,7 @@ from conftest import C3D, ROOT
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mocaptk.adapt import cosine_scale, guard, moving_average, pollard
+from mocaptk.adapt import cosine_scale, guard, moving_average, pollard, saturate
 from mocaptk.ik import arm_angles
 from mocaptk.io import read_markers
 from mocaptk.realtime import RealtimeRetargeter
@@ -31,12 +31,13 @@ def quiet(path):
 
 
 def offline_causal(ik, robot):
-    """The off-line pipeline with the real-time settings: causal moving average, cosine
-    scaling, forward Pollard filter, guard."""
+    """The off-line pipeline with the real-time settings (``--preserve timing``, causal):
+    causal moving average, smooth saturation, forward Pollard filter (velocity and
+    acceleration), guard."""
     lim = robot.limits()
     assert np.isfinite(ik.positions).all()
-    return guard(pollard(cosine_scale(moving_average(ik, zero_phase=False), robot, lim), lim,
-                         direction="forward"), lim).positions
+    return guard(pollard(saturate(moving_average(ik, zero_phase=False), lim), lim,
+                         direction="forward", acceleration=True), lim).positions
 
 
 def stream_all(rt, m):
@@ -251,7 +252,8 @@ def test_a_retarget_configuration_streams_in_its_causal_form():
     from mocaptk import MocaptkError, MocaptkWarning
 
     cfg = {"smooth": {"filter": "moving_average", "taps": 3},
-           "limits": {"position": "paper", "velocity": "paper"},
+           "limits": {"position": "paper", "velocity": "paper"}, "scale": {"method": "cosine"},
+           "saturate": {"enabled": False},
            "pollard": {"ks": 0.2, "acceleration": True}, "guard": {"margin_deg": 2.0}}
     m = quiet(C3D / "pycgm_Movement_trial.c3d")
     rt = RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, cfg, record=True)
@@ -267,7 +269,8 @@ def test_a_retarget_configuration_streams_in_its_causal_form():
     with pytest.warns(MocaptkWarning, match="Butterworth"):
         RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, {})
     with pytest.raises(MocaptkError, match="human"):
-        RealtimeRetargeter.from_config(ICUB, m.labels, m.rate, {"scale": {"human": "recording"}})
+        RealtimeRetargeter.from_config(ICUB, m.labels, m.rate,
+                                       {"scale": {"method": "cosine", "human": "recording"}})
 
 
 def test_stream_cli_takes_a_retarget_configuration(tmp_path):

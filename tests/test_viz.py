@@ -65,9 +65,11 @@ def test_every_stage_is_logged_with_its_rows(wave_run):
     gaps = column(static["/report/gaps"], "TextDocument:text")[0][0]
     n_gaps = len(result.rebuild_report.fills)
     assert n_gaps > 0 and f"gaps: {n_gaps} in" in gaps  # the rebuild's own figures
-    for stage in ("ik", "smoothed", "scaled", "filtered", "retimed"):
+    assert list(result.stages) == ["ik", "smoothed", "saturated", "retimed"]  # the default
+    for stage in result.stages:
         for j in result.ik.joint_names:
             assert f"/joints/{stage}/{j}" in rows, (stage, j)
+    assert not any(e.startswith("/joints/scaled/") for e in rows)
     for j in result.ik.joint_names:
         assert f"/joints/limits/{j}" in rows
     count = {e: sum(b.num_rows for b in bs) for e, bs in rows.items()}

@@ -50,7 +50,13 @@ def with_stage(traj: JointTrajectory, name: str, params: dict, **changes) -> Joi
 
 
 def rate_of(traj: JointTrajectory) -> float:
-    """Sampling rate [Hz] of a uniformly sampled trajectory (median step)."""
+    """Sampling rate [Hz] of a uniformly sampled trajectory: the recording's own rate
+    (``provenance["rate_hz"]``, as the real-time path takes it) where the median step
+    agrees with it, else the median step's."""
     if traj.n_frames < 2:
         raise DataError("a trajectory of fewer than 2 frames has no rate")
-    return 1.0 / float(np.median(np.diff(traj.time)))
+    step = float(np.median(np.diff(traj.time)))
+    nominal = traj.provenance.get("rate_hz")
+    if nominal and abs(float(nominal) * step - 1.0) < 1e-9:
+        return float(nominal)
+    return 1.0 / step

@@ -82,9 +82,9 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
                            f"not {direction!r}")
     require_finite(traj, "the Pollard filter")
     lim = limits.select(traj.joint_names)
-    dt = 1.0 / rate_of(traj)
-    v = lim.velocity * dt
-    a = lim.acceleration * dt * dt if acceleration else None
+    rate = rate_of(traj)  # per frame as the real-time filter computes it
+    v = lim.velocity / rate
+    a = lim.acceleration / rate ** 2 if acceleration else None
     q = traj.positions
     if direction == "forward":  # causal: starts at rest, as the streaming filter does
         out = pollard_pass(q, v, ks=ks, amax=a, v0=np.zeros(q.shape[1]))

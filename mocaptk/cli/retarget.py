@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from pathlib import Path
 
 from ..io.atomic import atomic_path
 
-HELP = "recording -> robot trajectory: rebuild, IK, smoothing, scaling, Pollard, timing"
+HELP = ("recording -> robot trajectory: rebuild, denoise, IK, saturation into the range, "
+        "timing")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -22,6 +24,13 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--config", action="append", default=[], metavar="TOML",
                    help="configuration file (mocaptk config init writes one); several merge "
                         "in order, later ones override")
+    p.add_argument("--preserve", choices=("pose", "timing"),
+                   help="pose (default): the human's pose, slowed down only where the "
+                        "robot's limits require it; timing: the capture's own clock, "
+                        "amplitude given up where the human is faster than the robot")
+    p.add_argument("--preset", choices=("paper001",),
+                   help="paper001: paper 001's chain (moving average, cosine range "
+                        "scaling, Pollard filter) on the capture's clock, for comparison")
     p.add_argument("--arm", choices=("left", "right", "both"), help="overrides [ik] arm")
     p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
     p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
@@ -31,13 +40,24 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_rerun_options(p)
 
 
+def _json_safe(x):
+    """``x`` with every NaN or infinite float as None (JSON has no NaN)."""
+    if isinstance(x, dict):
+        return {k: _json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_json_safe(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
+
+
 def run(args: argparse.Namespace) -> int:
     from ..export import export
     from ..pipeline import fidelity_table, load_config, retarget
     from ..robot import load_robot
     from .main import read_recording
 
-    cfg = load_config(args.config)
+    cfg = load_config(args.config, preserve=args.preserve, preset=args.preset)
     if args.arm:
         cfg["ik"]["arm"] = args.arm
     if args.timing:
@@ -50,7 +70,9 @@ def run(args: argparse.Namespace) -> int:
         stages.append(name)
         print(f"  [{len(stages)}] {name} ...", file=sys.stderr, flush=True)
 
-    print(f"retarget {args.input} -> {robot.name}", file=sys.stderr)
+    mode = cfg["retarget"]["preserve"] + (f", preset {cfg['retarget']['preset']}"
+                                          if cfg["retarget"]["preset"] else "")
+    print(f"retarget {args.input} -> {robot.name} (preserve {mode})", file=sys.stderr)
     result = retarget(data, robot, config=cfg, progress=progress)
     out = export(result.final, args.output, result.limits, fmt=args.out_fmt,
                  rates=cfg["export"]["rates"], force=args.force)
@@ -60,9 +82,10 @@ def run(args: argparse.Namespace) -> int:
         log_retarget(result, robot, data, path=rrd, spawn=spawn)
     if args.report:
         with atomic_path(Path(args.report)) as tmp:
-            Path(tmp).write_text(json.dumps({"input": str(args.input), "output": str(out),
-                                             "robot": robot.name, "seconds": result.seconds,
-                                             **result.fidelity}, indent=1))
+            Path(tmp).write_text(json.dumps(_json_safe({
+                "input": str(args.input), "output": str(out), "robot": robot.name,
+                "preserve": cfg["retarget"]["preserve"], "preset": cfg["retarget"]["preset"],
+                "seconds": result.seconds, **result.fidelity}), indent=1, allow_nan=False))
     print(fidelity_table(result.fidelity), file=sys.stderr)
     total = sum(result.seconds.values())
     print("time per stage: " + ", ".join(f"{k} {1e3 * v:.0f} ms" for k, v in

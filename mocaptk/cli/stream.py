@@ -97,7 +97,7 @@ def _retargeter(args, labels, rate, **options):
     if args.config:
         from ..pipeline import load_config
 
-        cfg = load_config(args.config)
+        cfg = load_config(args.config, preserve="timing")  # real time keeps the clock
         for key in ("arm", "base", "tip"):
             if getattr(args, key):
                 cfg["ik"][key] = getattr(args, key)

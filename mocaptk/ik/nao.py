@@ -100,6 +100,20 @@ def _leg(F, hip, knee, ankle, heel, toe):
     return np.stack([roll, pitch, knee_a, ankle, -roll], axis=1)
 
 
+def _torso(p: dict) -> np.ndarray:
+    return body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))
+
+
+def arm_segments(markers: Markers) -> dict:
+    """side -> (upper arm, forearm) directions (T, 3) in the human torso frame (x forward,
+    y left, z up), as NAO's angles see them."""
+    p, _ = _skeleton(markers)
+    F = _torso(p)
+    return {side: (unit(to_frame(F, p[k + "elb"] - p[k + "sho"])),
+                   unit(to_frame(F, p[k + "wri"] - p[k + "elb"])))
+            for side, k in (("left", "l"), ("right", "r"))}
+
+
 def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_DEG,
                causal: bool = False) -> JointTrajectory:
     """NAO's 24 body joint angles (radians, not clamped; hands left out). ``causal``: an
@@ -116,7 +130,7 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     R_bt = body_axes(rob)
     p, space = _skeleton(markers)
     T = markers.n_frames
-    F = body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))
+    F = _torso(p)
     lim = rob.limits()
     q = {}
     singular = np.zeros(T, dtype=bool)

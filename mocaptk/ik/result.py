@@ -21,6 +21,7 @@ def trajectory(markers: Markers, robot, names, q: np.ndarray, limits, *,
     out["out_of_range"] = np.where(finite, sel.outside(np.nan_to_num(q)).any(1), False)
     out["missing"] = ~finite
     prov = dict(markers.provenance)
+    prov["rate_hz"] = float(markers.rate)
     prov["stages"] = list(prov.get("stages", [])) + [{"ik": {"robot": robot.name, **stage}}]
     return JointTrajectory(q, tuple(names), markers.time, robot.name, flags=out,
                            provenance=prov)

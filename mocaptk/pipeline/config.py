@@ -1,5 +1,14 @@
 """Configuration of ``mocaptk retarget``: a commented TOML, every parameter with its
-default. Several files merge in order, so a trial's file overrides a session's."""
+default. Several files merge in order, so a trial's file overrides a session's.
+
+Two modes set the adaptation's defaults before any file is merged (``[retarget]
+preserve``): ``"pose"`` keeps the human's pose wherever the robot reaches it and re-times
+the motion where the limits require it; ``"timing"`` plays at the capture's own clock and
+gives up amplitude only where the human is faster than the robot. A preset (``[retarget]
+preset``) then sets a whole published chain: ``"paper001"`` is paper 001's moving average,
+cosine range scaling and Pollard filter, for comparison. A file's or the caller's own
+values override both.
+"""
 
 from __future__ import annotations
 
@@ -10,14 +19,25 @@ from pathlib import Path
 from ..errors import MocaptkError
 
 TEMPLATE = '''\
-# mocaptk retarget configuration. Every parameter is shown with its default.
-# Files merge in order: mocaptk retarget IN --config session.toml --config trial.toml
+# mocaptk retarget configuration. Every parameter is shown with its default in the
+# default mode (preserve = "pose"); the lines marked [mode] take another default in
+# preserve = "timing" or under a preset. Files merge in order:
+#   mocaptk retarget IN --config session.toml --config trial.toml
 # (the trial's values override the session's).
+
+[retarget]
+preserve = "pose"       # pose: the human's pose, slowed only where the limits require it
+                        # timing: the capture's clock (1.0x), amplitude given up where the
+                        # human is faster than the robot
+preset = ""             # "" | paper001 (moving average, cosine scaling, Pollard: paper 001)
 
 [rebuild]
 enabled = true          # fill marker gaps before the IK (mocaptk clean)
 method = "auto"         # auto | spline | rigid | lowrank | linear
 max_gap = "0.5s"        # longest gap bridged by interpolation ("none": no limit)
+
+[denoise]
+cutoff_hz = 6.0         # [mode] marker low-pass before the IK, zero lag (0: off)
 
 [ik]
 arm = "both"            # iCub / URDF arms: left | right | both
@@ -33,26 +53,31 @@ position = ""           # limit profiles ("": the robot's default; mocaptk robot
 velocity = ""
 
 [smooth]
-filter = "butterworth"  # butterworth | moving_average | none
+filter = "butterworth"  # [mode] butterworth | moving_average | none (marker noise only)
 cutoff_hz = 6.0         # Butterworth cut-off (zero lag, forward-backward)
 order = 4
 taps = 4                # moving average length (paper 001: 4)
+zero_phase = true       # [mode] moving average forward-backward (false: causal, as paper 001)
 
 [scale]
-method = "cosine"       # cosine (paper 001 eq. 35) | none
+method = "none"         # [mode] none | cosine (paper 001 eq. 35: compresses the whole range)
 human = "table"         # table (formats/human_rom.toml where the robot maps it) | recording
 
+[saturate]
+enabled = true          # [mode] bend angles past a limit smoothly onto it (nearest reachable)
+knee_deg = 4.0          # width of the rounded corner inside each end of the range
+
 [pollard]
-enabled = true
+enabled = false         # [mode] (timing: true) velocity filter, forward and backward averaged
 direction = "both"      # both (off-line, no lag) | forward (causal) | backward
 ks = 0.25               # stiffness per frame^2, in (0, 1)
-acceleration = false    # also clip the acceleration (toppra slows down for it instead)
+acceleration = true     # [mode] also clip the acceleration at the robot's limit
 
 [guard]
 margin_deg = 0.5        # final clamp, inside each end of the range
 
 [timing]
-method = "toppra"       # toppra | decimate | none
+method = "toppra"       # [mode] (timing: none) toppra | decimate | none (the capture's clock)
 timing = "human"        # human (never faster than the capture) | optimal
 rate_hz = 0.0           # output rate (0: the recording's)
 decimate = 5            # method = "decimate": keep every n-th frame (paper 000)
@@ -65,9 +90,50 @@ rates = true            # write {joint}.vel / {joint}.acc columns
 '''
 
 
+PRESERVE = ("pose", "timing")
+
+# what each mode changes in the defaults (the template shows "pose")
+MODES = {
+    "pose": {},
+    "timing": {"pollard": {"enabled": True}, "timing": {"method": "none"}},
+}
+PRESETS = {
+    "": {},
+    # paper 001's chain as printed: the causal 4-tap moving average (eq. 24), cosine
+    # range scaling (eq. 35), the Pollard filter forward and backward (eq. 25-33) on the
+    # capture's clock, velocity-limited only
+    "paper001": {"denoise": {"cutoff_hz": 0.0},
+                 "smooth": {"filter": "moving_average", "taps": 4, "zero_phase": False},
+                 "scale": {"method": "cosine"}, "saturate": {"enabled": False},
+                 "pollard": {"enabled": True, "direction": "both", "acceleration": False},
+                 "timing": {"method": "none"}},
+}
+
+
 def defaults() -> dict:
-    """The default configuration as a dict."""
+    """The default configuration (``preserve = "pose"``, no preset) as a dict."""
     return tomllib.loads(TEMPLATE)
+
+
+def resolve(*overrides: dict, where: str = "retarget configuration") -> dict:
+    """The defaults, then the mode and the preset the ``overrides`` choose (the last one
+    that names them wins), then every override in order."""
+    base = defaults()
+    choice = dict(base["retarget"])
+    for o in overrides:
+        choice.update({k: v for k, v in (o.get("retarget") or {}).items() if k in choice})
+    if choice["preserve"] not in PRESERVE:
+        raise MocaptkError(f"{where}: [retarget] preserve must be {' or '.join(PRESERVE)}, "
+                           f"not {choice['preserve']!r}")
+    if choice["preset"] not in PRESETS:
+        raise MocaptkError(f"{where}: [retarget] preset must be one of "
+                           f"{', '.join(repr(p) for p in PRESETS)}, not {choice['preset']!r}")
+    cfg = merge(base, MODES[choice["preserve"]], "mode")
+    cfg = merge(cfg, PRESETS[choice["preset"]], "preset")
+    for o in overrides:
+        cfg = merge(cfg, o, where)
+    cfg["retarget"].update(choice)
+    return cfg
 
 
 def merge(base: dict, override: dict, where: str) -> dict:
@@ -85,16 +151,20 @@ def merge(base: dict, override: dict, where: str) -> dict:
     return out
 
 
-def load_config(paths=()) -> dict:
-    """The defaults with each file of ``paths`` merged on top, in order."""
-    cfg = defaults()
+def load_config(paths=(), *, preserve: str | None = None, preset: str | None = None) -> dict:
+    """The defaults with each file of ``paths`` merged on top, in order; ``preserve`` and
+    ``preset`` (the command line's) override the files' ``[retarget]`` choice."""
+    files = []
     for p in paths:
         p = Path(p)
         try:
             with open(p, "rb") as f:
-                cfg = merge(cfg, tomllib.load(f), str(p))
+                data = tomllib.load(f)
         except FileNotFoundError:
             raise MocaptkError(f"{p}: no such configuration file") from None
         except tomllib.TOMLDecodeError as exc:
             raise MocaptkError(f"{p}: not valid TOML: {exc}") from None
-    return cfg
+        merge(defaults(), data, str(p))  # unknown keys are named with the file
+        files.append(data)
+    cli = {k: v for k, v in (("preserve", preserve), ("preset", preset)) if v is not None}
+    return resolve(*files, {"retarget": cli} if cli else {})

@@ -1,10 +1,25 @@
-"""Fidelity report: how close the robot's final trajectory stays to the IK angles.
+"""Fidelity report: how close the robot's final motion stays to the human's, in pose and
+in time.
 
-Per joint, at the same capture instants (the final trajectory is read back through its
-``source_time``): RMSE and correlation between the IK angles and the final ones, the lag
-the filters introduce (the shift, within +-0.5 s, that best aligns the two), and the peak
-velocity as a share of the limit. Overall: how much of the time was slowed down and by
-how much, and the joints the robot's range clamps.
+Everything is read at the capture instants: the final trajectory is read back through
+its ``source_time`` (home moves left out).
+
+* **Pose**, per segment (upper arm, forearm, hand of each arm; :mod:`.pose_error`): the
+  angle between the robot's segment by forward kinematics and the human's segment from
+  the markers, for the IK angles, for the IK clamped into the range (the best any
+  per-joint limit handling can do) and for the final trajectory; medians and 95th
+  percentiles over all frames and over the *reachable* frames (the IK inside the range).
+* **Joints**: RMSE and correlation between the IK and the final angles, the lag the
+  filters introduce (the shift, within +-0.5 s, that best aligns the two), the peak
+  velocity as a share of the limit, and the share of output samples *at a limit*
+  (within ``AT_LIMIT_DEG`` of an end of the range) beside the share of IK frames outside.
+* **Timing**: the playback ratio (played duration over captured, home moves left out);
+  the bound the velocity limits set on this path, the integral over the capture of
+  ``max(1, max_j |qdot_j| / v_j)`` with ``qdot`` the IK's speed low-passed at
+  ``BOUND_CUTOFF_HZ`` and each sample counting at most ``BOUND_CAP`` (an IK spike does
+  not inflate it); and the share of the capture played at ``REAL_TIME`` or faster.
+
+The headline names the worst segment and the playback ratio.
 """
 
 from __future__ import annotations
@@ -12,16 +27,20 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy import signal
 
 from ..trajectory import JointTrajectory
 
 MAX_LAG_S = 0.5
-SLOWED = 0.99       # playback faster than this share of real time counts as real time
-CLAMPED_SHARE = 0.05  # a joint is "clamped" when this share of its IK frames is outside
+AT_LIMIT_DEG = 1.0      # an output sample this close to an end of the range is at a limit
+REAL_TIME = 0.95        # playback at this share of real time or faster counts as real time
+BOUND_CUTOFF_HZ = 6.0
+BOUND_CAP = 4.0
 
 
-def _on_capture_clock(ik: JointTrajectory, final: JointTrajectory) -> tuple:
-    """(capture times inside the played span, final angles there (T, J), mask)."""
+def on_capture_clock(ik: JointTrajectory, final: JointTrajectory) -> tuple:
+    """(capture times inside the played span, final angles there (T, J), mask over the
+    IK's frames)."""
     src = final.source_time
     ok = np.isfinite(src)
     s, tau = src[ok], final.time[ok]
@@ -32,10 +51,51 @@ def _on_capture_clock(ik: JointTrajectory, final: JointTrajectory) -> tuple:
     return ik.time[keep], q, keep
 
 
-def fidelity(ik: JointTrajectory, final: JointTrajectory, limits) -> dict:
-    """The report as a JSON-ready dict (angles in degrees)."""
+def velocity_bound(ik: JointTrajectory, limits) -> float:
+    """The shortest duration [s] the velocity limits allow for the IK's path, never faster
+    than the human (see the module)."""
+    lim = limits.select(ik.joint_names)
+    t = ik.time
+    if len(t) < 2:
+        return 0.0
+    rate = 1.0 / float(np.median(np.diff(t)))
+    q = ik.positions
+    if BOUND_CUTOFF_HZ < rate / 2 and len(t) > 27:
+        q = signal.sosfiltfilt(signal.butter(4, BOUND_CUTOFF_HZ, fs=rate, output="sos"), q,
+                               axis=0)
+    need = np.max(np.abs(np.gradient(q, t, axis=0)) / lim.velocity, axis=1)
+    need = np.clip(need, 1.0, BOUND_CAP)
+    return float(np.sum(0.5 * (need[1:] + need[:-1]) * np.diff(t)))
+
+
+def _stats(x: np.ndarray) -> dict:
+    x = x[np.isfinite(x)]
+    if not x.size:
+        return {"median_deg": float("nan"), "p95_deg": float("nan")}
+    return {"median_deg": float(np.median(x)), "p95_deg": float(np.percentile(x, 95))}
+
+
+def segment_report(errors: dict, reachable: np.ndarray) -> dict:
+    """``errors``: ``{"ik", "clamped_ik", "final"}`` -> per-frame angles [deg] (T,) of one
+    segment; ``reachable`` (T,) the frames whose IK is inside the range."""
+    out = {k: _stats(v) for k, v in errors.items()}
+    out["reachable_share"] = float(np.mean(reachable)) if reachable.size else float("nan")
+    out["reachable_final"] = _stats(errors["final"][reachable])
+    return out
+
+
+def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=None
+             ) -> dict:
+    """The report as a JSON-ready dict (angles in degrees).
+
+    Args:
+        segments: Optional callable ``segments(keep, q_ik, q_final, limits)`` ->
+            ``{segment: {"ik", "clamped_ik", "final"} -> (T,) deg, "reachable" -> (T,)}``
+            for the kept IK frames (the robot's and the input's own forward kinematics;
+            see :func:`~mocaptk.pipeline.pose_error.arm_segments`).
+    """
     idx = [ik.joint_names.index(n) for n in final.joint_names]
-    _, qf, keep = _on_capture_clock(ik, final)
+    _, qf, keep = on_capture_clock(ik, final)
     qi = ik.positions[keep][:, idx]
     lim = limits.select(final.joint_names)
     outside = ((qi < lim.lower) | (qi > lim.upper)).mean(0)
@@ -43,6 +103,10 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits) -> dict:
     shifts = np.arange(-int(MAX_LAG_S * rate), int(MAX_LAG_S * rate) + 1)
     peak = (np.max(np.abs(final.velocities), axis=0) / lim.velocity
             if final.velocities is not None else np.full(final.n_joints, np.nan))
+    body = np.isfinite(final.source_time)
+    qb = final.positions[body]
+    tol = math.radians(AT_LIMIT_DEG)
+    at_limit = ((qb <= lim.lower + tol) | (qb >= lim.upper - tol)).mean(0)
     joints = {}
     for j, name in enumerate(final.joint_names):
         a, b = qi[:, j], qf[:, j]
@@ -51,21 +115,55 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits) -> dict:
         joints[name] = {"rmse_deg": math.degrees(float(np.sqrt(np.mean((a - b) ** 2)))),
                         "correlation": corr, "lag_s": _lag(a, b, shifts) / rate,
                         "peak_velocity_share": float(peak[j]),
-                        "ik_outside_range_share": float(outside[j]),
-                        "clamped": bool(outside[j] > CLAMPED_SHARE)}
-    body = np.isfinite(final.source_time)
-    speed = np.gradient(final.source_time[body], final.time[body])
-    span = final.time[body][-1] - final.time[body][0]
-    capture = final.source_time[body][-1] - final.source_time[body][0]
-    free = [v["correlation"] for v in joints.values() if not v["clamped"]
-            and np.isfinite(v["correlation"])]
-    return {"joints": joints,
-            "median_correlation_unclamped": float(np.median(free)) if free else float("nan"),
-            "slowed_share": float(np.mean(speed < SLOWED)),
-            "duration_s": float(span), "capture_duration_s": float(capture),
-            "slowest_playback": float(np.min(speed)) if speed.size else float("nan"),
-            "approach_s": float(final.time[body][0] - final.time[0]),
-            "return_s": float(final.time[-1] - final.time[body][-1])}
+                        "at_limit_share": float(at_limit[j]),
+                        "ik_outside_range_share": float(outside[j])}
+    seg = {}
+    if segments is not None:
+        for name, e in segments(keep, ik.positions[keep], qf, final.joint_names).items():
+            seg[name] = segment_report({k: e[k] for k in ("ik", "clamped_ik", "final")},
+                                       e["reachable"])
+    st, tt = final.source_time[body], final.time[body]
+    span, capture = float(tt[-1] - tt[0]), float(st[-1] - st[0])
+    ds, dt = np.diff(st), np.diff(tt)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fast = ds / dt >= REAL_TIME
+    bound = velocity_bound(ik.replace(positions=ik.positions[keep], time=ik.time[keep],
+                                      flags={}), limits)
+    timing = {"duration_s": span, "capture_duration_s": capture,
+              "playback_ratio": span / capture if capture > 0 else float("nan"),
+              "bound_s": bound,
+              "bound_ratio": bound / capture if capture > 0 else float("nan"),
+              "real_time_share": float(ds[fast].sum() / ds.sum()) if ds.sum() > 0 else 1.0,
+              "approach_s": float(tt[0] - final.time[0]),
+              "return_s": float(final.time[-1] - tt[-1])}
+    report = {"segments": seg, "joints": joints, "timing": timing}
+    report["headline"] = headline(report)
+    return report
+
+
+def worst_segment(report: dict):
+    """(name, its final figures) of the segment with the largest final median error, or
+    (None, None) when the report has no segments."""
+    seg = {k: v for k, v in report["segments"].items()
+           if np.isfinite(v["final"]["median_deg"])}
+    if not seg:
+        return None, None
+    name = max(seg, key=lambda k: seg[k]["final"]["median_deg"])
+    return name, seg[name]
+
+
+def headline(report: dict) -> str:
+    """One line: the worst segment's pose error and the playback ratio."""
+    tm = report["timing"]
+    play = (f"playback {tm['playback_ratio']:.2f}x the capture's duration (the velocity "
+            f"limits allow {tm['bound_ratio']:.2f}x), {100 * tm['real_time_share']:.0f} % "
+            "of it at real time")
+    name, s = worst_segment(report)
+    if name is None:
+        return play
+    return (f"worst segment {name}: {s['final']['median_deg']:.1f} deg median pose error "
+            f"({s['final']['p95_deg']:.1f} at p95; the IK clamped into the range: "
+            f"{s['clamped_ik']['median_deg']:.1f}); {play}")
 
 
 def _lag(a: np.ndarray, b: np.ndarray, shifts: np.ndarray) -> float:
@@ -84,17 +182,28 @@ def _lag(a: np.ndarray, b: np.ndarray, shifts: np.ndarray) -> float:
 
 
 def fidelity_table(report: dict) -> str:
-    """The report as a text table."""
-    lines = [f"{'joint':18s} {'RMSE':>7s} {'corr':>6s} {'lag':>7s} {'peak v':>7s} {'clamped':>8s}",
-             f"{'':18s} {'deg':>7s} {'':>6s} {'s':>7s} {'/limit':>7s} {'':>8s}"]
+    """The report as text: segments, joints, timing, and the headline last."""
+    lines = []
+    if report["segments"]:
+        lines.append(f"{'segment':16s} {'pose error, deg: IK':>19s} {'IK clamped':>11s} "
+                     f"{'final':>6s} {'p95':>6s}   {'reachable':>9s} {'final':>6s} {'p95':>6s}")
+        for name, s in report["segments"].items():
+            lines.append(f"{name:16s} {s['ik']['median_deg']:19.1f} "
+                         f"{s['clamped_ik']['median_deg']:11.1f} "
+                         f"{s['final']['median_deg']:6.1f} {s['final']['p95_deg']:6.1f}   "
+                         f"{100 * s['reachable_share']:8.0f}% "
+                         f"{s['reachable_final']['median_deg']:6.1f} "
+                         f"{s['reachable_final']['p95_deg']:6.1f}")
+    lines.append(f"{'joint':18s} {'RMSE':>7s} {'corr':>6s} {'lag':>7s} {'peak v':>7s} "
+                 f"{'at limit':>9s} {'IK out':>7s}")
+    lines.append(f"{'':18s} {'deg':>7s} {'':>6s} {'s':>7s} {'/limit':>7s} {'':>9s} {'':>7s}")
     for name, j in report["joints"].items():
         lines.append(f"{name:18s} {j['rmse_deg']:7.2f} {j['correlation']:6.3f} "
                      f"{j['lag_s']:7.3f} {j['peak_velocity_share']:7.2f} "
-                     f"{'yes' if j['clamped'] else '':>8s}")
-    lines.append(f"median correlation (joints not clamped): "
-                 f"{report['median_correlation_unclamped']:.3f}")
-    lines.append(f"played in {report['duration_s']:.2f} s for {report['capture_duration_s']:.2f} s "
-                 f"captured; slowed {100 * report['slowed_share']:.0f} % of the time (slowest "
-                 f"{report['slowest_playback']:.2f}x real time); home moves "
-                 f"{report['approach_s']:.2f} s + {report['return_s']:.2f} s")
+                     f"{100 * j['at_limit_share']:8.0f}% "
+                     f"{100 * j['ik_outside_range_share']:6.0f}%")
+    tm = report["timing"]
+    lines.append(f"played in {tm['duration_s']:.2f} s for {tm['capture_duration_s']:.2f} s "
+                 f"captured; home moves {tm['approach_s']:.2f} s + {tm['return_s']:.2f} s")
+    lines.append(report["headline"])
     return "\n".join(lines)

@@ -1,9 +1,14 @@
 """``retarget``: a recording in, a trajectory the robot can execute out.
 
-read -> rebuild -> IK -> smoothing -> cosine range scaling -> Pollard -> position guard
--> timing (toppra, or decimation) -> home moves (ruckig) -> limits check -> export.
-Each stage is one of mocaptk's pure functions; this module only composes them, times
-them and reports.
+read -> rebuild -> IK -> smoothing (marker noise) -> [cosine range scaling] -> smooth
+saturation into the range -> [Pollard] -> position guard -> timing (toppra, the capture's
+clock, or decimation) -> home moves (ruckig) -> limits check -> export.
+
+Two modes (``[retarget] preserve``, see :mod:`~mocaptk.pipeline.config`): ``"pose"`` keeps
+the human's pose and lets toppra slow down only where the limits require it; ``"timing"``
+keeps the capture's clock and lets the Pollard filter give up amplitude where the human
+is faster than the robot. Each stage is one of mocaptk's pure functions; this module
+only composes them, times them and reports.
 """
 
 from __future__ import annotations
@@ -18,8 +23,9 @@ import numpy as np
 from ..errors import MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .config import defaults, merge
+from .config import resolve
 from .fidelity import fidelity
+from .pose_error import segment_errors
 
 
 @dataclass
@@ -72,7 +78,8 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
 
 
 # choices checked before any work is done
-CHOICES = {("smooth", "filter"): ("butterworth", "moving_average", "none"),
+CHOICES = {("retarget", "preserve"): ("pose", "timing"),
+           ("smooth", "filter"): ("butterworth", "moving_average", "none"),
            ("scale", "method"): ("cosine", "none"),
            ("timing", "method"): ("toppra", "decimate", "none")}
 
@@ -85,13 +92,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         config: A configuration (``load_config()``); missing entries take the defaults.
         progress: Called as ``progress(stage_name)`` before each stage.
     """
-    from ..adapt import butterworth, cosine_scale, guard, moving_average, pollard
+    from ..adapt import butterworth, cosine_scale, guard, moving_average, pollard, saturate
     from ..ik import joint_angles
     from ..rebuild import rebuild
     from ..robot import load_robot
     from ..timing import decimate, retime, with_home_moves
 
-    cfg = merge(defaults(), config or {}, "retarget configuration")
+    cfg = resolve(config or {})
     for (section, key), allowed in CHOICES.items():
         if cfg[section][key] not in allowed:
             raise MocaptkError(f"[{section}] {key} must be {', '.join(allowed)}, not "
@@ -114,6 +121,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         gap = cfg["rebuild"]["max_gap"]
         m, gaps = stage("rebuild", rebuild, m, method=cfg["rebuild"]["method"],
                         max_gap=None if str(gap).lower() in ("none", "") else gap)
+    rebuilt = m
+    if cfg["denoise"]["cutoff_hz"]:
+        from ..denoise import lowpass
+
+        m = stage("denoise", lowpass, m, cutoff=float(cfg["denoise"]["cutoff_hz"]))
     ik_cfg = cfg["ik"]
     ik = stage("ik", joint_angles, m, rob, arm=ik_cfg["arm"], solver=ik_cfg["solver"],
                method=ik_cfg["method"], base=ik_cfg["base"] or None, tip=ik_cfg["tip"] or None,
@@ -127,28 +139,38 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj = kept["smoothed"] = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"],
                                         order=s["order"])
     elif s["filter"] == "moving_average":
-        traj = kept["smoothed"] = stage("smooth", moving_average, traj, taps=s["taps"])
+        traj = kept["smoothed"] = stage("smooth", moving_average, traj, taps=s["taps"],
+                                        zero_phase=bool(s["zero_phase"]))
     if cfg["scale"]["method"] == "cosine":
         traj = kept["scaled"] = stage("scale", cosine_scale, traj, rob, limits,
                                       human=cfg["scale"]["human"])
+    margin = math.radians(cfg["guard"]["margin_deg"])
+    if cfg["saturate"]["enabled"]:
+        traj = kept["saturated"] = stage("saturate", saturate, traj, limits,
+                                         knee=math.radians(cfg["saturate"]["knee_deg"]),
+                                         margin=margin)
     p = cfg["pollard"]
     if p["enabled"]:
         traj = stage("pollard", pollard, traj, limits, direction=p["direction"], ks=p["ks"],
                      acceleration=p["acceleration"])
         kept["filtered"] = traj
-    traj = stage("guard", guard, traj, limits, margin=math.radians(cfg["guard"]["margin_deg"]))
+    traj = stage("guard", guard, traj, limits, margin=margin)
     tm = cfg["timing"]
     rate = tm["rate_hz"] or None
     if tm["method"] == "toppra":
         traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
     elif tm["method"] == "decimate":
         traj = stage("timing", decimate, traj, int(tm["decimate"]))
-    else:
-        traj = traj.replace(source_time=traj.time.copy())
-    if cfg["moves"]["home"] and tm["method"] == "toppra":
+    else:  # the capture's own clock
+        v = np.gradient(traj.positions, traj.time, axis=0)
+        traj = traj.replace(source_time=traj.time.copy(), velocities=v,
+                            accelerations=np.gradient(v, traj.time, axis=0))
+    if cfg["moves"]["home"] and tm["method"] != "decimate":
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
     if traj.velocities is None:
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
     kept["retimed"] = traj
-    report = stage("fidelity", fidelity, ik, traj, limits)
-    return RetargetResult(traj, ik, report, seconds, kept, m, limits, gaps)
+    segs = segment_errors(rebuilt, rob, ik, limits, shoulder_offset=ik_cfg["shoulder_offset"],
+                          elbow_width=ik_cfg["elbow_width"])
+    report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
+    return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)

@@ -5,10 +5,12 @@ Per frame: the causal gap filler (:class:`~mocaptk.rebuild.CausalFiller`, kept t
 markers the angles use and their rigid donors), the joint angles (the frame-chain IK for
 arms, Pepper's and NAO's vector-angle methods; each in plain floats, see
 :mod:`mocaptk.ik.frame_math`; an angle undefined at a singular pose is held from the
-last frame), the causal moving average with its state carried, cosine range scaling from
-the human range table, the forward Pollard filter (starting at rest), the position
-guard, then one ruckig tracking step at the output rate (jerk-limited; positions clamped
-outside ruckig, which ignores them).
+last frame), the causal moving average with its state carried, the smooth saturation
+into the range (cosine range scaling from the human range table instead, on request),
+the forward Pollard filter (starting at rest; velocity- and acceleration-limited), the
+position guard, then one ruckig tracking step at the output rate (jerk-limited;
+positions clamped outside ruckig, which ignores them). This is ``retarget --preserve
+timing`` in its causal form.
 
 Late frames (not newer than the last one accepted), duplicates and frames in which the IK
 has no answer leave the target where it was: the robot holds or eases to a stop. The
@@ -24,6 +26,7 @@ import numpy as np
 
 from ..adapt.guard import MARGIN, guard_bounds
 from ..adapt.pollard import KS, pollard_update
+from ..adapt.saturate import KNEE, saturate_array
 from ..adapt.scale import cosine_map, table_ranges
 from ..adapt.smooth import MovingAverage
 from ..errors import DataError, MocaptkError, MocaptkWarning
@@ -47,7 +50,10 @@ class RealtimeRetargeter:
             the commands of the output ticks up to its time.
         taps: Moving-average length (paper 001: 4); 1 turns smoothing off.
         ks: Pollard stiffness per frame^2.
-        scale: Cosine range scaling from the robot's human-range table.
+        scale: Cosine range scaling from the robot's human-range table (paper 001; off by
+            default: it moves the neutral pose and compresses small angles).
+        saturate, knee: Bend angles past a limit smoothly onto it (the knee's width
+            [rad] inside each end of the guard's bounds), as the off-line pipeline does.
         shoulder_offset, elbow_width: Plug-in Gait measurements [m], as in the off-line IK.
         base, tip: A plain URDF arm: the links it hangs from and ends in (its 7 joints
             between them), driven by the ``arm`` side's markers (``both``: the left).
@@ -56,8 +62,8 @@ class RealtimeRetargeter:
             ``"pixels"`` (Pepper) or ``"lab"`` (markers; NAO from Plug-in Gait).
         limits: The robot's :class:`~mocaptk.robot.Limits` to respect (default: its
             default profiles).
-        pollard, acceleration: The forward Pollard filter on (velocity-limited) and also
-            acceleration-limited.
+        pollard, acceleration: The forward Pollard filter on (velocity-limited), and also
+            acceleration-limited (the default).
         guard_margin: The position guard's margin inside each end of the range [rad].
         record: Keep every adapted target in :attr:`targets` (tests, off-line checks).
 
@@ -66,10 +72,11 @@ class RealtimeRetargeter:
 
     def __init__(self, robot, labels, rate: float, *, arm: str = "both",
                  rate_out: float | None = None, taps: int = 4, ks: float = KS,
-                 scale: bool = True, shoulder_offset: float = 0.0, elbow_width: float = 0.0,
+                 scale: bool = False, saturate: bool = True, knee: float = KNEE,
+                 shoulder_offset: float = 0.0, elbow_width: float = 0.0,
                  singular_deg: float = SINGULAR_DEG, filler_options: dict | None = None,
                  space: str = "world", image_size=None, limits=None, pollard: bool = True,
-                 acceleration: bool = False, guard_margin: float = MARGIN,
+                 acceleration: bool = True, guard_margin: float = MARGIN,
                  base: str | None = None, tip: str | None = None, record: bool = False):
         from ..robot import load_robot
 
@@ -112,6 +119,9 @@ class RealtimeRetargeter:
         self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
         self.theta = None
         self.g_lo, self.g_hi = guard_bounds(self.limits, guard_margin)
+        self.knee = knee if saturate else None
+        k = np.minimum(knee, 0.25 * (self.g_hi - self.g_lo))
+        self.s_lo, self.s_hi = self.g_lo + k, self.g_hi - k  # saturation's knees
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
@@ -128,6 +138,8 @@ class RealtimeRetargeter:
         s = self.smooth.step(q)
         if self.scaled.size:
             s[self.scaled] = cosine_map(s[self.scaled], *self.cosine)
+        if self.knee is not None and ((s > self.s_hi).any() or (s < self.s_lo).any()):
+            s = saturate_array(s, self.g_lo, self.g_hi, self.knee)
         # the forward Pollard filter (SPEC 5), from rest on the first frame; as off-line,
         # the output of frame k follows the samples up to frame k - 1
         if not self.pollard:
@@ -145,15 +157,19 @@ class RealtimeRetargeter:
 
     @classmethod
     def from_config(cls, robot, labels, rate: float, config: dict | None = None, **options):
-        """A retargeter with the parameters of a ``mocaptk retarget`` configuration
-        (:func:`~mocaptk.pipeline.load_config`), each stage in its causal form: the causal
-        filler for the rebuild, the moving average for either smoother (Butterworth's is
-        zero-phase; a warning says so), the forward Pollard filter, ruckig instead of
-        toppra. ``options`` (``rate_out``, ``space``, ...) are passed on."""
-        from ..pipeline.config import defaults, merge
+        """A retargeter with the parameters of a ``mocaptk retarget`` configuration (a
+        partial dict, or ``load_config(paths, preserve="timing")``: a configuration
+        resolved in the pose mode carries that mode's values), in its timing mode, each
+        stage in
+        its causal form: the causal filler for the rebuild, no marker low-pass, the moving
+        average for either smoother (Butterworth's is zero-phase; a warning says so), the
+        forward Pollard filter, ruckig instead of toppra. ``options`` (``rate_out``,
+        ``space``, ...) are passed on."""
+        from ..pipeline.config import resolve
         from ..robot import load_robot
 
-        cfg = merge(defaults(), config or {}, "retarget configuration")
+        # real time cannot look ahead to slow down: it keeps the capture's timing
+        cfg = resolve(config or {}, {"retarget": {"preserve": "timing"}})
         rob = load_robot(robot) if isinstance(robot, str) else robot
         if cfg["smooth"]["filter"] == "butterworth":
             warnings.warn("real time smooths with the causal moving average ([smooth] taps); "
@@ -166,6 +182,8 @@ class RealtimeRetargeter:
         return cls(rob, labels, rate, arm=cfg["ik"]["arm"],
                    taps=1 if cfg["smooth"]["filter"] == "none" else int(cfg["smooth"]["taps"]),
                    ks=float(cfg["pollard"]["ks"]), scale=cfg["scale"]["method"] == "cosine",
+                   saturate=bool(cfg["saturate"]["enabled"]),
+                   knee=math.radians(cfg["saturate"]["knee_deg"]),
                    shoulder_offset=float(cfg["ik"]["shoulder_offset"]),
                    elbow_width=float(cfg["ik"]["elbow_width"]),
                    limits=rob.limits(position=lc["position"] or None,

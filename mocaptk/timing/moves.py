@@ -42,9 +42,14 @@ def _at_rest(inp, start, limits, *, headroom: float = 1.0):
     return inp
 
 
-def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
-    """Rest-to-rest jerk-limited move sampled at ``rate``: (time from 0, positions,
-    velocities, accelerations), the last sample exactly at ``goal``."""
+def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float, start_state=None,
+         goal_state=None):
+    """Jerk-limited move sampled at ``rate``: (time from 0, positions, velocities,
+    accelerations), the last sample exactly at ``goal``. Rest to rest, unless
+    ``start_state`` or ``goal_state`` give ``(velocity, acceleration)`` there (a move
+    into or out of a trajectory that is under way). A move that ends under way is sampled
+    back from its end, so that its last step is exactly one sample (the trajectory it
+    leads into goes on at that pace); the odd step is then its first, at rest."""
     from ruckig import InputParameter, Result, Ruckig, Trajectory
 
     n = len(start)
@@ -52,9 +57,13 @@ def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
     # 1 % below the limits, as toppra's timing: any smooth interpolation of the samples
     # then stays inside them
     inp = _at_rest(InputParameter(n), start, limits, headroom=HEADROOM)
+    if start_state is not None:
+        inp.current_velocity = list(map(float, start_state[0]))
+        inp.current_acceleration = list(map(float, start_state[1]))
     inp.target_position = list(map(float, goal))
-    inp.target_velocity = [0.0] * n
-    inp.target_acceleration = [0.0] * n
+    gv, ga = goal_state if goal_state is not None else (np.zeros(n), np.zeros(n))
+    inp.target_velocity = list(map(float, gv))
+    inp.target_acceleration = list(map(float, ga))
     result = otg.calculate(inp, traj)
     if result not in (Result.Working, Result.Finished):
         raise MocaptkError(f"ruckig could not plan the move: {result}")
@@ -63,29 +72,43 @@ def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float):
     if len(t) > 1 and dur - t[-2] < 0.25 / rate:  # no sliver of a last step
         t = t[:-1]
     t[-1] = dur
+    if goal_state is not None and len(t) > 2:
+        t[1:] = dur - np.arange(len(t) - 2, -1, -1) / rate
     samples = [traj.at_time(min(x, dur)) for x in t]
     p, v, a = (np.array([s[k] for s in samples]) for k in range(3))
-    p[-1], v[-1], a[-1] = goal, 0.0, 0.0
+    p[-1], v[-1], a[-1] = goal, gv, ga
     return t, p, v, a
 
 
 def with_home_moves(traj: JointTrajectory, robot, limits, *, rate: float | None = None
                     ) -> JointTrajectory:
-    """``traj`` (starting and ending at rest) with a move from home to its first frame
-    before it and from its last frame back home after it. ``source_time`` is NaN during
-    both moves; the flag ``approach`` marks them."""
+    """``traj`` with a move from home to its first frame before it and from its last
+    frame back home after it, each meeting the trajectory's own velocity there (at rest
+    when it starts and ends at rest, or has no velocities). ``source_time``
+    is NaN during both moves; the flag ``approach`` marks them."""
     require_finite(traj, "the home moves")
     lim = limits.select(traj.joint_names)
     rate = rate or 1.0 / float(np.median(np.diff(traj.time)))
     home = home_pose(robot, limits, traj.joint_names)
-    t_in, p_in, v_in, a_in = move(home, traj.positions[0], lim, rate=rate)
-    t_out, p_out, v_out, a_out = move(traj.positions[-1], home, lim, rate=rate)
-    dt = 1.0 / rate
-    body_t = traj.time - traj.time[0] + t_in[-1] + dt
-    t_out = t_out + body_t[-1] + dt
     zeros = np.zeros_like(traj.positions)
     vel = traj.velocities if traj.velocities is not None else zeros
     acc = traj.accelerations if traj.accelerations is not None else zeros
+    # the moves meet the trajectory's velocity at its ends (zero acceleration there: its
+    # own, a finite difference, could make the move infeasible at the jerk limit)
+    cap = lim.velocity * HEADROOM * 0.999
+    v0, v1 = np.clip(vel[0], -cap, cap), np.clip(vel[-1], -cap, cap)
+    nil = np.zeros(len(v0))
+    t_in, p_in, v_in, a_in = move(home, traj.positions[0], lim, rate=rate,
+                                  goal_state=(v0, nil) if np.any(v0) else None)
+    t_out, p_out, v_out, a_out = move(traj.positions[-1], home, lim, rate=rate,
+                                      start_state=(v1, nil) if np.any(v1) else None)
+    # the moves end and start exactly on the trajectory's first and last sample: drop
+    # those duplicates (the trajectory goes on from them one step later)
+    approach_s, return_s = float(t_in[-1]), float(t_out[-1])
+    t_in, p_in, v_in, a_in = t_in[:-1], p_in[:-1], v_in[:-1], a_in[:-1]
+    body_t = traj.time - traj.time[0] + approach_s
+    t_out, p_out, v_out, a_out = t_out[1:], p_out[1:], v_out[1:], a_out[1:]
+    t_out = t_out + body_t[-1]
     src = traj.source_time if traj.source_time is not None else traj.time
     n_in, n_out = len(t_in), len(t_out)
     flags = {k: np.r_[np.zeros(n_in, bool), v, np.zeros(n_out, bool)]
@@ -94,7 +117,7 @@ def with_home_moves(traj: JointTrajectory, robot, limits, *, rate: float | None 
                               np.ones(n_out, bool)]
     return with_stage(
         traj, "home_moves", {"method": "ruckig", "home_deg": np.degrees(home).round(3).tolist(),
-                             "approach_s": float(t_in[-1]), "return_s": float(t_out[-1] - t_out[0]),
+                             "approach_s": approach_s, "return_s": return_s,
                              "jerk": lim.sources["jerk"][0]},
         positions=np.vstack([p_in, traj.positions, p_out]),
         time=np.r_[t_in, body_t, t_out],

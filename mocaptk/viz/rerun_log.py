@@ -7,7 +7,8 @@ Entity tree (stable; tests and the default blueprint rely on it):
 ``/markers/rebuilt``           filled samples only, coloured by the method that filled them
 ``/skeleton``                  every marker of the cleaned set, with the marker set's edges
 ``/joints/<stage>/<joint>``    joint angles [rad] of a stage: ``ik``, ``smoothed``,
-                               ``scaled``, ``filtered``, ``retimed``
+                               ``scaled``, ``saturated``, ``filtered``, ``retimed``
+                               (those that ran)
 ``/joints/limits/<joint>``     the joint's lower and upper limit (two series)
 ``/robot/<joint>/<child>/...`` the robot as a tree of link frames: each joint entity holds
                                its transform from the parent joint (model placement times
@@ -36,9 +37,10 @@ import numpy as np
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 
-STAGES = ("ik", "smoothed", "scaled", "filtered", "retimed")
+STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
 STAGE_COLOURS = {"ik": (150, 150, 150), "smoothed": (90, 160, 230), "scaled": (80, 200, 120),
-                 "filtered": (240, 160, 40), "retimed": (220, 60, 60),
+                 "saturated": (170, 110, 230), "filtered": (240, 160, 40),
+                 "retimed": (220, 60, 60),
                  "streamed": (255, 255, 255)}
 METHOD_COLOURS = {1: (255, 210, 0), 2: (0, 200, 255), 3: (255, 90, 200), 4: (160, 110, 255),
                   5: (120, 255, 120), 6: (255, 130, 40), 7: (255, 255, 255)}

@@ -1,0 +1,123 @@
+"""Pose error: the robot's segment directions by forward kinematics against the human's.
+
+For a 7-DoF arm (iCub, URDF arms) the robot's upper arm, forearm and hand directions are
+the zero-pose link directions of its :class:`~mocaptk.ik.arm7.ArmChain` carried through
+the product of exponentials ``R1(q1) ... Rk(qk)`` (root axes); the human's are the
+marker segments in the thorax frame (SPEC section 3), expressed in the same root axes.
+The error of a segment is the angle between the two, in degrees, per frame.
+
+The same forward kinematics through Pinocchio (joint placements, not these rotations)
+checks this module in the tests.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import DataError, MocaptkError
+from ..ik.arm7 import chain_rotate
+from ..ik.subproblems import dot, unit
+
+ARM_SEGMENTS = ("upper_arm", "forearm", "hand")
+
+
+def angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Angle [deg] between rows of ``a`` and ``b`` (T, 3); NaN where either is NaN."""
+    a, b = unit(a), unit(b)
+    c = np.linalg.norm(np.cross(a, b), axis=-1)
+    return np.degrees(np.arctan2(c, dot(a, b)))
+
+
+def arm_directions(chain, q: np.ndarray) -> dict:
+    """The robot's segment directions (T, 3), root axes, for arm angles ``q`` (T, 7)."""
+    w = chain.axes
+    return {"upper_arm": chain_rotate(w, q, chain.upper, 3),
+            "forearm": chain_rotate(w, q, chain.fore, 4),
+            "hand": chain_rotate(w, q, chain.hand, 7)}
+
+
+def human_arm_directions(vec, chain) -> dict:
+    """The human's segment directions (T, 3) from :class:`~mocaptk.ik.segments.ArmVectors`
+    (thorax frame), in the robot's root axes."""
+    R = chain.thorax_to_root
+    return {"upper_arm": vec.upper @ R.T, "forearm": vec.fore @ R.T, "hand": vec.hand @ R.T}
+
+
+def arm_pose_errors(human: dict, chain, q: np.ndarray) -> dict:
+    """Per segment, the angle [deg] (T,) between the robot's direction at ``q`` (T, 7) and
+    the human's (``human_arm_directions``, the same T frames)."""
+    robot = arm_directions(chain, q)
+    return {s: angle_deg(robot[s], human[s]) for s in ARM_SEGMENTS}
+
+
+def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_size,
+          limits) -> list:
+    """Per arm: (joint names, axes (n, 3), lower, upper, [(segment, zero-pose link
+    direction, joints before it, human direction (T, 3) in root axes)])."""
+    out = []
+    if robot.name in ("pepper", "nao"):
+        from ..ik import nao, pepper
+
+        seg = (pepper.arm_segments(markers, image_size=image_size) if robot.name == "pepper"
+               else nao.arm_segments(markers))
+        R = pepper.body_axes(robot)
+        for side in ("left", "right"):
+            joints, axes, p_u, p_f = pepper.arm4_geometry(robot, side)
+            lim = limits.select(joints)
+            u, f = (unit(v) @ R.T for v in seg[side])
+            out.append((side, joints, axes, lim.lower, lim.upper,
+                        [("upper_arm", p_u, 2, u), ("forearm", p_f, 4, f)]))
+        return out
+    from ..ik.arm7 import arm_chain
+    from ..ik.segments import arm_vectors
+
+    for side in robot.retarget.get("arms", {}):
+        try:
+            vec = arm_vectors(markers, side, shoulder_offset=shoulder_offset,
+                              elbow_width=elbow_width)
+        except DataError:  # an arm the recording has no markers for is not reported
+            continue
+        ch = arm_chain(robot, side, limits=limits)
+        hum = human_arm_directions(vec, ch)
+        out.append((side, ch.joints, ch.axes, ch.lower, ch.upper_limit,
+                    [("upper_arm", ch.upper, 3, hum["upper_arm"]),
+                     ("forearm", ch.fore, 4, hum["forearm"]), ("hand", ch.hand, 7, hum["hand"])]))
+    return out
+
+
+def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
+                   elbow_width: float = 0.0, image_size=None):
+    """A ``segments`` callable for :func:`~mocaptk.pipeline.fidelity.fidelity`: per arm
+    segment (``left_upper_arm``, ...), the pose error [deg] of the IK, of the IK clamped
+    into the range and of the final angles against ``markers`` (the human's segments),
+    and the reachable frames (the arm's IK inside the range). None when the robot's arms
+    are not of a kind this module knows."""
+    try:
+        arms = _arms(markers, robot, shoulder_offset=shoulder_offset, elbow_width=elbow_width,
+                     image_size=image_size, limits=limits)
+    except MocaptkError:  # an input these segments cannot be read from: no segment figures
+        return None
+    if not arms:
+        return None
+    frame = np.clip(np.searchsorted(markers.time, ik.time - 1e-9), 0, markers.n_frames - 1)
+
+    def fn(keep, q_ik, q_final, final_names):
+        rows = frame[keep]
+        out = {}
+        for side, joints, axes, lo, hi, segs in arms:
+            if not all(j in final_names for j in joints):
+                continue
+            qi = q_ik[:, [ik.joint_names.index(j) for j in joints]]
+            qf = q_final[:, [final_names.index(j) for j in joints]]
+            qc = np.clip(qi, lo, hi)
+            reach = ((qi >= lo) & (qi <= hi)).all(1)
+            for name, link, n, human in segs:
+                h = human[rows]
+                out[f"{side}_{name}"] = {
+                    "ik": angle_deg(chain_rotate(axes, qi, link, n), h),
+                    "clamped_ik": angle_deg(chain_rotate(axes, qc, link, n), h),
+                    "final": angle_deg(chain_rotate(axes, qf, link, n), h),
+                    "reachable": reach}
+        return out
+
+    return fn
