@@ -71,7 +71,9 @@ def test_round_trip_without_noise(solver):
     tr = arm_angles(synth(q), ICUB, solver=solver, **PIG)
     assert tr.joint_names == tuple(ARMS)
     ok = ~tr.flags["singular"]
-    assert ok.mean() > 0.6                    # random poses: most are regular
+    # random poses, drawn anew every frame: most are regular (off-line, angles within
+    # 12 deg of a singular pose fade into their neighbours' and count as singular)
+    assert ok.mean() > 0.5
     assert angle_error(tr.positions, q)[ok].max() < 1e-6
     assert not tr.flags["out_of_range"][ok].any()  # the poses were drawn inside the ranges
 
@@ -185,8 +187,10 @@ def test_analytic_and_numerical_agree_on_real_recordings(name):
     n = arm_angles(mk, ICUB, solver="numerical")
     err = angle_error(n.positions, a.positions).max(1)
     assert np.median(err) < 1e-9
-    assert (err < 1e-6).mean() > 0.94  # the rest: frames far outside iCub's ranges where
-    # the two pick different branches (per frame vs. following the previous frame)
+    # the rest: near-singular frames, which the analytic solver fades into their
+    # neighbours off-line, and frames far outside iCub's ranges where the two pick
+    # different branches (over the whole recording vs. following the previous frame)
+    assert (err < 1e-6)[~a.flags["singular"]].mean() > 0.98
 
 
 def test_missing_markers_are_named():

@@ -52,8 +52,10 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
 
     Returns:
         The trajectory (joint angles in radians, not clamped) with flags ``singular``
-        (an angle was taken from the neighbouring frames) and ``out_of_range`` (some
-        joint outside the robot's range), one per frame, and per-arm flags.
+        (an angle was taken, or off-line partly taken, from the neighbouring frames),
+        ``branch`` (a subproblem changed solution since the previous frame) and
+        ``out_of_range`` (some joint outside the robot's range), one per frame, and
+        per-arm flags.
     """
     from ..robot import load_robot
 
@@ -74,6 +76,7 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
             flags[f"{side}_{k}"] = v
     q = np.concatenate(cols, axis=1)
     singular = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
+    flags["branch"] = np.any([flags[f"{s}_branch"] for s in _sides(arm)], axis=0)
     return trajectory(markers, rob, names, q, limits, singular=singular, flags=flags,
                       stage={"arm": arm, "solver": solver, "shoulder_offset": shoulder_offset,
                              "elbow_width": elbow_width, "causal": causal,

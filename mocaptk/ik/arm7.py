@@ -38,6 +38,8 @@ from .branch import choose, take
 from .subproblems import cross, dot, norm, rotate, sub1, sub2, sub_angle, unit, wrap_near
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
+BLEND_DEG = 12.0    # off-line, below this angle an ill-defined angle fades to its neighbours'
+                    # (to the singular threshold, where it is theirs alone)
 
 
 @dataclass(frozen=True)
@@ -170,11 +172,13 @@ def _violation(q: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
 
 
 def _fill(angle: np.ndarray, bad: np.ndarray, centre: float, *, causal: bool = False,
-          prev: float | None = None) -> np.ndarray:
+          prev: float | None = None, default: float | None = None) -> np.ndarray:
     """Angles at ``bad`` frames from the well-defined ones: interpolated (on the unwrapped
     angle) between the neighbours, or with ``causal`` held from the last good frame
     (``prev``, the frame before this block, where there is none); then brought back
-    within pi of ``centre`` (the middle of the joint's range)."""
+    within pi of ``centre`` (the middle of the joint's range). Where nothing is known,
+    ``default`` (the robot's neutral angle; ``centre`` when not given)."""
+    default = centre if default is None else default
     if not bad.any():
         return angle
     good = ~bad & np.isfinite(angle)
@@ -183,15 +187,33 @@ def _fill(angle: np.ndarray, bad: np.ndarray, centre: float, *, causal: bool = F
         idx = np.where(good, np.arange(angle.size), -1)
         last = np.maximum.accumulate(idx)
         held = np.where(last >= 0, angle[np.maximum(last, 0)],
-                        prev if prev is not None and np.isfinite(prev) else centre)
+                        prev if prev is not None and np.isfinite(prev) else default)
         out[bad] = wrap_near(held[bad], centre)
         return out
     if not good.any():
-        return np.where(bad, centre, angle)
+        return np.where(bad, wrap_near(default, centre), angle)
     idx = np.arange(angle.size)
     un = np.unwrap(angle[good])
     out[bad] = wrap_near(np.interp(idx[bad], idx[good], un), centre)
     return out
+
+
+def soft_fill(angle: np.ndarray, cond: np.ndarray, s_lo: float, s_hi: float, centre: float,
+               default: float) -> tuple[np.ndarray, np.ndarray]:
+    """Off-line: (angle, weak frames) with the angle blended, as its conditioning ``cond``
+    falls from ``s_hi`` to ``s_lo``, into the one interpolated from the well-conditioned
+    frames (``cond >= s_hi``; ``default`` where there are none). Below ``s_lo`` the
+    angle is all interpolated, as :func:`_fill` does; in between, noise that the
+    ill-conditioning amplifies is faded out instead of switched off at a threshold."""
+    x = np.clip((np.nan_to_num(cond, nan=0.0) - s_lo) / (s_hi - s_lo), 0.0, 1.0)
+    wgt = x * x * (3.0 - 2.0 * x)
+    wgt[~np.isfinite(angle)] = 0.0
+    weak = wgt < 1.0
+    if not weak.any():
+        return angle, weak
+    base = _fill(angle, weak, centre, default=default)
+    d = (np.nan_to_num(angle - base) + np.pi) % (2 * np.pi) - np.pi
+    return wrap_near(base + wgt * d, centre), weak
 
 
 def _perp(w: np.ndarray) -> np.ndarray:
@@ -227,16 +249,27 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     s_thr = np.sin(np.radians(singular_deg))
     valid = np.isfinite(u).all(1) & np.isfinite(f).all(1)
 
-    def fill(a, bad, k):
-        return _fill(a, bad, mid[k], causal=causal,
-                     prev=None if prev is None else float(prev[k]))
+    s_hi = np.sin(np.radians(max(BLEND_DEG, singular_deg)))
+    # an angle no frame defines takes the robot's neutral: 0, or the nearest end of the
+    # range (not the range's middle: a hanging arm is iCub's zero pose)
+    neutral = np.clip(0.0, lo, hi)
+
+    def fill(a, cond, k, missing):
+        """(the angle with its ill-defined frames filled, the frames filled)."""
+        if causal:
+            bad = cond < s_thr
+            return _fill(a, bad | missing, mid[k], causal=True, default=neutral[k],
+                         prev=None if prev is None else float(prev[k])), bad
+        return soft_fill(np.where(missing, np.nan, a), np.where(missing, np.nan, cond),
+                          s_thr, s_hi, mid[k], neutral[k])
 
     # elbow: the angle between upper arm and forearm (two solutions, +-; the one in
     # or nearer the elbow's range)
     q4s = wrap_near(sub_angle(w[3], chain.upper, chain.fore, dot(u, f)), mid[3])
     q4, b_elbow = _select(q4s[:, :1], q4s[:, 1:], lo[3:4], hi[3:4], causal)
     q4 = q4[:, 0]
-    straight = norm(np.cross(u, f)) < s_thr
+    c_elbow = norm(np.cross(u, f))
+    straight = c_elbow < s_thr
     # the upper-arm frame from both segments, then shoulder 1-2 from its long axis
     f0 = rotate(w[3], q4, np.broadcast_to(chain.fore, (T, 3)))
     Rua = _triad(u, f) @ np.swapaxes(_triad(np.broadcast_to(chain.upper, (T, 3)), f0), 1, 2)
@@ -262,27 +295,37 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
                                    reach_shoulder)
     q[:, 3] = q4
 
-    # straight arm: humeral rotation from the neighbours, shoulder 1-2 from the upper arm
-    if straight.any():
-        q[:, 2] = fill(q[:, 2], straight | ~valid, 2)
+    # straight arm: humeral rotation from the neighbours (off-line: faded into them as
+    # the elbow straightens), shoulder 1-2 from the upper arm
+    weak_e = straight
+    if (c_elbow < s_hi).any():
+        q[:, 2], weak_e = fill(q[:, 2], c_elbow, 2, ~valid)
+    if weak_e.any():
         p = rotate(w[2], q[:, 2], np.broadcast_to(chain.upper, (T, 3)))
         q1s, q2s, _ = sub2(w[0], w[1], p, u)
         q12, b12 = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2], causal)
-        q[straight, :2] = q12[straight]
-        b_shoulder = np.where(straight, 2 + b12, b_shoulder)
+        q[weak_e, :2] = q12[weak_e]
+        b_shoulder = np.where(weak_e, 2 + b12, b_shoulder)
 
     # shoulder singular: the upper-arm axis along the first shoulder axis
     a3 = rotate(w[0], q[:, 0], rotate(w[1], q[:, 1], np.broadcast_to(w[2], (T, 3))))
-    sh_sing = norm(cross(w[0], a3)) < s_thr
-    if sh_sing.any():
-        q[:, 0] = fill(q[:, 0], sh_sing | ~valid, 0)
-        q[sh_sing] = _shoulder_given_q1(chain, q, u, f, straight)[sh_sing]
+    c_sh = norm(cross(w[0], a3))
+    sh_sing = c_sh < s_thr
+    weak_s = sh_sing
+    if (c_sh < s_hi).any():
+        q[:, 0], weak_s = fill(q[:, 0], c_sh, 0, ~valid)
+    if weak_s.any():
+        q[weak_s] = _shoulder_given_q1(chain, q, u, f, weak_e)[weak_s]
 
     # forearm rotation from the wrist bar
     fr = _back(w, q, 4, b)
     q5, c5 = sub1(w[4], np.broadcast_to(chain.bar, (T, 3)), fr)
     bar_sing = c5 < s_thr
-    q[:, 4] = fill(wrap_near(q5, mid[4]), bar_sing | ~np.isfinite(q5), 4)
+    q5 = wrap_near(q5, mid[4])
+    weak_b = bar_sing | ~np.isfinite(q5)
+    if weak_b.any() or (c5 < s_hi).any():
+        q5, weak_b = fill(q5, c5, 4, ~np.isfinite(q5))
+    q[:, 4] = q5
 
     # wrist from the hand vector
     hr = _back(w, q, 5, h)
@@ -292,17 +335,19 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
 
     q[:, 5:7], b_wrist = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:], causal, reach_wrist)
     wr_sing = c6 < s_thr
-    if wr_sing.any():
-        q[:, 5] = fill(q[:, 5], wr_sing | ~np.isfinite(q[:, 5]), 5)
+    weak_w = wr_sing
+    if (c6 < s_hi).any():
+        q[:, 5], weak_w = fill(q[:, 5], c6, 5, ~np.isfinite(q[:, 5]))
+    if weak_w.any():
         back6 = rotate(w[5], -q[:, 5], hr)
         q7, _ = sub1(w[6], np.broadcast_to(chain.hand, (T, 3)), back6)
-        q[wr_sing, 6] = wrap_near(q7, mid[6])[wr_sing]
+        q[weak_w, 6] = wrap_near(q7, mid[6])[weak_w]
 
     q[~(valid & np.isfinite(b).all(1) & np.isfinite(h).all(1))] = np.nan
     flags = {"straight_arm": straight & valid, "shoulder_singular": sh_sing & valid,
              "wrist_singular": (wr_sing | bar_sing) & valid}
-    flags["singular"] = flags["straight_arm"] | flags["shoulder_singular"] | flags[
-        "wrist_singular"]
+    flags["singular"] = (flags["straight_arm"] | flags["shoulder_singular"]
+                         | flags["wrist_singular"] | ((weak_e | weak_s | weak_b | weak_w) & valid))
     ok = np.isfinite(q).all(1)
     changed = np.zeros(T, dtype=bool)
     for b in (b_elbow, b_shoulder, b_wrist):

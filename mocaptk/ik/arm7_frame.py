@@ -68,6 +68,7 @@ class FrameChain(NamedTuple):
     joints: tuple  # per joint (lo, hi, centre, span) for the range violation
     elbow: tuple  # (C, r, phi) of sub_angle(w4, upper, fore, .)
     s_thr: float  # sin(SINGULAR_DEG)
+    neutral: tuple  # an angle nothing defines: 0 clamped into the range
 
 
 def frame_chain(chain: ArmChain) -> FrameChain:
@@ -88,7 +89,8 @@ def frame_chain(chain: ArmChain) -> FrameChain:
                       pair(w[0], w[1]), pair(w[5], w[6]),
                       tuple((a, b, 0.5 * (a + b), max(b - a, 1e-9)) for a, b in zip(lo, hi)),
                       _elbow(w[3], vec(chain.upper), vec(chain.fore)),
-                      math.sin(math.radians(SINGULAR_DEG)))
+                      math.sin(math.radians(SINGULAR_DEG)),
+                      tuple(min(max(0.0, a), b) for a, b in zip(lo, hi)))
 
 
 def _triad_cols(a, b):
@@ -148,13 +150,13 @@ def solve_arm_frame(fc: FrameChain, upper, fore, bar, hand, prev=None,
     q = best + [_NAN, _NAN, _NAN]
 
     if straight:
-        q[2] = held(prev, 2, mid[2])
+        q[2] = held(prev, 2, mid[2], fc.neutral[2])
         q1s, q2s, _ = sub2(w0, w1, c12, n01, nn01, rotate(w2, q[2], fc.upper), u)
         q[0], q[1] = pick(q1s, q2s, jt[:2], mid[:2])
 
     a3 = rotate(w0, q[0], rotate(w1, q[1], w2))
     if norm(cross(w0, a3)) < s_thr:  # shoulder singular
-        q[0] = held(prev, 0, mid[0])
+        q[0] = held(prev, 0, mid[0], fc.neutral[0])
         ub = rotate(w0, -q[0], u)
         q[1] = wrap(sub1_angle(w1, rotate(w2, q[2], fc.upper), ub), mid[1])
         if not straight:
@@ -164,7 +166,7 @@ def solve_arm_frame(fc: FrameChain, upper, fore, bar, hand, prev=None,
     # forearm rotation from the wrist bar
     fr = rotate(w3, -q[3], rotate(w2, -q[2], rotate(w1, -q[1], rotate(w0, -q[0], b))))
     q5, c5 = sub1(w[4], fc.bar, fr)
-    q[4] = held(prev, 4, mid[4]) if c5 < s_thr or not math.isfinite(q5) else wrap(q5, mid[4])
+    q[4] = held(prev, 4, mid[4], fc.neutral[4]) if c5 < s_thr or not math.isfinite(q5) else wrap(q5, mid[4])
 
     # wrist from the hand vector
     hr = rotate(w[4], -q[4], rotate(w3, -q[3], rotate(w2, -q[2], rotate(
@@ -173,7 +175,7 @@ def solve_arm_frame(fc: FrameChain, upper, fore, bar, hand, prev=None,
     q6s, q7s, c6 = sub2(w[5], w[6], c56, n56, nn56, fc.hand, hr)
     q[5], q[6] = pick(q6s, q7s, jt[5:], mid[5:])
     if c6 < s_thr:
-        q[5] = held(prev, 5, mid[5])
+        q[5] = held(prev, 5, mid[5], fc.neutral[5])
         q[6] = wrap(sub1_angle(w[6], fc.hand, rotate(w[5], -q[5], hr)), mid[6])
     return q
 

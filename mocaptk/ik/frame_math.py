@@ -162,10 +162,12 @@ def mean2(a, b):
     return (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]))
 
 
-def held(prev, k, centre):
-    """An undefined angle: the last frame's, else the range centre (``arm7._fill``)."""
+def held(prev, k, centre, default=None):
+    """An undefined angle: the last frame's, else ``default`` (the range centre when not
+    given) (``arm7._fill``)."""
     p = None if prev is None else prev[k]
-    return wrap(p if p is not None and math.isfinite(p) else centre, centre)
+    return wrap(p if p is not None and math.isfinite(p) else
+                (centre if default is None else default), centre)
 
 
 def range_cost(a, j):
