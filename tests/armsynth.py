@@ -76,7 +76,13 @@ def robot_markers(robot, q_by_joint: dict, *, arms=("left", "right"), shoulder_o
             X = _lines_meet(lines[2][0], lines[2][1], lines[4][0], lines[4][1])
             if X is None:  # straight arm: the two axes coincide; the elbow axis meets them
                 X = _lines_meet(lines[2][0], lines[2][1], lines[3][0], lines[3][1])
-            hand = d.oMf[m.getFrameId(robot.retarget["arms"][side]["hand"])].translation
+            spec = robot.retarget["arms"][side]
+            hand = d.oMf[m.getFrameId(spec["hand"])].translation
+            if spec.get("hand_axis"):  # the finger marker on the hand's long axis
+                s_ = spec["hand_axis"].strip()
+                ax = np.eye(3)["xyz".index(s_[-1])] * (-1.0 if s_[0] == "-" else 1.0)
+                hand = W + np.linalg.norm(hand - W) * (
+                    d.oMf[m.getFrameId(spec["hand"])].rotation @ ax)
             bar_spec = robot.retarget["arms"][side]["bar"]
             bar = lines[joints.index(bar_spec["axis"])][1] * bar_spec["sign"]
             u, f = X - S[side], W - X

@@ -18,6 +18,7 @@ from mocaptk.io import read_markers
 from mocaptk.io.mediapipe import landmark_labels
 from mocaptk.markers import Markers
 from mocaptk.robot import load_robot
+from mocaptk.robot.model import joint_axis
 
 # MediaPipe world axes (x subject's left, y down, z away from the camera) from body axes
 BODY_TO_WORLD = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
@@ -48,9 +49,23 @@ def world_landmarks(robot, q_by_joint, points):
         for n, v in q_by_joint.items():
             q[m.joints[m.getJointId(n)].idx_q] = v[t]
         pin.framesForwardKinematics(m, d, q)
+        body = {}
         for name, (frame, off) in points.items():
             M = d.oMf[m.getFrameId(frame, pin.FrameType.BODY)]
-            pos[t, labels.index(name)] = BODY_TO_WORLD @ (M.translation + M.rotation @ off)
+            body[name] = M.translation + M.rotation @ off
+        for side, s in (("left", "L"), ("right", "R")):
+            if f"{side}_elbow" not in body:
+                continue
+            # a person's elbow lies on the upper arm's long axis (the robot's humeral
+            # rotation axis, its elbow yaw joint) through the shoulder; the forearm
+            # keeps its direction from the elbow joint to the wrist
+            S, E, W = (body[f"{side}_{k}"] for k in ("shoulder", "elbow", "wrist"))
+            a = joint_axis(m, d, m.getJointId(s + "ElbowYaw"))
+            a = a * np.sign(a @ (E - S))
+            body[f"{side}_elbow"] = S + np.linalg.norm(E - S) * a
+            body[f"{side}_wrist"] = body[f"{side}_elbow"] + (W - E)
+        for name, x in body.items():
+            pos[t, labels.index(name)] = BODY_TO_WORLD @ x
     return Markers(pos, labels, 30.0, space="world")
 
 
@@ -165,7 +180,8 @@ def test_pepper_from_c3d_markers_has_all_joints():
     assert tr.joint_names[:4] == ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll")
     assert np.isfinite(tr.positions).all()
     # arms hang: shoulder pitch near +pi/2 (Pepper: positive pitch lowers the arm)
-    assert 0.8 < np.median(tr.joint("LShoulderPitch")) < 1.9
+    # (+9 deg: Pepper's upper arm is 9 deg above the horizontal at zero)
+    assert 0.8 < np.median(tr.joint("LShoulderPitch")) < 2.1
 
 
 def test_nao_round_trip_through_naos_kinematics():

@@ -174,7 +174,10 @@ def test_nao_masses_and_centre_of_mass_match_the_reference():
 
 
 def test_pepper_limits_follow_table_one_with_the_right_arm_mirrored():
-    lim = load_robot("pepper").limits()
+    # the default range is the model's (Table I's +-90 deg shoulder pitch leaves out a
+    # hanging arm); Table I stays a profile
+    assert load_robot("pepper").limits().sources["position"][0] == "model"
+    lim = load_robot("pepper").limits(position="table1", velocity="table1")
     assert lim.sources["position"][0] == "table1"
     assert lim.upper[lim.index("LShoulderRoll")] == pytest.approx(1.5620)
     assert lim.lower[lim.index("RShoulderRoll")] == pytest.approx(-1.5620)

@@ -53,7 +53,8 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
     Returns:
         The trajectory (joint angles in radians, not clamped) with flags ``singular``
         (an angle was taken, or off-line partly taken, from the neighbouring frames),
-        ``branch`` (a subproblem changed solution since the previous frame) and
+        ``branch`` (a subproblem changed solution since the previous frame),
+        ``input_jump`` (a segment direction turned by over 30 degrees in one frame) and
         ``out_of_range`` (some joint outside the robot's range), one per frame, and
         per-arm flags.
     """
@@ -76,7 +77,8 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
             flags[f"{side}_{k}"] = v
     q = np.concatenate(cols, axis=1)
     singular = np.any([flags[f"{s}_singular"] for s in _sides(arm)], axis=0)
-    flags["branch"] = np.any([flags[f"{s}_branch"] for s in _sides(arm)], axis=0)
+    for k in ("branch", "input_jump"):
+        flags[k] = np.any([flags[f"{s}_{k}"] for s in _sides(arm)], axis=0)
     return trajectory(markers, rob, names, q, limits, singular=singular, flags=flags,
                       stage={"arm": arm, "solver": solver, "shoulder_offset": shoulder_offset,
                              "elbow_width": elbow_width, "causal": causal,

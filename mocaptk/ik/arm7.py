@@ -9,7 +9,9 @@ human segments (root axes, zero pose):
 * upper arm: the shoulder's third axis, pointing from shoulder to elbow;
 * forearm: the forearm-rotation axis, pointing from elbow to wrist;
 * wrist bar: ``bar.sign`` times the first wrist axis (``retarget.toml``);
-* hand: from the wrist centre to the hand frame named in ``retarget.toml``.
+* hand: from the wrist centre to the hand frame named in ``retarget.toml``, or that
+  frame's own axis ``hand_axis`` (iCub: its x axis, along the fingers; the frame's origin
+  sits 16 mm off that line, 14 degrees seen from the wrist).
 
 Angles follow in turn, each a Paden-Kahan subproblem, rotating the frame after each:
 elbow from the angle between upper arm and forearm; the upper-arm frame from both
@@ -34,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import MocaptkError
-from .branch import choose, take
+from .branch import JUMP_DEG, choose, take
 from .subproblems import cross, dot, norm, rotate, sub1, sub2, sub_angle, unit, wrap_near
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
@@ -78,6 +80,14 @@ def _meet(points: np.ndarray, dirs: np.ndarray) -> np.ndarray:
 
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+def signed_axis(text: str, where: str) -> np.ndarray:
+    """The unit vector of ``"+x"``, ``"-y"``, ``"z"``, ..."""
+    s = str(text).strip().lower()
+    if len(s) not in (1, 2) or s[-1] not in _AXIS or (len(s) == 2 and s[0] not in "+-"):
+        raise MocaptkError(f"{where}: must be one of +x, -x, +y, -y, +z, -z, not {text!r}")
+    return np.eye(3)[_AXIS[s[-1]]] * (-1.0 if s[0] == "-" else 1.0)
 
 
 def axes_matrix(spec: dict, where: str) -> np.ndarray:
@@ -128,6 +138,10 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
         raise MocaptkError(f"robot {robot.name!r} {side} arm: hand frame {hand_frame!r} is "
                            "not in the model")
     H = d.oMf[m.getFrameId(hand_frame)].translation
+    hand = unit(H - W)
+    if spec.get("hand_axis"):  # the hand frame's own long axis, not the line to its origin
+        hand = d.oMf[m.getFrameId(hand_frame)].rotation @ signed_axis(
+            spec["hand_axis"], f"robot {robot.name!r} {side} arm hand_axis")
     up = axes[2] * np.sign(dot(axes[2], E - S) or 1.0)
     fo = axes[4] * np.sign(dot(axes[4], W - E) or 1.0)
     bar_spec = spec.get("bar", {})
@@ -137,7 +151,7 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
         lim = lim.select(joints)
     R_tr = axes_matrix(robot.retarget.get("thorax", {}).get("axes", {}),
                        f"robot {robot.name!r} retarget.toml [thorax] axes")
-    return ArmChain(joints, axes, up, fo, bar, unit(H - W), lim.lower.copy(),
+    return ArmChain(joints, axes, up, fo, bar, hand, lim.lower.copy(),
                     lim.upper.copy(), R_tr,
                     (float(np.linalg.norm(E - S)), float(np.linalg.norm(W - E)),
                      float(np.linalg.norm(H - W))))
@@ -238,7 +252,9 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     Returns:
         (q, flags): q in radians (NaN where a direction is missing), flags a dict of
         (T,) bool: ``singular`` (any angle filled for continuity), ``straight_arm``,
-        ``shoulder_singular``, ``wrist_singular``.
+        ``shoulder_singular``, ``wrist_singular``, ``branch`` (a subproblem changed
+        solution since the previous frame), ``input_jump`` (a segment direction turned
+        by more than 30 degrees since the previous frame).
     """
     R = chain.thorax_to_root
     u, f, b, h = (unit(np.asarray(v, dtype=float) @ R.T) for v in (upper, fore, bar, hand))
@@ -348,6 +364,14 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
              "wrist_singular": (wr_sing | bar_sing) & valid}
     flags["singular"] = (flags["straight_arm"] | flags["shoulder_singular"]
                          | flags["wrist_singular"] | ((weak_e | weak_s | weak_b | weak_w) & valid))
+    # the input itself turning by more than a branch change's worth in one frame (a
+    # marker glitch, or motion too fast for the capture rate): the angles follow it
+    turn = np.zeros(T, dtype=bool)
+    cos_jump = np.cos(np.radians(JUMP_DEG))
+    for v_ in (u, f, b, h):
+        with np.errstate(invalid="ignore"):
+            turn[1:] |= np.einsum("ti,ti->t", v_[1:], v_[:-1]) < cos_jump
+    flags["input_jump"] = turn & valid
     ok = np.isfinite(q).all(1)
     changed = np.zeros(T, dtype=bool)
     for b in (b_elbow, b_shoulder, b_wrist):

@@ -141,7 +141,9 @@ def body_frame(left_sh, right_sh, up):
 
 
 def arm4_geometry(robot, side: str):
-    """(joint names, zero-pose axes (4, 3), upper (3,), fore (3,)) of a Pepper/NAO arm."""
+    """(joint names, zero-pose axes (4, 3), upper (3,), fore (3,)) of a Pepper/NAO arm:
+    the upper arm along the elbow yaw axis, the forearm from the elbow yaw joint's origin
+    to the wrist's (``[arms] upper`` / ``fore`` of the retarget map)."""
     import pinocchio as pin
 
     from ..robot.model import joint_axis
@@ -155,7 +157,12 @@ def arm4_geometry(robot, side: str):
         return d.oMi[m.getJointId(j)].translation.copy()
 
     axes = [joint_axis(m, d, m.getJointId(j)) for j in spec["joints"]]
-    up = unit(origin(spec["upper"][1]) - origin(spec["upper"][0]))
+    # the upper arm is the humeral rotation's axis (the elbow yaw joint), pointing from
+    # shoulder to elbow: the line between the two joints' origins is off it by the
+    # link's own offset (NAO 8 deg, Pepper 5 deg), which a hanging arm would otherwise
+    # have to make up with shoulder and elbow roll
+    up = axes[2] * np.sign(float(axes[2] @ (origin(spec["upper"][1]) - origin(spec["upper"][0])))
+                           or 1.0)
     fo = unit(origin(spec["fore"][1]) - origin(spec["fore"][0]))
     return tuple(spec["joints"]), np.array(axes), up, fo
 

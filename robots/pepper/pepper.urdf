@@ -8,7 +8,7 @@
     <parent link="torso"/>
     <child link="Neck"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="7.34" effort="5.428"/>
+    <limit lower="-2.08567" upper="2.08567" velocity="7.34" effort="5.428"/>
   </joint>
   <link name="Head"/>
   <joint name="HeadPitch" type="revolute">
@@ -16,7 +16,7 @@
     <parent link="Neck"/>
     <child link="Head"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.7068" upper="0.6371" velocity="9.228" effort="2.666"/>
+    <limit lower="-0.706858" upper="0.637045" velocity="9.228" effort="2.666"/>
   </joint>
   <link name="Hip"/>
   <joint name="HipRoll" type="revolute">
@@ -24,7 +24,7 @@
     <parent link="torso"/>
     <child link="Hip"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.5149" upper="0.5149" velocity="2.27" effort="10.1884"/>
+    <limit lower="-0.514872" upper="0.514872" velocity="2.27" effort="10.1884"/>
   </joint>
   <link name="Pelvis"/>
   <joint name="HipPitch" type="revolute">
@@ -32,7 +32,7 @@
     <parent link="Hip"/>
     <child link="Pelvis"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.0385" upper="1.0385" velocity="2.933" effort="19.787"/>
+    <limit lower="-1.03847" upper="1.03847" velocity="2.933" effort="19.787"/>
   </joint>
   <link name="Tibia"/>
   <joint name="KneePitch" type="revolute">
@@ -54,7 +54,7 @@
     <parent link="torso"/>
     <child link="LShoulder"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="7.34" effort="5.428"/>
+    <limit lower="-2.08567" upper="2.08567" velocity="7.34" effort="5.428"/>
   </joint>
   <link name="LBicep"/>
   <joint name="LShoulderRoll" type="revolute">
@@ -62,7 +62,7 @@
     <parent link="LShoulder"/>
     <child link="LBicep"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0.0087" upper="1.562" velocity="9.228" effort="2.666"/>
+    <limit lower="0.00872665" upper="1.56207" velocity="9.228" effort="2.666"/>
   </joint>
   <link name="LElbow"/>
   <joint name="LElbowYaw" type="revolute">
@@ -70,7 +70,7 @@
     <parent link="LBicep"/>
     <child link="LElbow"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="7.34" effort="5.428"/>
+    <limit lower="-2.08567" upper="2.08567" velocity="7.34" effort="5.428"/>
   </joint>
   <link name="LForeArm"/>
   <joint name="LElbowRoll" type="revolute">
@@ -78,7 +78,7 @@
     <parent link="LElbow"/>
     <child link="LForeArm"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.562" upper="-0.0087" velocity="9.228" effort="2.666"/>
+    <limit lower="-1.56207" upper="-0.00872665" velocity="9.228" effort="2.666"/>
   </joint>
   <link name="l_wrist"/>
   <joint name="LWristYaw" type="revolute">
@@ -102,7 +102,7 @@
     <parent link="torso"/>
     <child link="RShoulder"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="7.34" effort="5.428"/>
+    <limit lower="-2.08567" upper="2.08567" velocity="7.34" effort="5.428"/>
   </joint>
   <link name="RBicep"/>
   <joint name="RShoulderRoll" type="revolute">
@@ -110,7 +110,7 @@
     <parent link="RShoulder"/>
     <child link="RBicep"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.562" upper="-0.0087" velocity="9.228" effort="2.666"/>
+    <limit lower="-1.56207" upper="-0.00872665" velocity="9.228" effort="2.666"/>
   </joint>
   <link name="RElbow"/>
   <joint name="RElbowYaw" type="revolute">
@@ -118,7 +118,7 @@
     <parent link="RBicep"/>
     <child link="RElbow"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-1.5708" upper="1.5708" velocity="7.34" effort="5.428"/>
+    <limit lower="-2.08567" upper="2.08567" velocity="7.34" effort="5.428"/>
   </joint>
   <link name="RForeArm"/>
   <joint name="RElbowRoll" type="revolute">
@@ -126,7 +126,7 @@
     <parent link="RElbow"/>
     <child link="RForeArm"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0.0087" upper="1.562" velocity="9.228" effort="2.666"/>
+    <limit lower="0.00872665" upper="1.56207" velocity="9.228" effort="2.666"/>
   </joint>
   <link name="r_wrist"/>
   <joint name="RWristYaw" type="revolute">
