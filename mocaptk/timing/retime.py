@@ -11,7 +11,7 @@ and ends at rest.
 toppra's parameterisation overshoots between its grid points where the path bends more
 than the grid resolves, so the result is sampled densely (five times the output rate);
 where a velocity or acceleration exceeds its limit, the grid intervals there are split
-and toppra solves again (up to four times; the slow-down stays local), then with the
+and toppra solves again once (the slow-down stays local), then with the
 limits tightened by the overshoot, and what is left is removed by stretching the whole
 timing by the smallest factor that brings it back (velocity scales as 1/k, acceleration
 as 1/k^2). ``source_time`` holds ``s`` at each
@@ -32,8 +32,9 @@ MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly
 KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
 DENSE = 5               # dense check at this many times the output rate (the export
                         # checks the samples again at ten times)
-REFINES = 4             # solves with the grid refined where the timing overshot
-RESOLVES = 2            # then solves with tightened limits, before stretching the rest
+REFINES = 1             # solves with the grid refined where the timing overshot
+SPLIT = 8               # each grid interval there is split in this many
+RESOLVES = 1            # then solves with tightened limits, before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
                         # interpolation of the output samples stays inside them too
 HERMITE_MAX = 0.999     # the cubic Hermite through the output samples stays below this
@@ -73,6 +74,13 @@ class _Timed:
         d1 = self.path(s, 1)
         return (self.path(s) if positions else None, d1 * sd[:, None],
                 d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None])
+
+
+def _split(grid: np.ndarray, i: np.ndarray, parts: int) -> np.ndarray:
+    """``grid`` with intervals ``i`` (and two either side) split in ``parts``."""
+    i = np.unique(np.clip(i[:, None] + np.arange(-2, 3), 0, len(grid) - 2))
+    extra = grid[i, None] + (grid[i + 1] - grid[i])[:, None] * (np.arange(1, parts) / parts)
+    return np.unique(np.r_[grid, extra.ravel()])
 
 
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
@@ -126,7 +134,7 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     grid = s[idx] if n_grid == len(idx) else np.linspace(s[0], s[-1], n_grid)
     scale_v, scale_a, tries = SAFETY, SAFETY, []
     vl, al = lim.velocity * HEADROOM, lim.acceleration * HEADROOM
-    for attempt in range(REFINES + RESOLVES):
+    for attempt in range(1 + REFINES + RESOLVES):
         out = _solve(path, grid, lim, vcap, scale_v, scale_a)
         # dense check: toppra overshoots between its grid points
         dur = float(out.duration)
@@ -141,11 +149,9 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         bad = (over_v > 1.0).any(1) | (over_a > 1.0).any(1)
         if attempt < REFINES and len(grid) < MAX_GRIDPOINTS:
             # where it overshoots, the grid is too coarse for the path's curvature:
-            # split those intervals (and their neighbours) in four and solve again
-            i = np.unique(np.searchsorted(grid, out._state(td[bad])[0]) - 1)
-            i = np.unique(np.clip(np.r_[i - 1, i, i + 1], 0, len(grid) - 2))
-            extra = (grid[i, None] + (grid[i + 1] - grid[i])[:, None] * np.array([.25, .5, .75]))
-            grid = np.unique(np.r_[grid, extra.ravel()])
+            # split those intervals (and two either side) and solve again
+            grid = _split(grid, np.unique(np.searchsorted(grid, out._state(td[bad])[0]) - 1),
+                          SPLIT)
         else:
             # solve again with the limits tightened by what it overshot
             scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
