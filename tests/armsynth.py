@@ -45,6 +45,31 @@ def _lines_meet(p1, d1, p2, d2):
     return p1 + t[0] * d1
 
 
+def arm_points(robot, m, d, side: str) -> dict:
+    """The joint centres of one arm (root axes) after Pinocchio's forward kinematics in
+    ``d``: ``shoulder`` (where the three shoulder axes meet), ``elbow`` (where the upper
+    arm's rotation axis meets the forearm's), ``wrist`` (where the wrist axes meet),
+    ``hand`` (the finger point: the hand frame, or along its ``hand_axis`` from the
+    wrist), and the wrist ``bar`` direction."""
+    spec = robot.retarget["arms"][side]
+    joints = spec["joints"]
+    lines = [_axis_world(m, d, m.getJointId(j)) for j in joints]
+    S = _nearest([p for p, _ in lines[:3]], [a for _, a in lines[:3]])
+    W = _nearest([p for p, _ in lines[4:]], [a for _, a in lines[4:]])
+    X = _lines_meet(lines[2][0], lines[2][1], lines[4][0], lines[4][1])
+    if X is None:  # straight arm: the two axes coincide; the elbow axis meets them
+        X = _lines_meet(lines[2][0], lines[2][1], lines[3][0], lines[3][1])
+    frame = d.oMf[m.getFrameId(spec["hand"])]
+    hand = frame.translation.copy()
+    if spec.get("hand_axis"):  # the finger point on the hand's long axis
+        s_ = spec["hand_axis"].strip()
+        ax = np.eye(3)["xyz".index(s_[-1])] * (-1.0 if s_[0] == "-" else 1.0)
+        hand = W + np.linalg.norm(hand - W) * (frame.rotation @ ax)
+    bar_spec = spec["bar"]
+    bar = lines[joints.index(bar_spec["axis"])][1] * bar_spec["sign"]
+    return {"shoulder": S, "elbow": X, "wrist": W, "hand": hand, "bar": bar}
+
+
 def robot_markers(robot, q_by_joint: dict, *, arms=("left", "right"), shoulder_offset=0.05,
                   elbow_width=0.07, wrist_width=0.05, noise=0.0, seed=0, lab_motion=True):
     """Markers (T, M, 3) [m] and labels for joint angles ``q_by_joint`` (name -> (T,))."""
@@ -66,25 +91,11 @@ def robot_markers(robot, q_by_joint: dict, *, arms=("left", "right"), shoulder_o
         pin.framesForwardKinematics(m, d, q)
         S = {}
         for side in ("left", "right"):
-            joints = robot.retarget["arms"][side]["joints"]
-            ids = [m.getJointId(j) for j in joints]
-            lines = [_axis_world(m, d, i) for i in ids]
-            S[side] = _nearest([p for p, _ in lines[:3]], [a for _, a in lines[:3]])
+            pts = arm_points(robot, m, d, side)
+            S[side] = pts["shoulder"]
             if side not in arms:
                 continue
-            W = _nearest([p for p, _ in lines[4:]], [a for _, a in lines[4:]])
-            X = _lines_meet(lines[2][0], lines[2][1], lines[4][0], lines[4][1])
-            if X is None:  # straight arm: the two axes coincide; the elbow axis meets them
-                X = _lines_meet(lines[2][0], lines[2][1], lines[3][0], lines[3][1])
-            spec = robot.retarget["arms"][side]
-            hand = d.oMf[m.getFrameId(spec["hand"])].translation
-            if spec.get("hand_axis"):  # the finger marker on the hand's long axis
-                s_ = spec["hand_axis"].strip()
-                ax = np.eye(3)["xyz".index(s_[-1])] * (-1.0 if s_[0] == "-" else 1.0)
-                hand = W + np.linalg.norm(hand - W) * (
-                    d.oMf[m.getFrameId(spec["hand"])].rotation @ ax)
-            bar_spec = robot.retarget["arms"][side]["bar"]
-            bar = lines[joints.index(bar_spec["axis"])][1] * bar_spec["sign"]
+            X, W, hand, bar = pts["elbow"], pts["wrist"], pts["hand"], pts["bar"]
             u, f = X - S[side], W - X
             lateral = np.cross(f, u) if side == "left" else np.cross(u, f)
             nl = np.linalg.norm(lateral)

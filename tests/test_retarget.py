@@ -136,3 +136,81 @@ def test_decimation_baseline_runs():
                       config=cfg)
     assert result.final.n_frames < result.ik.n_frames
     assert np.isfinite(result.final.positions).all()
+
+
+# ------------------------------------------------------------ fidelity of the two modes
+FIDELITY_FILES = {"btk_shd01": C3D / "btk_shd01.c3d",
+                  "pycgm_Movement_trial": C3D / "pycgm_Movement_trial.c3d",
+                  "wave_figure8": SAMPLES / "wave_figure8.c3d"}
+_RUNS: dict = {}
+
+
+def run_mode(name, preserve):
+    if (name, preserve) not in _RUNS:
+        _RUNS[name, preserve] = retarget(read_quiet(FIDELITY_FILES[name]), "icub",
+                                         config=load_config(preserve=preserve))
+    return _RUNS[name, preserve]
+
+
+@pytest.mark.parametrize("name", list(FIDELITY_FILES))
+def test_preserve_pose_keeps_the_human_pose_and_plays_near_the_velocity_bound(name):
+    r = run_mode(name, "pose")
+    rep = r.fidelity
+    within_limits_densely(r.final, r.limits)
+    for seg, s in rep["segments"].items():
+        # where the robot can reach the pose, it takes it
+        if s["reachable_share"] > 0:
+            assert s["reachable_final"]["median_deg"] < 3.0, seg
+            assert s["reachable_final"]["p95_deg"] < 10.0, seg
+        # elsewhere it comes as close as the IK clamped into its range
+        assert s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.0, seg
+    tm = rep["timing"]
+    assert tm["playback_ratio"] <= 1.3 * tm["bound_ratio"]
+    assert tm["playback_ratio"] >= 1.0 - 1e-6  # never faster than the human
+
+
+def test_the_samples_still_phases_play_at_real_time():
+    """wave_figure8's person stands still for 0-2 s, about 9.2-9.8 s and after 19.2 s
+    (sample_data/make_samples.py): noise must not slow those down."""
+    f = run_mode("wave_figure8", "pose").final
+    body = np.isfinite(f.source_time)
+    st, tt = f.source_time[body], f.time[body]
+    for a, b in ((0.2, 1.8), (9.2, 9.8), (19.2, 19.8)):
+        i, j = np.searchsorted(st, [a, b])
+        assert (st[j] - st[i]) / (tt[j] - tt[i]) >= 0.95, (a, b)
+
+
+@pytest.mark.parametrize("name", list(FIDELITY_FILES))
+def test_preserve_timing_plays_on_the_capture_clock_within_the_limits(name):
+    r = run_mode(name, "timing")
+    f, lim = r.final, r.limits
+    within_limits_densely(f, lim)
+    body = np.isfinite(f.source_time)
+    played = f.time[body][-1] - f.time[body][0]
+    assert played == pytest.approx(r.ik.time[-1] - r.ik.time[0], abs=1e-9)
+    np.testing.assert_allclose(np.diff(f.source_time[body]), np.diff(f.time[body]))
+    # the body is velocity- and acceleration-limited (the Pollard filter, both passes)
+    sel = lim.select(f.joint_names)
+    qb, tb = f.positions[body], f.time[body]
+    v = np.diff(qb, axis=0) / np.diff(tb)[:, None]
+    assert np.all(np.abs(v) <= sel.velocity * (1 + 1e-9))
+    a = np.diff(v, axis=0) / np.diff(tb)[1:, None]
+    assert np.all(np.abs(a) <= sel.acceleration * (1 + 1e-6))
+    for seg, s in r.fidelity["segments"].items():
+        if s["reachable_share"] > 0:
+            assert s["reachable_final"]["median_deg"] < 8.0, seg
+
+
+def test_the_paper001_preset_keeps_the_seeds_chain():
+    r = retarget(read_quiet(C3D / "btk_shd01.c3d"), "icub",
+                 config=load_config(preset="paper001"))
+    stages = [next(iter(s)) for s in r.final.provenance["stages"]]
+    assert stages[-5:] == ["ik", "smooth", "scale", "pollard", "guard"] or \
+        stages[-6:-1] == ["ik", "smooth", "scale", "pollard", "guard"]
+    assert "denoise" not in stages and "saturate" not in stages
+    smooth = next(s for s in r.final.provenance["stages"] if "smooth" in s)["smooth"]
+    assert smooth == {"filter": "moving_average", "taps": 4, "zero_phase": False}
+    body = np.isfinite(r.final.source_time)
+    assert r.final.time[body][-1] - r.final.time[body][0] == pytest.approx(
+        r.ik.time[-1] - r.ik.time[0])
+    within_limits_densely(r.final, r.limits)

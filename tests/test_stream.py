@@ -15,6 +15,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mocaptk.adapt import cosine_scale, guard, moving_average, pollard, saturate
+from mocaptk.adapt.guard import guard_bounds
 from mocaptk.ik import arm_angles
 from mocaptk.io import read_markers
 from mocaptk.realtime import RealtimeRetargeter
@@ -36,8 +37,10 @@ def offline_causal(ik, robot):
     acceleration), guard."""
     lim = robot.limits()
     assert np.isfinite(ik.positions).all()
+    bounds = guard_bounds(lim.select(ik.joint_names))
     return guard(pollard(saturate(moving_average(ik, zero_phase=False), lim), lim,
-                         direction="forward", acceleration=True), lim).positions
+                         direction="forward", acceleration=True, bounds=bounds),
+                 lim).positions
 
 
 def stream_all(rt, m):
@@ -261,8 +264,10 @@ def test_a_retarget_configuration_streams_in_its_causal_form():
     lim = ICUB.limits(position="paper", velocity="paper")
     ik = arm_angles(fill_causal(m), ICUB, causal=True, position_limits="paper")
     smoothed = moving_average(ik, taps=3, zero_phase=False)
+    bounds = guard_bounds(lim.select(ik.joint_names), np.radians(2.0))
     want = guard(pollard(cosine_scale(smoothed, ICUB, lim), lim, direction="forward", ks=0.2,
-                         acceleration=True), lim, margin=np.radians(2.0)).positions
+                         acceleration=True, bounds=bounds), lim,
+                 margin=np.radians(2.0)).positions
     np.testing.assert_allclose(np.array(rt.targets), want, rtol=0, atol=1e-12)
     within_limits(commands, rt.limits, rt.dt_out)
     assert np.allclose(rt.limits.upper, lim.select(rt.names).upper)

@@ -29,11 +29,13 @@ KS = 0.25  # per frame^2: critically damped, settles in a few frames, stable (< 
 
 
 def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
-                 amax: np.ndarray | None = None, v0: np.ndarray | None = None) -> np.ndarray:
+                 amax: np.ndarray | None = None, v0: np.ndarray | None = None,
+                 bounds=None) -> np.ndarray:
     """The forward recursion over the rows of ``q`` (T, K); ``vmax`` (K,) and ``amax``
     (K,) per frame and per frame^2. Starts on the first sample, moving at ``v0`` per frame
     (default: the data's first velocity, clipped at the limit, so that it does not begin
-    with a transient; the causal filter starts at rest, ``v0 = 0``)."""
+    with a transient; the causal filter starts at rest, ``v0 = 0``). ``bounds`` (lower,
+    upper) (K,): with ``amax``, the filter brakes in time to stop at them."""
     if not 0 < ks < 1:
         raise MocaptkError(f"Ks must lie in (0, 1) per frame^2 for a stable tracker, not {ks}")
     T, K = q.shape
@@ -48,27 +50,38 @@ def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
         vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
     prev = q[0] - vF
     theta = out[0].copy()
+    qlo, qhi = (None, None) if bounds is None or amax is None else bounds
     for i in range(T - 1):
-        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi)
+        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi, qlo, qhi)
         out[i + 1] = theta
         prev = q[i]
     return out
 
 
-def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None):
+def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None, qlo=None,
+                   qhi=None):
     """One step of the recursion: (theta_F,i+1, thd_F,i+1) from the filter's state
     (``theta``, ``vF``) and the samples ``qi`` = theta_i, ``prev`` = theta_{i-1};
     ``c1 = 2 sqrt(Ks)``, ``c2 = Ks``; velocity bounds ``lo``, ``hi`` per frame and
-    optional acceleration bounds ``alo``, ``ahi`` per frame^2."""
+    optional acceleration bounds ``alo``, ``ahi`` per frame^2. With position bounds
+    ``qlo``, ``qhi`` too, the velocity towards each is held to what can still stop
+    there at the acceleration limit (``v (v + a) / 2a <= distance``): the tracker then
+    never runs past a bound, which a clamp afterwards would turn into a jolt."""
     acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
     if alo is not None:
         np.clip(acc, alo, ahi, out=acc)
+        if qhi is not None:
+            a = ahi
+            hi = np.minimum(hi, np.sqrt(2.0 * a * np.maximum(qhi - theta, 0.0) + 0.25 * a * a)
+                            - 0.5 * a)
+            lo = np.maximum(lo, 0.5 * a - np.sqrt(2.0 * a * np.maximum(theta - qlo, 0.0)
+                                                  + 0.25 * a * a))
     vF = np.clip(vF + acc, lo, hi)
     return theta + vF, vF
 
 
 def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float = KS,
-            acceleration: bool = False) -> JointTrajectory:
+            acceleration: bool = False, bounds=None) -> JointTrajectory:
     """Velocity-limit every joint of a uniformly sampled trajectory.
 
     Args:
@@ -76,6 +89,8 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
             ``acceleration=True`` also its acceleration limits).
         direction: ``"both"`` (off-line: the average of the forward and backward
             passes, no lag), ``"forward"`` (causal, as in real time) or ``"backward"``.
+        bounds: Optional (lower, upper) [rad] per joint of ``traj`` (the guard's): with
+            ``acceleration``, the filter brakes in time not to run past them.
     """
     if direction not in DIRECTIONS:
         raise MocaptkError(f"direction must be one of {', '.join(DIRECTIONS)}, "
@@ -86,13 +101,16 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
     v = lim.velocity / rate
     a = lim.acceleration / rate ** 2 if acceleration else None
     q = traj.positions
+    b = None if bounds is None else tuple(np.asarray(x, dtype=float) for x in bounds)
     if direction == "forward":  # causal: starts at rest, as the streaming filter does
-        out = pollard_pass(q, v, ks=ks, amax=a, v0=np.zeros(q.shape[1]))
+        out = pollard_pass(q, v, ks=ks, amax=a, v0=np.zeros(q.shape[1]), bounds=b)
     elif direction == "backward":
-        out = pollard_pass(q[::-1], v, ks=ks, amax=a)[::-1]
+        out = pollard_pass(q[::-1], v, ks=ks, amax=a, bounds=b)[::-1]
     else:  # both passes in one loop: the backward one as extra columns, time reversed
         both = pollard_pass(np.concatenate([q, q[::-1]], axis=1), np.r_[v, v], ks=ks,
-                            amax=None if a is None else np.r_[a, a])
+                            amax=None if a is None else np.r_[a, a],
+                            bounds=None if b is None else (np.r_[b[0], b[0]],
+                                                           np.r_[b[1], b[1]]))
         J = q.shape[1]
         out = 0.5 * (both[:, :J] + both[::-1, J:])
     return with_stage(traj, "pollard", {"direction": direction, "ks_per_frame2": ks,

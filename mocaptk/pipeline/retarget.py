@@ -77,6 +77,10 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
     return traj
 
 
+CLOCK_TRIES = 4  # Pollard runs, each with the velocity limits lowered by what the last
+                 # one's interpolation overshot
+
+
 # choices checked before any work is done
 CHOICES = {("retarget", "preserve"): ("pose", "timing"),
            ("smooth", "filter"): ("butterworth", "moving_average", "none"),
@@ -93,10 +97,12 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         progress: Called as ``progress(stage_name)`` before each stage.
     """
     from ..adapt import butterworth, cosine_scale, guard, moving_average, pollard, saturate
+    from ..adapt.guard import guard_bounds
     from ..ik import joint_angles
     from ..rebuild import rebuild
     from ..robot import load_robot
     from ..timing import decimate, retime, with_home_moves
+    from ..timing.retime import HERMITE_MAX, capture_clock, hermite_ratio
 
     cfg = resolve(config or {})
     for (section, key), allowed in CHOICES.items():
@@ -150,21 +156,37 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
                                          knee=math.radians(cfg["saturate"]["knee_deg"]),
                                          margin=margin)
     p = cfg["pollard"]
-    if p["enabled"]:
-        traj = stage("pollard", pollard, traj, limits, direction=p["direction"], ks=p["ks"],
-                     acceleration=p["acceleration"])
-        kept["filtered"] = traj
-    traj = stage("guard", guard, traj, limits, margin=margin)
     tm = cfg["timing"]
+    on_clock = tm["method"] not in ("toppra", "decimate")
+    adapted = traj
+    for attempt in range(CLOCK_TRIES):
+        traj = adapted
+        if p["enabled"]:
+            traj = stage("pollard", pollard, traj, limits, direction=p["direction"],
+                         ks=p["ks"], acceleration=p["acceleration"],
+                         bounds=guard_bounds(limits.select(traj.joint_names), margin))
+            kept["filtered"] = traj
+        traj = stage("guard", guard, traj, limits, margin=margin)
+        if not (on_clock and p["enabled"]):
+            break
+        # played on the capture's clock, the samples are what the robot gets: the cubic a
+        # controller draws through them must stay inside the velocity limits too, which
+        # a filter that only bounds the steps between samples does not ensure
+        traj = capture_clock(traj)
+        over = hermite_ratio(traj, limits) / HERMITE_MAX
+        if over <= 1.0:
+            break
+        limits_run = limits if attempt == 0 else limits_run
+        limits = limits._replace(velocity=limits.velocity / over)
+    if on_clock and p["enabled"] and attempt:
+        limits = limits_run
     rate = tm["rate_hz"] or None
     if tm["method"] == "toppra":
         traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
     elif tm["method"] == "decimate":
         traj = stage("timing", decimate, traj, int(tm["decimate"]))
-    else:  # the capture's own clock
-        v = np.gradient(traj.positions, traj.time, axis=0)
-        traj = traj.replace(source_time=traj.time.copy(), velocities=v,
-                            accelerations=np.gradient(v, traj.time, axis=0))
+    else:
+        traj = capture_clock(traj)
     if cfg["moves"]["home"] and tm["method"] != "decimate":
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
     if traj.velocities is None:

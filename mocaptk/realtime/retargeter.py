@@ -151,7 +151,8 @@ class RealtimeRetargeter:
             a = self.amax
             self.theta, self.vF = pollard_update(self.theta, self.vF, self.last, self.last2,
                                                  self.c1, self.c2, -self.vmax, self.vmax,
-                                                 None if a is None else -a, a)
+                                                 None if a is None else -a, a,
+                                                 self.g_lo, self.g_hi)
             self.last2, self.last = self.last, s
         return np.clip(self.theta, self.g_lo, self.g_hi)
 

@@ -159,11 +159,10 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     tau, pos, vel, acc = _sample(out, k, rate, lim)
     # the samples as the export check reads them, with the cubic between them: a last,
     # small stretch where that interpolation runs over a velocity limit
-    from ..export.check import hermite_velocities
-
-    ratio = float(np.max(np.abs(hermite_velocities(tau, pos[:, :-1], vel[:, :-1])[1])
-                         / lim.velocity)) if len(tau) > 1 else 0.0
-    if ratio > HERMITE_MAX:
+    for _ in range(4):  # the samples move with the stretch: check again
+        ratio = _hermite(tau, pos[:, :-1], vel[:, :-1], lim.velocity)
+        if ratio <= HERMITE_MAX:
+            break
         k *= ratio / HERMITE_MAX
         tau, pos, vel, acc = _sample(out, k, rate, lim)
     human = s[-1]
@@ -175,6 +174,28 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
          "acceleration": lim.sources["acceleration"][0]},
         positions=pos[:, :-1], time=tau + traj.time[0], velocities=vel[:, :-1],
         accelerations=acc[:, :-1], source_time=pos[:, -1] + traj.time[0], flags={})
+
+
+def _hermite(t, q, v, vmax) -> float:
+    """The highest velocity of the cubic Hermite through the samples, as a share of the
+    limit (the export check's reading)."""
+    from ..export.check import hermite_velocities
+
+    return float(np.max(np.abs(hermite_velocities(t, q, v)[1]) / vmax)) if len(t) > 1 else 0.0
+
+
+def hermite_ratio(traj: JointTrajectory, limits) -> float:
+    """:func:`_hermite` of a trajectory with velocities."""
+    return _hermite(traj.time, traj.positions, traj.velocities,
+                    limits.select(traj.joint_names).velocity)
+
+
+def capture_clock(traj: JointTrajectory) -> JointTrajectory:
+    """``traj`` played on its own clock: ``source_time`` its time, velocities and
+    accelerations by central differences."""
+    v = np.gradient(traj.positions, traj.time, axis=0)
+    return traj.replace(source_time=traj.time.copy(), velocities=v,
+                        accelerations=np.gradient(v, traj.time, axis=0))
 
 
 def _sample(out: _Timed, k: float, rate: float, lim):
