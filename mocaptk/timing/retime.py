@@ -34,6 +34,8 @@ DENSE = 5               # dense check at this many times the output rate (the ex
                         # checks the samples again at ten times)
 REFINES = 1             # solves with the grid refined where the timing overshot
 SPLIT = 8               # each grid interval there is split in this many
+CRAWL = 3.0             # and up front where the path needs this many times a limit
+ACCEPT = 1.0 + 1e-9     # a solve that keeps the limits everywhere is final
 RESOLVES = 1            # then solves with tightened limits, before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
                         # interpolation of the output samples stays inside them too
@@ -81,6 +83,20 @@ def _split(grid: np.ndarray, i: np.ndarray, parts: int) -> np.ndarray:
     i = np.unique(np.clip(i[:, None] + np.arange(-2, 3), 0, len(grid) - 2))
     extra = grid[i, None] + (grid[i + 1] - grid[i])[:, None] * (np.arange(1, parts) / parts)
     return np.unique(np.r_[grid, extra.ravel()])
+
+
+def _dense_where_slow(path, grid: np.ndarray, lim) -> np.ndarray:
+    """More grid points where the robot must crawl (the path needs several times its
+    velocity or acceleration limits at the human's pace, as through an IK branch change):
+    there the path speed changes fast, and toppra, which holds the limits at grid points
+    only, would overshoot between coarse ones."""
+    mid = 0.5 * (grid[1:] + grid[:-1])
+    d1, d2 = np.abs(path(mid, 1)[:, :-1]), np.abs(path(mid, 2)[:, :-1])
+    need = np.maximum(d1 / lim.velocity, np.sqrt(d2 / lim.acceleration)).max(1)
+    slow = np.flatnonzero(need > CRAWL)
+    if not slow.size or len(grid) >= MAX_GRIDPOINTS:
+        return grid
+    return _split(grid, slow, SPLIT)
 
 
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
@@ -132,6 +148,7 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     path = ta.SplineInterpolator(s[idx], np.column_stack([q[idx], s[idx]]))
     n_grid = min(len(idx), MAX_GRIDPOINTS)
     grid = s[idx] if n_grid == len(idx) else np.linspace(s[0], s[-1], n_grid)
+    grid = _dense_where_slow(path, grid, lim)
     scale_v, scale_a, tries = SAFETY, SAFETY, []
     vl, al = lim.velocity * HEADROOM, lim.acceleration * HEADROOM
     for attempt in range(1 + REFINES + RESOLVES):
@@ -143,9 +160,18 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
         rv, ra = float(over_v.max()), float(over_a.max())
         k = max(1.0, rv, np.sqrt(ra))
+        if k <= ACCEPT:
+            # the samples as the export check reads them, with the cubic between them:
+            # where it runs over a velocity limit, solve again with that limit lowered
+            # (this slows down only where the limit binds, not the whole motion)
+            tau, pos, vel, _ = _sample(out, 1.0, rate, lim)
+            h = _hermite(tau, pos[:, :-1], vel[:, :-1], lim.velocity) / HERMITE_MAX
+            tries.append((max(1.0, h) * dur, max(1.0, h), out))
+            if h <= 1.0:
+                break
+            scale_v = scale_v / h
+            continue
         tries.append((k * dur, k, out))
-        if k <= 1.0 + 1e-9:
-            break
         bad = (over_v > 1.0).any(1) | (over_a > 1.0).any(1)
         if attempt < REFINES and len(grid) < MAX_GRIDPOINTS:
             # where it overshoots, the grid is too coarse for the path's curvature:
@@ -157,9 +183,9 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
             scale_v, scale_a = scale_v / max(rv, 1.0), scale_a / max(ra, 1.0)
     _, k, out = min(tries, key=lambda x: x[0])
     tau, pos, vel, acc = _sample(out, k, rate, lim)
-    # the samples as the export check reads them, with the cubic between them: a last,
-    # small stretch where that interpolation runs over a velocity limit
-    for _ in range(4):  # the samples move with the stretch: check again
+    # what is left over is taken out by a stretch of the whole timing (the samples move
+    # with it: check again)
+    for _ in range(4):
         ratio = _hermite(tau, pos[:, :-1], vel[:, :-1], lim.velocity)
         if ratio <= HERMITE_MAX:
             break
@@ -178,10 +204,10 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
 
 def _hermite(t, q, v, vmax) -> float:
     """The highest velocity of the cubic Hermite through the samples, as a share of the
-    limit (the export check's reading)."""
-    from ..export.check import hermite_velocities
+    limit (what the export check reads, exactly)."""
+    from ..export.check import hermite_peak
 
-    return float(np.max(np.abs(hermite_velocities(t, q, v)[1]) / vmax)) if len(t) > 1 else 0.0
+    return float(np.max(hermite_peak(t, q, v) / vmax)) if len(t) > 1 else 0.0
 
 
 def hermite_ratio(traj: JointTrajectory, limits) -> float:
