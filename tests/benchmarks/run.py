@@ -7,7 +7,9 @@ on a generated 60,000-frame x 40-marker file and on the largest real file in
 rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
 the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); then
 the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
-then the retarget pipeline per stage (pipeline.py); then what Rerun logging adds (viz.py); then the real-time step (stream.py).
+then the retarget pipeline per stage (pipeline.py); then the retarget fidelity per mode on real
+recordings (fidelity.py); then what Rerun logging adds (viz.py); then the real-time step
+(stream.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -123,6 +125,7 @@ if __name__ == "__main__":
     main()
     bench_rebuild()
     print()
+    import fidelity
     import ik
     import pipeline
     import viz
@@ -130,6 +133,8 @@ if __name__ == "__main__":
     ik.main()
     print()
     pipeline.main()
+    print()
+    fidelity.main()
     print()
     viz.main()
     print(flush=True)
