@@ -114,6 +114,37 @@ def arm_segments(markers: Markers) -> dict:
             for side, k in (("left", "l"), ("right", "r"))}
 
 
+def leg_segments(markers: Markers) -> dict:
+    """side -> (thigh, shank) directions (T, 3) in the human torso frame, as NAO's angles
+    see them."""
+    p, _ = _skeleton(markers)
+    F = _torso(p)
+    return {side: (unit(to_frame(F, p[k + "kne"] - p[k + "hip"])),
+                   unit(to_frame(F, p[k + "ank"] - p[k + "kne"])))
+            for side, k in (("left", "l"), ("right", "r"))}
+
+
+def leg_geometry(robot, side: str):
+    """(joints HipRoll, HipPitch, KneePitch; their zero-pose axes (3, 3); thigh (3,) from
+    the hip pitch joint to the knee; shank (3,) from the knee to the ankle), torso axes."""
+    import pinocchio as pin
+
+    from ..robot.model import joint_axis
+
+    m = robot.pin_model
+    d = m.createData()
+    pin.forwardKinematics(m, d, pin.neutral(m))
+    legs = robot.retarget["legs"][side]["joints"]
+    hip_roll, hip_pitch, knee, ankle = legs[0], legs[1], legs[2], legs[3]
+
+    def origin(j):
+        return d.oMi[m.getJointId(j)].translation.copy()
+
+    axes = np.array([joint_axis(m, d, m.getJointId(j)) for j in (hip_roll, hip_pitch, knee)])
+    return ((hip_roll, hip_pitch, knee), axes, unit(origin(knee) - origin(hip_pitch)),
+            unit(origin(ankle) - origin(knee)))
+
+
 def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_DEG,
                causal: bool = False) -> JointTrajectory:
     """NAO's 24 body joint angles (radians, not clamped; hands left out). ``causal``: an

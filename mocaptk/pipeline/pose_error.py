@@ -6,6 +6,11 @@ the product of exponentials ``R1(q1) ... Rk(qk)`` (root axes); the human's are t
 marker segments in the thorax frame (SPEC section 3), expressed in the same root axes.
 The error of a segment is the angle between the two, in degrees, per frame.
 
+Pepper's and NAO's arms: upper arm and forearm (:func:`~mocaptk.ik.pepper.arm4_geometry`);
+NAO's legs: thigh and shank (:func:`~mocaptk.ik.nao.leg_geometry`), in the torso frame
+(NAO's trunk is its root frame, and its head angles are relative to the first half second
+of the recording, so neither has a direction to compare).
+
 The same forward kinematics through Pinocchio (joint placements, not these rotations)
 checks this module in the tests.
 """
@@ -67,6 +72,14 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
             u, f = (unit(v) @ R.T for v in seg[side])
             out.append((side, joints, axes, lim.lower, lim.upper,
                         [("upper_arm", p_u, 2, u), ("forearm", p_f, 4, f)]))
+        if robot.name == "nao" and "legs" in robot.retarget:
+            legs = nao.leg_segments(markers)
+            for side in ("left", "right"):
+                joints, axes, p_t, p_s = nao.leg_geometry(robot, side)
+                lim = limits.select(joints)
+                t, k = (unit(v) @ R.T for v in legs[side])
+                out.append((side, joints, axes, lim.lower, lim.upper,
+                            [("thigh", p_t, 2, t), ("shank", p_s, 3, k)]))
         return out
     from ..ik.arm7 import arm_chain
     from ..ik.segments import arm_vectors
