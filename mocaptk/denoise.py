@@ -25,9 +25,11 @@ def _runs(ok: np.ndarray):
     return zip(edges[::2], edges[1::2])
 
 
-def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER) -> Markers:
+def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
+            columns=None) -> Markers:
     """``markers`` low-passed at ``cutoff`` [Hz] (Butterworth, forward and backward: no
-    lag); NaN samples stay NaN."""
+    lag); NaN samples stay NaN. ``columns``: only these markers (the ones the IK reads),
+    the others as they were."""
     rate = float(markers.rate)
     if not 0 < cutoff < rate / 2:
         raise MocaptkError(f"{markers.provenance.get('source', 'the markers')}: marker "
@@ -35,19 +37,23 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER) 
                            f"({rate / 2:.1f} Hz)")
     sos = signal.butter(order, cutoff, fs=rate, output="sos")
     pad = 3 * (2 * len(sos) + 1)
-    x = markers.positions
-    out = x.copy()
+    cols = np.arange(markers.n_markers) if columns is None else np.asarray(sorted(columns),
+                                                                          dtype=int)
+    out = markers.positions.copy()
+    x = out[:, cols]
     ok = np.isfinite(x).all(2)
     if ok.all():
         if len(x) > pad:
-            out = signal.sosfiltfilt(sos, x, axis=0, padlen=pad)
+            out[:, cols] = signal.sosfiltfilt(sos, x, axis=0, padlen=pad)
     else:
-        for m in range(x.shape[1]):
-            for a, b in _runs(ok[:, m]):
+        for k, m in enumerate(cols):
+            for a, b in _runs(ok[:, k]):
                 if b - a > pad:
-                    out[a:b, m] = signal.sosfiltfilt(sos, x[a:b, m], axis=0, padlen=pad)
+                    out[a:b, m] = signal.sosfiltfilt(sos, x[a:b, k], axis=0, padlen=pad)
     prov = dict(markers.provenance)
     prov["stages"] = list(prov.get("stages", [])) + [
         {"denoise": {"filter": "butterworth", "cutoff_hz": cutoff, "order": order,
-                     "zero_phase": True}}]
+                     "zero_phase": True,
+                     "markers": [markers.labels[i] for i in cols] if columns is not None
+                     else "all"}}]
     return markers.replace(positions=out, provenance=prov)

@@ -31,12 +31,14 @@ frames are flagged.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import MocaptkError
 from .branch import JUMP_DEG, choose, take
+from .kernels import link_angles
 from .subproblems import cross, dot, norm, rotate, sub1, sub2, sub_angle, unit, wrap_near
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
@@ -104,7 +106,23 @@ def axes_matrix(spec: dict, where: str) -> np.ndarray:
 
 
 def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
-    """The :class:`ArmChain` of ``robot``'s ``"left"`` or ``"right"`` arm (retarget.toml)."""
+    """The :class:`ArmChain` of ``robot``'s ``"left"`` or ``"right"`` arm (retarget.toml),
+    with the position limits of ``limits`` (default: the robot's). The geometry is
+    computed once per robot."""
+    key = ("arm_chain", side)
+    cache = getattr(robot, "cache", None)
+    chain = cache.get(key) if cache is not None else None
+    if chain is None:
+        chain = _arm_chain(robot, side)
+        if cache is not None:
+            cache[key] = chain
+    lim = limits if limits is not None else robot.limits(joints=chain.joints)
+    if lim.joint_names != chain.joints:
+        lim = lim.select(chain.joints)
+    return dataclasses.replace(chain, lower=lim.lower.copy(), upper_limit=lim.upper.copy())
+
+
+def _arm_chain(robot, side: str) -> ArmChain:
     import pinocchio as pin
 
     from ..robot.model import joint_axis
@@ -146,9 +164,7 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
     fo = axes[4] * np.sign(dot(axes[4], W - E) or 1.0)
     bar_spec = spec.get("bar", {})
     bar = axes[joints.index(bar_spec.get("axis", joints[5]))] * float(bar_spec.get("sign", 1))
-    lim = limits if limits is not None else robot.limits(joints=joints)
-    if lim.joint_names != joints:
-        lim = lim.select(joints)
+    lim = robot.limits(joints=joints)
     R_tr = axes_matrix(robot.retarget.get("thorax", {}).get("axes", {}),
                        f"robot {robot.name!r} retarget.toml [thorax] axes")
     return ArmChain(joints, axes, up, fo, bar, hand, lim.lower.copy(),
@@ -302,9 +318,9 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     q4c = np.clip(q4, lo[3], hi[3])
 
     def reach_shoulder(c):  # upper arm and forearm of the clamped shoulder and elbow
-        qc = np.column_stack([c, q4c])
-        return (_angle(chain_rotate(w, qc, chain.upper, 3), u)
-                + _angle(chain_rotate(w, qc, chain.fore, 4), f))
+        return np.nan_to_num(link_angles(w, np.column_stack([c, q4c]),
+                                         [(chain.upper, 3), (chain.fore, 4)], [u, f]),
+                             nan=0.0).sum(1)
 
     q = np.full((T, 7), np.nan)
     q[:, :3], b_shoulder = _select(cands[0], cands[1], lo[:3], hi[:3], causal,
@@ -347,7 +363,7 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     hr = _back(w, q, 5, h)
     q6s, q7s, c6 = sub2(w[5], w[6], np.broadcast_to(chain.hand, (T, 3)), hr)
     def reach_wrist(c):  # the hand, after the arm's own angles, of the clamped wrist
-        return _angle(chain_rotate(w[5:], c, chain.hand, 2), hr)
+        return np.nan_to_num(link_angles(w[5:], c, [(chain.hand, 2)], [hr])[:, 0], nan=0.0)
 
     q[:, 5:7], b_wrist = _pick(q6s, q7s, lo[5:], hi[5:], mid[5:], causal, reach_wrist)
     wr_sing = c6 < s_thr

@@ -24,10 +24,12 @@ JUMP_DEG = 30.0     # a jump larger than this between frames is a branch change
 
 
 @njit(cache=True)
-def _viterbi(cost, jump):  # pragma: no cover - compiled
-    """Branch index (T,) minimising the summed ``cost`` (T, B) plus ``jump`` (T, B, B)
-    (``jump[t, i, j]``: from branch i at t - 1 to branch j at t; row 0 unused)."""
+def _viterbi(cands, cost, weight):  # pragma: no cover - compiled
+    """Branch index (T,) minimising the summed ``cost`` (T, B) plus ``weight`` times the
+    wrapped L1 jump between consecutive frames' candidates ``cands`` (T, B, k); a NaN in
+    a jump costs nothing."""
     T, B = cost.shape
+    K = cands.shape[2]
     total = np.empty((T, B))
     back = np.zeros((T, B), dtype=np.int64)
     for j in range(B):
@@ -36,7 +38,13 @@ def _viterbi(cost, jump):  # pragma: no cover - compiled
         for j in range(B):
             best, arg = np.inf, 0
             for i in range(B):
-                c = total[t - 1, i] + jump[t, i, j]
+                d = 0.0
+                for k in range(K):
+                    x = cands[t, j, k] - cands[t - 1, i, k]
+                    x = abs((x + np.pi) % (2.0 * np.pi) - np.pi)
+                    if x == x:  # not NaN
+                        d += x
+                c = total[t - 1, i] + weight * d
                 if c < best:
                     best, arg = c, i
             total[t, j] = best + cost[t, j]
@@ -52,23 +60,16 @@ def _viterbi(cost, jump):  # pragma: no cover - compiled
     return out
 
 
-def _wrapped(d: np.ndarray) -> np.ndarray:
-    return np.abs((d + np.pi) % (2 * np.pi) - np.pi)
-
-
 def choose(cands: np.ndarray, cost: np.ndarray, *, weight: float = JUMP_WEIGHT
            ) -> np.ndarray:
     """The branch per frame (T,) of candidates ``cands`` (T, B, k) [rad] with range
     costs ``cost`` (T, B): the sequence of least cost plus ``weight`` times the joint
     jumps. Frames with NaN candidates cost nothing to enter or leave."""
-    T, B = cost.shape
-    if T == 0:
+    if cost.shape[0] == 0:
         return np.zeros(0, dtype=np.int64)
-    jump = np.zeros((T, B, B))
-    if T > 1:
-        d = _wrapped(cands[1:, None, :, :] - cands[:-1, :, None, :]).sum(-1)
-        jump[1:] = weight * np.nan_to_num(d, nan=0.0)
-    return _viterbi(np.nan_to_num(np.ascontiguousarray(cost, dtype=float), nan=0.0), jump)
+    return _viterbi(np.ascontiguousarray(cands, dtype=np.float64),
+                    np.nan_to_num(np.ascontiguousarray(cost, dtype=np.float64), nan=0.0),
+                    float(weight))
 
 
 def take(cands: np.ndarray, idx: np.ndarray) -> np.ndarray:

@@ -100,7 +100,7 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
     lim = limits.select(final.joint_names)
     outside = ((qi < lim.lower) | (qi > lim.upper)).mean(0)
     rate = 1.0 / float(np.median(np.diff(ik.time)))
-    shifts = np.arange(-int(MAX_LAG_S * rate), int(MAX_LAG_S * rate) + 1)
+    lags = _lags(qi, qf, int(MAX_LAG_S * rate)) / rate
     peak = (np.max(np.abs(final.velocities), axis=0) / lim.velocity
             if final.velocities is not None else np.full(final.n_joints, np.nan))
     body = np.isfinite(final.source_time)
@@ -113,7 +113,7 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
         corr = float(np.corrcoef(a, b)[0, 1]) if a.std() > 1e-12 and b.std() > 1e-12 else \
             float("nan")
         joints[name] = {"rmse_deg": math.degrees(float(np.sqrt(np.mean((a - b) ** 2)))),
-                        "correlation": corr, "lag_s": _lag(a, b, shifts) / rate,
+                        "correlation": corr, "lag_s": float(lags[j]),
                         "peak_velocity_share": float(peak[j]),
                         "at_limit_share": float(at_limit[j]),
                         "ik_outside_range_share": float(outside[j])}
@@ -166,19 +166,18 @@ def headline(report: dict) -> str:
             f"{s['clamped_ik']['median_deg']:.1f}); {play}")
 
 
-def _lag(a: np.ndarray, b: np.ndarray, shifts: np.ndarray) -> float:
-    """Frames by which ``b`` trails ``a`` (positive: b is late)."""
-    a0, b0 = a - a.mean(), b - b.mean()
-    best, arg = -np.inf, 0
+def _lags(a: np.ndarray, b: np.ndarray, max_shift: int) -> np.ndarray:
+    """Frames (J,) by which each column of ``b`` (T, J) trails ``a``'s (positive: late):
+    the shift within +-``max_shift`` of the largest mean product of the overlapping
+    centred samples (one FFT correlation for all joints)."""
     n = len(a)
-    for s in shifts:
-        if abs(s) >= n - 2:
-            continue
-        x, y = (a0[: n - s], b0[s:]) if s >= 0 else (a0[-s:], b0[: n + s])
-        c = float(x @ y) / max(len(x), 1)
-        if c > best:
-            best, arg = c, s
-    return float(arg)
+    a0, b0 = a - a.mean(0), b - b.mean(0)
+    size = 1 << int(np.ceil(np.log2(max(2 * n, 2))))
+    corr = np.fft.irfft(np.fft.rfft(b0, size, axis=0) * np.conj(np.fft.rfft(a0, size, axis=0)),
+                        size, axis=0)
+    shifts = np.arange(-min(max_shift, n - 3), min(max_shift, n - 3) + 1)
+    c = corr[shifts % size] / (n - np.abs(shifts))[:, None]
+    return shifts[np.argmax(c, axis=0)].astype(float)
 
 
 def fidelity_table(report: dict) -> str:

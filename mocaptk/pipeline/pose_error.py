@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import DataError, MocaptkError
 from ..ik.arm7 import chain_rotate
+from ..ik.kernels import link_angles
 from ..ik.subproblems import dot, unit
 
 ARM_SEGMENTS = ("upper_arm", "forearm", "hand")
@@ -124,13 +125,13 @@ def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
             qf = q_final[:, [final_names.index(j) for j in joints]]
             qc = np.clip(qi, lo, hi)
             reach = ((qi >= lo) & (qi <= hi)).all(1)
-            for name, link, n, human in segs:
-                h = human[rows]
-                out[f"{side}_{name}"] = {
-                    "ik": angle_deg(chain_rotate(axes, qi, link, n), h),
-                    "clamped_ik": angle_deg(chain_rotate(axes, qc, link, n), h),
-                    "final": angle_deg(chain_rotate(axes, qf, link, n), h),
-                    "reachable": reach}
+            links = [(link, n) for _, link, n, _ in segs]
+            human = [h[rows] for _, _, _, h in segs]
+            err = {k: np.degrees(link_angles(axes, q, links, human))
+                   for k, q in (("ik", qi), ("clamped_ik", qc), ("final", qf))}
+            for li, (name, _, _, _) in enumerate(segs):
+                out[f"{side}_{name}"] = {k: e[:, li] for k, e in err.items()}
+                out[f"{side}_{name}"]["reachable"] = reach
         return out
 
     return fn

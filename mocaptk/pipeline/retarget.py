@@ -81,6 +81,17 @@ CLOCK_TRIES = 4  # Pollard runs, each with the velocity limits lowered by what t
                  # one's interpolation overshot
 
 
+def _ik_columns(markers: Markers, robot):
+    """The columns a 7-DoF arm's IK reads (the thorax and arm markers), or None (all)."""
+    if robot.name in ("pepper", "nao") or not robot.retarget.get("arms"):
+        return None
+    from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
+
+    cols, _ = marker_columns(markers.labels, THORAX_MARKERS + tuple(
+        s + n for s in "LR" for n in ARM_MARKERS))
+    return sorted(cols.values()) or None
+
+
 # choices checked before any work is done
 CHOICES = {("retarget", "preserve"): ("pose", "timing"),
            ("smooth", "filter"): ("butterworth", "moving_average", "none"),
@@ -131,7 +142,8 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     if cfg["denoise"]["cutoff_hz"]:
         from ..denoise import lowpass
 
-        m = stage("denoise", lowpass, m, cutoff=float(cfg["denoise"]["cutoff_hz"]))
+        m = stage("denoise", lowpass, m, cutoff=float(cfg["denoise"]["cutoff_hz"]),
+                  columns=_ik_columns(m, rob))
     ik_cfg = cfg["ik"]
     ik = stage("ik", joint_angles, m, rob, arm=ik_cfg["arm"], solver=ik_cfg["solver"],
                method=ik_cfg["method"], base=ik_cfg["base"] or None, tip=ik_cfg["tip"] or None,

@@ -68,6 +68,11 @@ class Robot:
         return full if joints is None else full.select(joints)
 
     @functools.cached_property
+    def cache(self) -> dict:
+        """Derived geometry computed once per robot (the IK's arm chains, ...)."""
+        return {}
+
+    @functools.cached_property
     def pin_model(self):
         """The Pinocchio model of the whole URDF (fixed base)."""
         import pinocchio as pin

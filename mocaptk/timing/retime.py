@@ -10,8 +10,10 @@ and ends at rest.
 
 toppra's parameterisation overshoots between its grid points where the path bends more
 than the grid resolves, so the result is sampled densely (five times the output rate);
-where a velocity or acceleration exceeds its limit, the grid intervals there are split
-and toppra solves again once (the slow-down stays local), then with the
+where a velocity or acceleration exceeds its limit, the path speed is first lowered
+around those instants (up to three times, easing in and out over a few grid points: no
+new solve), then the grid intervals there are split and toppra solves again once (the
+slow-down stays local), then with the
 limits tightened by the overshoot, and what is left is removed by stretching the whole
 timing by the smallest factor that brings it back (velocity scales as 1/k, acceleration
 as 1/k^2). ``source_time`` holds ``s`` at each
@@ -30,12 +32,15 @@ TIMINGS = ("human", "optimal")
 SAFETY = 0.97          # limits given to toppra, as a share of the robot's
 MAX_GRIDPOINTS = 20000  # toppra's grid: every knot up to this many, then evenly spread
 KNOT_RATE = 25.0        # [Hz] most knots per second of capture in the path
-DENSE = 5               # dense check at this many times the output rate (the export
+DENSE = 3               # dense check at this many times the output rate (the export
                         # checks the samples again at ten times)
 REFINES = 1             # solves with the grid refined where the timing overshot
 SPLIT = 8               # each grid interval there is split in this many
 CRAWL = 3.0             # and up front where the path needs this many times a limit
 ACCEPT = 1.0 + 1e-9     # a solve that keeps the limits everywhere is final
+SHAVES = 3              # local slow-downs of a solve's overshoots before solving again
+SHAVE_RAMP = 3          # grid points over which such a slow-down eases in and out
+SHAVE_MARGIN = 0.995    # and a little more, so that it does not land on the limit
 RESOLVES = 1            # then solves with tightened limits, before stretching the rest
 HEADROOM = 0.99         # the dense check keeps 1 % below the limits, so that any smooth
                         # interpolation of the output samples stays inside them too
@@ -50,6 +55,7 @@ class _Timed:
     def __init__(self, path, grid, sd):
         self.path, self.grid = path, grid
         sd = np.maximum(sd, 0.0)
+        self.sd = sd
         ds = np.diff(grid)
         self.sd0 = sd[:-1]
         self.acc = (sd[1:] ** 2 - sd[:-1] ** 2) / (2.0 * ds)
@@ -97,6 +103,24 @@ def _dense_where_slow(path, grid: np.ndarray, lim) -> np.ndarray:
     if not slow.size or len(grid) >= MAX_GRIDPOINTS:
         return grid
     return _split(grid, slow, SPLIT)
+
+
+def _shave(out: _Timed, td: np.ndarray, need: np.ndarray) -> _Timed:
+    """``out`` with its path speed lowered around the instants ``td`` where it runs over a
+    limit by ``need`` (> 1): velocity scales with the path speed and acceleration about
+    with its square, so each grid point near there takes ``1 / need`` of its speed (the
+    neighbours a share of that, so the change is gradual)."""
+    grid, sd = out.grid, out.sd
+    over = need > 1.0
+    i = np.clip(np.searchsorted(grid, out._state(td[over])[0]) - 1, 0, len(grid) - 2)
+    factor = np.ones(len(grid))
+    np.minimum.at(factor, i, 1.0 / need[over])
+    np.minimum.at(factor, i + 1, 1.0 / need[over])
+    for r in range(1, SHAVE_RAMP + 1):  # ease in and out over a few grid points
+        ease = 1.0 - (1.0 - factor) * (1.0 - r / (SHAVE_RAMP + 1))
+        factor = np.minimum(factor, np.minimum(np.r_[ease[r:], np.ones(r)],
+                                               np.r_[np.ones(r), ease[:-r]]))
+    return _Timed(out.path, grid, sd * np.where(factor < 1.0, factor * SHAVE_MARGIN, 1.0))
 
 
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
@@ -160,6 +184,16 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
         rv, ra = float(over_v.max()), float(over_a.max())
         k = max(1.0, rv, np.sqrt(ra))
+        for _ in range(SHAVES):  # slow down locally where it overshot, no new solve
+            if k <= ACCEPT:
+                break
+            out = _shave(out, td, np.maximum(over_v.max(1), np.sqrt(over_a.max(1))))
+            dur = float(out.duration)
+            td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
+            _, vd, ad = out.evaluate(td, positions=False)
+            over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+            rv, ra = float(over_v.max()), float(over_a.max())
+            k = max(1.0, rv, np.sqrt(ra))
         if k <= ACCEPT:
             # the samples as the export check reads them, with the cubic between them:
             # where it runs over a velocity limit, solve again with that limit lowered

@@ -2,7 +2,7 @@
 """`make bench`: the whole off-line retarget pipeline, in-process, on a 4,000-frame x
 44-marker recording (the sample's forward model run for 40 s at 100 Hz: 23 Plug-in Gait
 upper-body markers plus 21 more on the trunk and head, 1 mm noise), with and without
-occlusions, and the time of each stage. Real time is the recording's 40 s."""
+occlusions, and the time of each stage (best of 3). Real time is the recording's 40 s."""
 
 from __future__ import annotations
 
@@ -44,9 +44,12 @@ def main() -> None:
     for gaps in (False, True):
         m = recording(gaps)
         retarget(m, icub)  # warm: imports, caches
-        t0 = time.perf_counter()
-        r = retarget(m, icub)
-        total = time.perf_counter() - t0
+        runs = []
+        for _ in range(3):  # best of 3
+            t0 = time.perf_counter()
+            r = retarget(m, icub)
+            runs.append((time.perf_counter() - t0, r))
+        total, r = min(runs, key=lambda x: x[0])
         stages = ", ".join(f"{k} {1e3 * v:.0f}" for k, v in r.seconds.items())
         label = f"{100 * m.missing.mean():.1f} % missing" if gaps else "no gaps"
         print(f"  {label:15s} {1e3 * total:7.0f} ms = {40.0 / total:6.0f}x real time  "

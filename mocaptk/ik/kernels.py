@@ -1,0 +1,54 @@
+"""Compiled per-frame loops (numba) for what numpy would spend its time calling on:
+the directions a joint chain's links take, and the angles between them and given ones.
+
+``R(w, a) v = v cos a + (w x v) sin a + w (w . v) (1 - cos a)`` (Rodrigues), applied from
+the last joint to the first: ``R1(q1) ... Rn(qn) v``. NaN angles give NaN directions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def _rotate_chain(w, q, t, v, n):  # pragma: no cover - compiled
+    v0, v1, v2 = v[0], v[1], v[2]
+    for k in range(n - 1, -1, -1):
+        a = q[t, k]
+        wx, wy, wz = w[k, 0], w[k, 1], w[k, 2]
+        c, s = math.cos(a), math.sin(a)
+        d = (wx * v0 + wy * v1 + wz * v2) * (1.0 - c)
+        x = v0 * c + (wy * v2 - wz * v1) * s + wx * d
+        y = v1 * c + (wz * v0 - wx * v2) * s + wy * d
+        z = v2 * c + (wx * v1 - wy * v0) * s + wz * d
+        v0, v1, v2 = x, y, z
+    return v0, v1, v2
+
+
+@njit(cache=True)
+def chain_angles(w, q, links, depth, human):  # pragma: no cover - compiled
+    """Angles [rad] (T, L) between link ``l``'s direction ``R1 ... R_depth[l] links[l]``
+    at ``q`` (T, n) (axes ``w`` (n, 3)) and ``human[t, l]`` (T, L, 3), any length."""
+    T, L = q.shape[0], links.shape[0]
+    out = np.empty((T, L))
+    for t in range(T):
+        for li in range(L):
+            r0, r1, r2 = _rotate_chain(w, q, t, links[li], depth[li])
+            h0, h1, h2 = human[t, li, 0], human[t, li, 1], human[t, li, 2]
+            cx, cy, cz = r1 * h2 - r2 * h1, r2 * h0 - r0 * h2, r0 * h1 - r1 * h0
+            out[t, li] = math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz),
+                                    r0 * h0 + r1 * h1 + r2 * h2)
+    return out
+
+
+def link_angles(w: np.ndarray, q: np.ndarray, links, human) -> np.ndarray:
+    """:func:`chain_angles` from Python: ``links`` a list of (direction (3,), depth),
+    ``human`` a list of (T, 3) directions, one per link."""
+    dirs = np.ascontiguousarray([v for v, _ in links], dtype=np.float64)
+    depth = np.array([n for _, n in links], dtype=np.int64)
+    h = np.ascontiguousarray(np.stack(human, axis=1), dtype=np.float64)
+    return chain_angles(np.ascontiguousarray(w, dtype=np.float64),
+                        np.ascontiguousarray(q, dtype=np.float64), dirs, depth, h)
