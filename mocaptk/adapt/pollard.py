@@ -50,32 +50,48 @@ def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
         vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
     prev = q[0] - vF
     theta = out[0].copy()
-    qlo, qhi = (None, None) if bounds is None or amax is None else bounds
+    brake = None if bounds is None or amax is None else brake_terms(amax, *bounds)
     for i in range(T - 1):
-        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi, qlo, qhi)
+        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi, brake)
         out[i + 1] = theta
         prev = q[i]
     return out
 
 
-def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None, qlo=None,
-                   qhi=None):
+def brake_terms(amax: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple:
+    """The constants of :func:`pollard_update`'s braking: (lower, upper, 2a, a^2 / 4,
+    a / 2) with ``a`` the acceleration limit per frame^2."""
+    a = np.asarray(amax, dtype=float)
+    return (np.asarray(lower, dtype=float), np.asarray(upper, dtype=float), 2.0 * a,
+            0.25 * a * a, 0.5 * a)
+
+
+def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None, brake=None):
     """One step of the recursion: (theta_F,i+1, thd_F,i+1) from the filter's state
     (``theta``, ``vF``) and the samples ``qi`` = theta_i, ``prev`` = theta_{i-1};
     ``c1 = 2 sqrt(Ks)``, ``c2 = Ks``; velocity bounds ``lo``, ``hi`` per frame and
-    optional acceleration bounds ``alo``, ``ahi`` per frame^2. With position bounds
-    ``qlo``, ``qhi`` too, the velocity towards each is held to what can still stop
-    there at the acceleration limit (``v (v + a) / 2a <= distance``): the tracker then
-    never runs past a bound, which a clamp afterwards would turn into a jolt."""
+    optional acceleration bounds ``alo``, ``ahi`` per frame^2. With ``brake``
+    (:func:`brake_terms` of the position bounds) the velocity towards each bound is held
+    to what can still stop there at the acceleration limit (``v (v + a) / 2a <=
+    distance``): the tracker then never runs past a bound, which a clamp afterwards
+    would turn into a jolt."""
     acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
     if alo is not None:
         np.clip(acc, alo, ahi, out=acc)
-        if qhi is not None:
-            a = ahi
-            hi = np.minimum(hi, np.sqrt(2.0 * a * np.maximum(qhi - theta, 0.0) + 0.25 * a * a)
-                            - 0.5 * a)
-            lo = np.maximum(lo, 0.5 * a - np.sqrt(2.0 * a * np.maximum(theta - qlo, 0.0)
-                                                  + 0.25 * a * a))
+        if brake is not None:
+            qlo, qhi, two_a, a2, a_half = brake
+            up = np.maximum(qhi - theta, 0.0)
+            up *= two_a
+            up += a2
+            np.sqrt(up, out=up)
+            up -= a_half
+            down = np.maximum(theta - qlo, 0.0)
+            down *= two_a
+            down += a2
+            np.sqrt(down, out=down)
+            np.subtract(a_half, down, out=down)
+            hi = np.minimum(hi, up)
+            lo = np.maximum(lo, down)
     vF = np.clip(vF + acc, lo, hi)
     return theta + vF, vF
 

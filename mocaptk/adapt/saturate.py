@@ -42,6 +42,29 @@ def saturate_array(q: np.ndarray, lo: np.ndarray, hi: np.ndarray, knee: float = 
     return out
 
 
+class FrameSaturation:
+    """:func:`saturate_array` one frame at a time (real time): the knees precomputed, and
+    only the joints past one bent, in plain floats."""
+
+    def __init__(self, lo: np.ndarray, hi: np.ndarray, knee: float = KNEE):
+        k = np.minimum(knee, 0.25 * (hi - lo))
+        self.top, self.bottom, self.k = hi - k, lo + k, k
+
+    def __call__(self, q: np.ndarray) -> np.ndarray:
+        """``q`` (J,) bent into the range (a new array when any joint is past a knee)."""
+        past = np.flatnonzero((q > self.top) | (q < self.bottom))
+        if not past.size:
+            return q
+        out = q.copy()
+        for j in past:
+            x, k = float(q[j]), float(self.k[j])
+            if x > self.top[j]:
+                out[j] = self.top[j] + k * math.tanh((x - self.top[j]) / k)
+            else:
+                out[j] = self.bottom[j] - k * math.tanh((self.bottom[j] - x) / k)
+        return out
+
+
 def saturate(traj: JointTrajectory, limits, *, knee: float = KNEE,
              margin: float = MARGIN) -> JointTrajectory:
     """Every joint bent smoothly into the guard's bounds ``[lower + margin, upper -

@@ -25,8 +25,8 @@ import warnings
 import numpy as np
 
 from ..adapt.guard import MARGIN, guard_bounds
-from ..adapt.pollard import KS, pollard_update
-from ..adapt.saturate import KNEE, saturate_array
+from ..adapt.pollard import KS, brake_terms, pollard_update
+from ..adapt.saturate import KNEE, FrameSaturation
 from ..adapt.scale import cosine_map, table_ranges
 from ..adapt.smooth import MovingAverage
 from ..errors import DataError, MocaptkError, MocaptkWarning
@@ -119,9 +119,11 @@ class RealtimeRetargeter:
         self.c1, self.c2 = 2.0 * math.sqrt(ks), ks
         self.theta = None
         self.g_lo, self.g_hi = guard_bounds(self.limits, guard_margin)
-        self.knee = knee if saturate else None
-        k = np.minimum(knee, 0.25 * (self.g_hi - self.g_lo))
-        self.s_lo, self.s_hi = self.g_lo + k, self.g_hi - k  # saturation's knees
+        self.saturate = FrameSaturation(self.g_lo, self.g_hi, knee) if saturate else None
+        self.v_lo = -self.vmax
+        self.a_lo = None if self.amax is None else -self.amax
+        self.brake = None if self.amax is None else brake_terms(self.amax, self.g_lo,
+                                                                  self.g_hi)
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
@@ -138,8 +140,8 @@ class RealtimeRetargeter:
         s = self.smooth.step(q)
         if self.scaled.size:
             s[self.scaled] = cosine_map(s[self.scaled], *self.cosine)
-        if self.knee is not None and ((s > self.s_hi).any() or (s < self.s_lo).any()):
-            s = saturate_array(s, self.g_lo, self.g_hi, self.knee)
+        if self.saturate is not None:
+            s = self.saturate(s)
         # the forward Pollard filter (SPEC 5), from rest on the first frame; as off-line,
         # the output of frame k follows the samples up to frame k - 1
         if not self.pollard:
@@ -148,11 +150,9 @@ class RealtimeRetargeter:
             self.theta, self.vF = s.copy(), np.zeros_like(s)
             self.last, self.last2 = s, s
         else:
-            a = self.amax
             self.theta, self.vF = pollard_update(self.theta, self.vF, self.last, self.last2,
-                                                 self.c1, self.c2, -self.vmax, self.vmax,
-                                                 None if a is None else -a, a,
-                                                 self.g_lo, self.g_hi)
+                                                 self.c1, self.c2, self.v_lo, self.vmax,
+                                                 self.a_lo, self.amax, self.brake)
             self.last2, self.last = self.last, s
         return np.clip(self.theta, self.g_lo, self.g_hi)
 
