@@ -67,20 +67,17 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
         seg = (pepper.arm_segments(markers, image_size=image_size) if robot.name == "pepper"
                else nao.arm_segments(markers))
         R = pepper.body_axes(robot)
-        for side in ("left", "right"):
-            joints, axes, p_u, p_f = pepper.arm4_geometry(robot, side)
-            lim = limits.select(joints)
-            u, f = (unit(v) @ R.T for v in seg[side])
-            out.append((side, joints, axes, lim.lower, lim.upper,
-                        [("upper_arm", p_u, 2, u), ("forearm", p_f, 4, f)]))
+        parts = [(seg, pepper.arm4_geometry, ("upper_arm", "forearm"), (2, 4))]
         if robot.name == "nao" and "legs" in robot.retarget:
-            legs = nao.leg_segments(markers)
+            parts.append((nao.leg_segments(markers), nao.leg_geometry, ("thigh", "shank"),
+                          (2, 3)))
+        for human, geometry, names, depth in parts:
             for side in ("left", "right"):
-                joints, axes, p_t, p_s = nao.leg_geometry(robot, side)
+                joints, axes, p_a, p_b = geometry(robot, side)
                 lim = limits.select(joints)
-                t, k = (unit(v) @ R.T for v in legs[side])
+                a, b = (unit(v) @ R.T for v in human[side])
                 out.append((side, joints, axes, lim.lower, lim.upper,
-                            [("thigh", p_t, 2, t), ("shank", p_s, 3, k)]))
+                            [(names[0], p_a, depth[0], a), (names[1], p_b, depth[1], b)]))
         return out
     from ..ik.arm7 import arm_chain
     from ..ik.segments import arm_vectors

@@ -105,6 +105,15 @@ def _dense_where_slow(path, grid: np.ndarray, lim) -> np.ndarray:
     return _split(grid, slow, SPLIT)
 
 
+def _overshoot(out: _Timed, rate: float, vl: np.ndarray, al: np.ndarray):
+    """(instants (N,), |velocity| / ``vl``, |acceleration| / ``al`` (N, J)) of ``out``
+    sampled at ``DENSE`` times ``rate`` (the path coordinate left out)."""
+    dur = float(out.duration)
+    td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
+    _, vd, ad = out.evaluate(td, positions=False)
+    return td, np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+
+
 def _shave(out: _Timed, td: np.ndarray, need: np.ndarray) -> _Timed:
     """``out`` with its path speed lowered around the instants ``td`` where it runs over a
     limit by ``need`` (> 1): velocity scales with the path speed and acceleration about
@@ -178,22 +187,17 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     for attempt in range(1 + REFINES + RESOLVES):
         out = _solve(path, grid, lim, vcap, scale_v, scale_a)
         # dense check: toppra overshoots between its grid points
-        dur = float(out.duration)
-        td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
-        _, vd, ad = out.evaluate(td, positions=False)
-        over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+        td, over_v, over_a = _overshoot(out, rate, vl, al)
         rv, ra = float(over_v.max()), float(over_a.max())
         k = max(1.0, rv, np.sqrt(ra))
         for _ in range(SHAVES):  # slow down locally where it overshot, no new solve
             if k <= ACCEPT:
                 break
             out = _shave(out, td, np.maximum(over_v.max(1), np.sqrt(over_a.max(1))))
-            dur = float(out.duration)
-            td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
-            _, vd, ad = out.evaluate(td, positions=False)
-            over_v, over_a = np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+            td, over_v, over_a = _overshoot(out, rate, vl, al)
             rv, ra = float(over_v.max()), float(over_a.max())
             k = max(1.0, rv, np.sqrt(ra))
+        dur = float(out.duration)
         if k <= ACCEPT:
             # the samples as the export check reads them, with the cubic between them:
             # where it runs over a velocity limit, solve again with that limit lowered
