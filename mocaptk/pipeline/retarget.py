@@ -130,7 +130,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
             progress(name)
         t0 = time.perf_counter()
         out = fn(*args, **kw)
-        seconds[name] = time.perf_counter() - t0
+        seconds[name] = seconds.get(name, 0.0) + time.perf_counter() - t0
         return out
 
     m, gaps = markers, None
@@ -170,11 +170,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     p = cfg["pollard"]
     tm = cfg["timing"]
     on_clock = tm["method"] not in ("toppra", "decimate")
-    adapted = traj
-    for attempt in range(CLOCK_TRIES):
+    adapted, filter_limits = traj, limits
+    for _ in range(CLOCK_TRIES):
         traj = adapted
         if p["enabled"]:
-            traj = stage("pollard", pollard, traj, limits, direction=p["direction"],
+            traj = stage("pollard", pollard, traj, filter_limits, direction=p["direction"],
                          ks=p["ks"], acceleration=p["acceleration"],
                          bounds=guard_bounds(limits.select(traj.joint_names), margin))
             kept["filtered"] = traj
@@ -188,10 +188,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         over = hermite_ratio(traj, limits) / HERMITE_MAX
         if over <= 1.0:
             break
-        limits_run = limits if attempt == 0 else limits_run
-        limits = limits._replace(velocity=limits.velocity / over)
-    if on_clock and p["enabled"] and attempt:
-        limits = limits_run
+        filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
     rate = tm["rate_hz"] or None
     if tm["method"] == "toppra":
         traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
