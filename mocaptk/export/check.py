@@ -27,11 +27,12 @@ def hermite_velocities(t: np.ndarray, q: np.ndarray, v: np.ndarray, dense: int =
     return td, CubicHermiteSpline(t, q, v, axis=0)(td, 1)
 
 
-def hermite_peak(t: np.ndarray, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+def hermite_peak(t: np.ndarray, q: np.ndarray, v: np.ndarray, *,
+                 per_interval: bool = False) -> np.ndarray:
     """The exact highest |velocity| (J,) of the cubic Hermite through positions ``q``
     (T, J) and velocities ``v`` at times ``t`` (T,): on each interval its derivative is
     a quadratic, whose extreme lies at an end or at its vertex. It bounds what
-    :func:`hermite_velocities` samples."""
+    :func:`hermite_velocities` samples. ``per_interval``: each interval's, (T - 1, J)."""
     h = np.diff(t)[:, None]
     d0, d1, m = v[:-1] * h, v[1:] * h, np.diff(q, axis=0)
     # p'(u) h = A u^2 + B u + C on u in [0, 1]
@@ -40,8 +41,10 @@ def hermite_peak(t: np.ndarray, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         u = np.where(A != 0.0, -B / (2.0 * A), 0.0)
     u = np.clip(u, 0.0, 1.0)
     peak = np.maximum(np.abs(C), np.abs(A + B + C))
-    peak = np.maximum(peak, np.abs((A * u + B) * u + C))
-    return np.max(peak / h, axis=0) if len(t) > 1 else np.zeros(q.shape[1])
+    peak = np.maximum(peak, np.abs((A * u + B) * u + C)) / h
+    if per_interval:
+        return peak
+    return np.max(peak, axis=0) if len(t) > 1 else np.zeros(q.shape[1])
 
 
 def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:

@@ -114,6 +114,29 @@ def _overshoot(out: _Timed, rate: float, vl: np.ndarray, al: np.ndarray):
     return td, np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
 
 
+def _shave_samples(out: _Timed, rate: float, lim, vl, al):
+    """(``out`` slowed down around the output samples between which the cubic through
+    them overshoots a velocity limit, as long as that keeps every limit; that cubic's
+    remaining peak as a share of ``HERMITE_MAX`` of the limit)."""
+    from ..export.check import hermite_peak
+
+    for _ in range(SHAVES + 1):
+        tau, pos, vel, _ = _sample(out, 1.0, rate, lim)
+        if len(tau) < 2:
+            return out, 0.0
+        peaks = np.max(hermite_peak(tau, pos[:, :-1], vel[:, :-1], per_interval=True)
+                       / lim.velocity, axis=1) / HERMITE_MAX
+        h = float(peaks.max())
+        if h <= 1.0:
+            return out, h
+        cand = _shave(out, 0.5 * (tau[1:] + tau[:-1]), peaks)
+        _, over_v, over_a = _overshoot(cand, rate, vl, al)
+        if max(float(over_v.max()), float(np.sqrt(over_a.max()))) > ACCEPT:
+            return out, h
+        out = cand
+    return out, h
+
+
 def _shave(out: _Timed, td: np.ndarray, need: np.ndarray) -> _Timed:
     """``out`` with its path speed lowered around the instants ``td`` where it runs over a
     limit by ``need`` (> 1): velocity scales with the path speed and acceleration about
@@ -200,10 +223,11 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         dur = float(out.duration)
         if k <= ACCEPT:
             # the samples as the export check reads them, with the cubic between them:
-            # where it runs over a velocity limit, solve again with that limit lowered
-            # (this slows down only where the limit binds, not the whole motion)
-            tau, pos, vel, _ = _sample(out, 1.0, rate, lim)
-            h = _hermite(tau, pos[:, :-1], vel[:, :-1], lim.velocity) / HERMITE_MAX
+            # where it runs over a velocity limit (a jump in acceleration between two
+            # samples does that), slow down around those samples; what is left, solve
+            # again with that limit lowered
+            out, h = _shave_samples(out, rate, lim, vl, al)
+            dur = float(out.duration)
             tries.append((max(1.0, h) * dur, max(1.0, h), out))
             if h <= 1.0:
                 break
