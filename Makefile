@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 OUT    ?= build/demo
 
-.PHONY: demo test bench install install-test samples clean
+.PHONY: demo test bench fuzz install install-test samples clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -47,6 +47,11 @@ test: install-test
 ## bench: print the speed and gap-filling accuracy figures
 bench: install-test
 	$(PY) tests/benchmarks/run.py
+
+## fuzz: mutants of real files in every format through the readers (N of them)
+N ?= 20000
+fuzz: install-test
+	$(PY) tests/fuzz/run.py --n $(N)
 
 ## samples: regenerate sample_data/ (deterministic)
 samples: install

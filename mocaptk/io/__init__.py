@@ -105,6 +105,39 @@ def read(path: str | Path, *, fmt: str | None = None, space: str | None = None,
                                      f"{', '.join(READ_FORMATS)}", path=path)
     elif not path.exists():
         raise FormatError("no such file or folder", path=path)
+    return _finite(_read(path, fmt, space=space, fps=fps, image_size=image_size,
+                         mirror=mirror, units=units), path)
+
+
+def _finite(data, path: Path):
+    """Infinite (or absurdly large) coordinates are missing samples, never positions; a
+    joint trajectory with any is refused."""
+    import warnings
+
+    import numpy as np
+
+    from ..errors import MocaptkWarning
+    from ..markers import Markers
+
+    x = data.positions
+    with np.errstate(invalid="ignore"):
+        bad = np.isinf(x) | (np.abs(x) > ABSURD)
+    if not bad.any():
+        return data
+    if not isinstance(data, Markers):
+        raise FormatError(f"{int(bad.sum())} infinite or absurd joint values", path=path)
+    pos = x.copy()
+    sample = bad.any(-1)
+    pos[sample] = np.nan
+    warnings.warn(f"{path}: {int(sample.sum())} samples with infinite or absurd coordinates "
+                  f"(|x| > {ABSURD:g}) read as missing", MocaptkWarning, stacklevel=3)
+    return data.replace(positions=pos)
+
+
+ABSURD = 1e6  # [m] or [px]: no position a capture measures
+
+
+def _read(path: Path, fmt: str, *, space, fps, image_size, mirror, units):
     try:
         if fmt == "c3d":
             from .c3d_read import read_c3d
@@ -130,10 +163,17 @@ def read(path: str | Path, *, fmt: str | None = None, space: str | None = None,
         from .table import read_csv_table
 
         return read_csv_table(path, units=units, rate=fps)
-    except MocaptkError:
-        raise
+    except MocaptkError as exc:
+        if exc.path:
+            raise
+        raise type(exc)(exc.message, path=path) from None  # the file, always
     except UnicodeDecodeError:
         raise FormatError(f"not a text file, cannot be read as {fmt}", path=path) from None
+    except RecursionError:
+        raise FormatError(f"nested too deeply to be a {fmt} file", path=path) from None
+    except OverflowError as exc:
+        raise FormatError(f"malformed {fmt} file: a number out of range ({exc})",
+                          path=path) from None
     except (ValueError, KeyError, IndexError, TypeError) as exc:
         raise FormatError(f"malformed {fmt} file: {exc}", path=path) from None
 

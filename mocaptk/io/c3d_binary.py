@@ -138,6 +138,8 @@ def _param_value(ptype: int, dims: tuple, raw: bytes, dec: _Decoder):
         if len(dims) <= 1:
             return raw.decode("latin-1").rstrip(" \x00")
         width = dims[0]
+        if width == 0:  # no characters: no strings, however many the other dims count
+            return []
         count = int(np.prod(dims[1:]))
         return [raw[i * width : (i + 1) * width].decode("latin-1").rstrip(" \x00")
                 for i in range(count)]
@@ -184,6 +186,91 @@ def read_layout(data: bytes, path) -> C3DLayout:
     )
 
 
+def _warn(layout: C3DLayout, note: str) -> None:
+    layout.notes.append(note)
+    warnings.warn(f"{layout.source}: {note}", MocaptkWarning, stacklevel=4)
+
+
+def _fits(data_len: int, start_block: int, n_points: int, n_analog: int, width: int,
+          frames: int) -> bool:
+    """Whether ``frames`` frames of that layout end within a block of the file's end."""
+    per = (4 * n_points + n_analog) * width
+    end = (start_block - 1) * 512 + per * frames
+    return start_block >= 2 and per > 0 and data_len - 512 < end <= data_len
+
+
+def validate(layout: C3DLayout, data_len: int, path) -> None:
+    """Cross-check what the header says against the parameters, in place: where the two
+    disagree, the reading whose data block fits the file's length is taken, with a
+    warning naming both values; where neither does, or a number is absurd, the file is
+    refused. Never plausible-looking garbage."""
+    scale = layout.point_scale
+    if not np.isfinite(scale) or scale == 0:
+        raise FormatError(f"POINT:SCALE is {scale}: no coordinate can be decoded", path=path)
+    rate = _as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
+    if not np.isfinite(rate) or not 1e-3 <= rate <= 1e6:
+        raise FormatError(f"frame rate {rate:g} Hz is not a capture rate (a swapped "
+                          "processor byte, or a corrupt header)", path=path)
+    width = 4 if scale < 0 else 2
+    frames = max(layout.header_last_frame - layout.header_first_frame + 1, 1)
+    pf = layout.get("POINT", "FRAMES")
+    if pf is not None:
+        n_pf = _as_int(pf) & 0xFFFF
+        if layout.header_last_frame < 65535 and n_pf and n_pf != frames:
+            _warn(layout, f"the header's frames {layout.header_first_frame}-"
+                          f"{layout.header_last_frame} ({frames}) disagree with POINT:FRAMES "
+                          f"= {n_pf}")
+            frames = min(frames, n_pf) if min(frames, n_pf) > 0 else max(frames, n_pf)
+    used = layout.get("POINT", "USED")
+    if used is not None and _as_int(used) != layout.n_points:
+        n_used = _as_int(used)
+        by_header = _fits(data_len, layout.data_start, layout.n_points,
+                          layout.n_analog_per_frame, width, frames)
+        by_params = _fits(data_len, layout.data_start, n_used, layout.n_analog_per_frame,
+                          width, frames)
+        if by_params and not by_header:
+            _warn(layout, f"the header's point count {layout.n_points} disagrees with "
+                          f"POINT:USED = {n_used}; the data block fits {n_used}: read that")
+            layout.n_points = n_used
+        elif by_header:
+            _warn(layout, f"POINT:USED = {n_used} disagrees with the header's point count "
+                          f"{layout.n_points}; the data block fits the header's: read that")
+        else:
+            raise FormatError(f"the header's point count {layout.n_points} and POINT:USED = "
+                              f"{n_used} disagree, and the data block fits neither", path=path)
+    ds = layout.get("POINT", "DATA_START")
+    if ds is not None and (_as_int(ds) & 0xFFFF) != layout.data_start:
+        n_ds = _as_int(ds) & 0xFFFF
+        by_header = _fits(data_len, layout.data_start, layout.n_points,
+                          layout.n_analog_per_frame, width, frames)
+        by_params = _fits(data_len, n_ds, layout.n_points, layout.n_analog_per_frame, width,
+                          frames)
+        if by_params and not by_header:
+            _warn(layout, f"the header's data start (block {layout.data_start}) disagrees "
+                          f"with POINT:DATA_START = {n_ds}; the data fits {n_ds}: read from it")
+            layout.data_start = n_ds
+        elif by_header:
+            _warn(layout, f"POINT:DATA_START = {n_ds} disagrees with the header's data start "
+                          f"(block {layout.data_start}); the data fits the header's")
+        else:
+            raise FormatError(f"the header's data start (block {layout.data_start}) and "
+                              f"POINT:DATA_START = {n_ds} disagree, and the data fits "
+                              "neither", path=path)
+    an_used = layout.get("ANALOG", "USED")
+    an_rate = _as_float(layout.get("ANALOG", "RATE"), 0.0)
+    if an_used is not None and an_rate > 0 and layout.n_analog_per_frame:
+        expect = _as_int(an_used) * int(round(an_rate / rate))
+        if expect and expect != layout.n_analog_per_frame:
+            _warn(layout, f"the header's {layout.n_analog_per_frame} analog samples per frame "
+                          f"disagree with ANALOG:USED x ANALOG:RATE / POINT:RATE = {expect}")
+    if layout.data_start < 2 or (layout.data_start - 1) * 512 >= data_len:
+        raise FormatError(f"the data block starts at block {layout.data_start}, past the "
+                          "file's end", path=path)
+    if "LABELS" not in layout.parameters.get("POINT", {}) and layout.n_points:
+        _warn(layout, "POINT:LABELS is missing: the parameter section may end early "
+                      "(a broken chain); markers are named by number")
+
+
 def _as_int(v, default: int = 0) -> int:
     if v is None:
         return default
@@ -217,8 +304,9 @@ def frame_count(layout: C3DLayout, available: int) -> tuple[int, int]:
             if last_t - first_t + 1 > n:
                 first, n = first_t, last_t - first_t + 1
     long_frames = layout.get("POINT", "LONG_FRAMES")
-    if long_frames is not None and _as_float(long_frames) > n:
-        n = int(round(_as_float(long_frames)))
+    if long_frames is not None and np.isfinite(_as_float(long_frames)) and \
+            _as_float(long_frames) > n:
+        n = int(min(round(_as_float(long_frames)), 2 ** 40))
     pf = layout.get("POINT", "FRAMES")
     if pf is not None:
         pf = _as_int(pf) & 0xFFFF

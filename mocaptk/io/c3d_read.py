@@ -72,6 +72,7 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
     path = Path(path)
     data = path.read_bytes()
     layout = cb.read_layout(data, path)
+    cb.validate(layout, len(data), path)
     point = layout.parameters.get("POINT")
     if point is None:
         raise FormatError("C3D file has no POINT parameter group", path=path)

@@ -20,6 +20,8 @@ import numpy as np
 from ..errors import FormatError, MocaptkWarning
 from ..markers import Markers
 from ..resources import load_toml
+from .checks import frame_span, integer
+from .checks import rate as checked_rate
 
 N_LANDMARKS = 33
 DEFAULT_FPS = 30.0
@@ -116,9 +118,9 @@ def _parse_json(obj, path) -> _Frames:
             frames = obj["frames"]
             if all(f is None or _is_lm_list(f) for f in frames):
                 return _Frames("B1", {"auto": [_lm_array(f, path) for f in frames]},
-                               fps=float(fps) if fps else None)
+                               fps=checked_rate(fps, "fps", path) if fps else None)
             inner = _parse_json(frames, path)
-            inner.fps = inner.fps or (float(fps) if fps else None)
+            inner.fps = inner.fps or (checked_rate(fps, "fps", path) if fps else None)
             return inner
         if "landmark" in obj:  # P0, one message
             return _Frames("P0", {"auto": [_lm_array(obj["landmark"], path)]})
@@ -146,7 +148,9 @@ def _parse_json(obj, path) -> _Frames:
             return _Frames("A1", {"auto": [_lm_array(f, path) for f in obj]})
         if isinstance(first, dict) and "landmarks" in first and (
                 "frame" in first or "frame_index" in first):  # A2
-            index = [int(f.get("frame", f.get("frame_index"))) for f in obj]
+            index = [integer(f.get("frame", f.get("frame_index")) if isinstance(f, dict)
+                             else None, "a frame number", path, high=2 ** 31) for f in obj]
+            frame_span(min(index), max(index), len(index), "frame numbers", path)
             return _Frames("A2", {"auto": [_lm_array(f["landmarks"], path) for f in obj]},
                            index=index)
         if isinstance(first, dict) and "landmark" in first:  # P0, a list of messages
@@ -160,12 +164,15 @@ def _parse_json(obj, path) -> _Frames:
 def _parse_tasks(objs: list, kind: str, path) -> _Frames:
     img_key, world_key = _TASK_KEYS[kind]
     image, world, times = [], [], []
-    for o in objs:
+    for i, o in enumerate(objs):
         o = o or {}
+        if not isinstance(o, dict):
+            raise FormatError(f"frame {i} is a JSON {type(o).__name__}, not a results "
+                              "object", path=path)
         image.append(_lm_array(_first_person(o.get(img_key)), path))
         world.append(_lm_array(_first_person(o.get(world_key)), path))
         ts = next((o[k] for k in _TIME_KEYS if k in o), None)
-        times.append(None if ts is None else float(ts))
+        times.append(None if ts is None else _number(ts, "a timestamp", path))
     spaces = {}
     if any(f is not None for f in image):
         spaces["image"] = image
@@ -177,6 +184,18 @@ def _parse_tasks(objs: list, kind: str, path) -> _Frames:
     if all(t is not None for t in times) and len(times) > 1:
         fr.times = [t / 1000.0 for t in times]
     return fr
+
+
+def _number(value, what: str, path) -> float:
+    """A finite number from the file."""
+    try:
+        x = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise FormatError(f"{what} must be a number, not {str(value)[:40]!r}",
+                          path=path) from None
+    if not math.isfinite(x):
+        raise FormatError(f"{what} must be finite, not {x}", path=path)
+    return x
 
 
 _BLOCK_RE = re.compile(r"(\w+)\s*\{|\}|(\w+)\s*:\s*([-+0-9.eEnaNinf]+)")
@@ -353,7 +372,8 @@ def read_mediapipe(path: str | Path, *, space: str | None = None, fps: float | N
     if fr.unit_note:
         notes.append(fr.unit_note)
     rate = fps or fr.fps
-    if fr.times is not None and rate is None and len(fr.times) > 1:
+    if fr.times is not None and rate is None and len(fr.times) > 1 and \
+            fr.times[-1] > fr.times[0]:
         # mean interval: robust to timestamps rounded to whole milliseconds
         rate = float((len(fr.times) - 1) / (fr.times[-1] - fr.times[0]))
         notes.append(f"rate {rate:.3f} Hz from the file's timestamps")

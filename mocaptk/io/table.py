@@ -66,7 +66,27 @@ def _parquet_meta(path: Path) -> dict:
     except Exception as exc:
         raise FormatError(f"unreadable Parquet file: {exc}", path=path) from None
     raw = md.get(metamod.KEY.encode())
-    return json.loads(raw) if raw else {}
+    if not raw:
+        return {}
+    try:
+        meta = json.loads(raw)
+    except (ValueError, RecursionError):
+        raise FormatError("the mocaptk metadata is not valid JSON", path=path) from None
+    if not isinstance(meta, dict):
+        raise FormatError(f"the mocaptk metadata is a JSON {type(meta).__name__}, not an "
+                          "object", path=path)
+    return meta
+
+
+def _table(path: Path):
+    """The whole Parquet table; a corrupt page is the file's error, not pyarrow's."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    try:
+        return pq.read_table(path)
+    except (OSError, pa.ArrowException) as exc:
+        raise FormatError(f"corrupt Parquet data: {str(exc)[:200]}", path=path) from None
 
 
 def read_parquet(path: str | Path):
@@ -74,9 +94,7 @@ def read_parquet(path: str | Path):
     path = Path(path)
     meta = _parquet_meta(path)
     if meta.get("kind") == "joint_trajectory":
-        import pyarrow.parquet as pq
-
-        return _trajectory_from_columns(pq.read_table(path).to_pandas(), meta, path)
+        return _trajectory_from_columns(_table(path).to_pandas(), meta, path)
     if meta.get("kind") != "markers":
         raise FormatError("Parquet file without mocaptk metadata (key 'mocaptk'); "
                           "expected a file written by mocaptk", path=path)
@@ -84,14 +102,24 @@ def read_parquet(path: str | Path):
 
 
 def _read_markers_parquet(path: Path, meta: dict) -> Markers:
-    import pyarrow.parquet as pq
+    from .checks import frame_span, integer
 
-    t = pq.read_table(path)
-    labels = list(meta["labels"])
+    t = _table(path)
+    labels = meta.get("labels")
+    if not isinstance(labels, list) or not all(isinstance(x, str) for x in labels):
+        raise FormatError("the mocaptk metadata has no list of marker labels", path=path)
     M = len(labels)
-    frame = t.column("frame").to_numpy().astype(np.int64)
-    first = int(meta.get("first_frame", frame.min() if frame.size else 1))
-    T = int(frame.max() - first + 1) if frame.size else 0
+    frame = t.column("frame").to_numpy()
+    if frame.dtype.kind == "f" and not np.isfinite(frame).all():
+        raise FormatError("the frame column holds non-finite numbers", path=path)
+    frame = frame.astype(np.int64)
+    first = integer(meta.get("first_frame", frame.min() if frame.size else 1),
+                    "first_frame", path, low=-2 ** 31, high=2 ** 31)
+    if frame.size and frame.min() < first:
+        raise FormatError(f"frame {int(frame.min())} comes before first_frame {first}",
+                          path=path)
+    T = frame_span(first, int(frame.max()), -(-frame.size // max(M, 1)), "frame numbers",
+                   path) if frame.size else 0
     marker = t.column("marker").combine_chunks()
     if hasattr(marker, "dictionary"):
         lookup = np.array([labels.index(s) for s in marker.dictionary.to_pylist()])
@@ -116,12 +144,16 @@ def _read_markers_parquet(path: Path, meta: dict) -> Markers:
     filled_by, methods = None, {}
     if "filled_by" in t.column_names:
         col = t.column("filled_by").combine_chunks()
+        if not hasattr(col, "dictionary"):  # plain strings: encode them
+            col = col.dictionary_encode()
         names = col.dictionary.to_pylist()
         filled_by = np.zeros((T, M), dtype=np.int8)
         filled_by[fi, mi] = col.indices.to_numpy()
         methods = dict(enumerate(names))
+    from .checks import rate as checked_rate
+
     return Markers(
-        positions=pos, labels=tuple(labels), rate=float(meta["rate"]),
+        positions=pos, labels=tuple(labels), rate=checked_rate(meta.get("rate"), "rate", path),
         time=time if np.isfinite(time).all() else None, first_frame=first,
         units=meta.get("units", "m"), subject=meta.get("subject", ""),
         residuals=opt("residual"), visibility=opt("visibility"),
