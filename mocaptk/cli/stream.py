@@ -145,34 +145,79 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+class _Reports:
+    """Each kind of odd input line reported once on standard error, with its number."""
+
+    def __init__(self):
+        self.seen = set()
+
+    def __call__(self, kind: str, lineno: int, text: str) -> None:
+        if kind not in self.seen:
+            self.seen.add(kind)
+            print(f"mocaptk: warning: stdin line {lineno}: {text} (reported once)",
+                  file=sys.stderr)
+
+
 def _stdin(args, out) -> None:
+    import math
+    import warnings
+
+    from ..errors import MocaptkWarning
+    from ..io import ABSURD
+
     scale = _SCALE[args.units]
     labels = args.labels.split(",") if args.labels else None
     if args.source == "landmarks":
         from ..io.mediapipe import landmark_labels
 
         labels = list(landmark_labels())
-    rt = None
+    rt, report, last_t = None, _Reports(), -math.inf
     for lineno, line in enumerate(sys.stdin, start=1):
         line = line.strip()
         if not line:
             continue
         try:
             obj = json.loads(line)
+            if not isinstance(obj, dict):
+                raise TypeError(f"a line must be a JSON object, not {type(obj).__name__}")
             t = float(obj["t"])
             if rt is None and labels is None:
                 markers = obj.get("markers")
                 labels = list(markers) if isinstance(markers, dict) else None
             frame = _frame(obj, labels, args.source) * scale
             if rt is None:
-                rt = _retargeter(args, labels, args.rate, space=args.space or (
-                    "world" if args.source == "landmarks" else "lab"))
+                try:
+                    rt = _retargeter(args, labels, args.rate, space=args.space or (
+                        "world" if args.source == "landmarks" else "lab"))
+                except MocaptkError as exc:
+                    raise type(exc)(f"stdin line {lineno}: {exc.message}",
+                                    path=exc.path) from None
         except MocaptkError:
             raise
-        except (ValueError, KeyError, TypeError) as exc:
-            print(f"mocaptk: warning: stdin line {lineno}: {exc}; skipped", file=sys.stderr)
+        except (ValueError, KeyError, TypeError, OverflowError, RecursionError) as exc:
+            print(f"mocaptk: warning: stdin line {lineno}: {str(exc)[:200]}; skipped",
+                  file=sys.stderr)
             continue
-        out.write(rt, rt.step(t, frame))
+        bad = ~np.isfinite(frame) | (np.abs(np.nan_to_num(frame)) > ABSURD)
+        if bad.any():
+            report("values", lineno, "non-finite or absurd coordinates read as missing")
+            frame = np.where(bad.any(-1, keepdims=True), np.nan, frame)
+        if args.source == "markers" and isinstance(obj.get("markers"), dict):
+            unknown = set(obj["markers"]) - set(labels)
+            if unknown:
+                report("names", lineno, f"unknown marker names ignored: "
+                                        f"{', '.join(sorted(unknown)[:5])}")
+        if not math.isfinite(t) or t <= last_t or abs(t) > 1e9:
+            report("time", lineno, f"t = {t:.6g} is not a time after the last frame's; "
+                                   "frame ignored")
+        else:
+            last_t = t
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", MocaptkWarning)
+            commands = rt.step(t, frame)
+        for w in caught:
+            report(str(w.message)[:40], lineno, str(w.message))
+        out.write(rt, commands)
 
 
 class _Output:

@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import glob
 import os
+import re
 import tempfile
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -29,16 +32,57 @@ def check_output(out: str | Path, *, inputs: tuple = (), force: bool = False) ->
     return out
 
 
+STALE_S = 3600.0  # a temporary without a process id this old is debris
+
+
+def _alive(pid: int) -> bool:
+    if pid == os.getpid():
+        return True
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # someone else's process
+        return True
+    return True
+
+
+def remove_stale(out: Path) -> list[Path]:
+    """Remove the temporaries an earlier write to ``out`` left behind when it was killed
+    (its process is gone, or, for a name without a process id, an hour has passed)."""
+    parent = out.parent if str(out.parent) else Path(".")
+    pattern = re.compile(rf"^\.{re.escape(out.stem)}\.part-(?:(\d+)-)?.*{re.escape(out.suffix)}$")
+    removed = []
+    for p in parent.glob(f".{glob.escape(out.stem)}.part-*"):
+        m = pattern.match(p.name)
+        if not m:
+            continue
+        pid = m.group(1)
+        try:
+            stale = (not _alive(int(pid))) if pid else (
+                time.time() - p.stat().st_mtime > STALE_S)
+            if stale:
+                p.unlink()
+                removed.append(p)
+        except OSError:
+            continue
+    return removed
+
+
 @contextlib.contextmanager
 def atomic_path(out: str | Path) -> Iterator[Path]:
     """Yield a temporary path in the target's folder; rename it onto ``out`` on success.
 
-    On any exception the temporary file is removed and ``out`` is left as it was.
+    On any exception the temporary file is removed and ``out`` is left as it was; a
+    temporary that a killed earlier write left behind is removed first.
     """
     out = Path(out)
     parent = out.parent if str(out.parent) else Path(".")
-    # keep the target's suffix last: some writers (ezc3d) append their own otherwise
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.part-", suffix=out.suffix, dir=parent)
+    remove_stale(out)
+    # keep the target's suffix last: some writers (ezc3d) append their own otherwise; the
+    # writer's process id in the name tells a later write whether it is still in use
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.part-{os.getpid()}-", suffix=out.suffix,
+                               dir=parent)
     os.close(fd)
     tmp = Path(tmp)
     try:

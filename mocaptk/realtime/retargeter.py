@@ -36,6 +36,10 @@ from ..timing.moves import Tracker, home_pose
 from .angles import ArmAngles, NaoAngles, PepperAngles
 
 
+JUMP_S, JUMP_TICKS = 1.0, 50  # an input clock jump past both restarts the command clock
+MAX_T = 1e9                   # [s] (32 years): a later time is no capture's clock
+
+
 class RealtimeRetargeter:
     """Stateful retargeter for one robot and one marker layout.
 
@@ -132,6 +136,7 @@ class RealtimeRetargeter:
         self.targets: list | None = [] if record else None
         self.last_t = -math.inf
         self.next_out = None
+        self.last_out = -math.inf
         self.velocity = np.zeros(len(self.names))
 
     # ------------------------------------------------------------ stages
@@ -201,8 +206,8 @@ class RealtimeRetargeter:
         x = np.asarray(frame, dtype=float)
         if x.shape != (len(self.labels), 3):
             raise DataError(f"frame must have shape ({len(self.labels)}, 3), got {x.shape}")
-        if not math.isfinite(t) or t <= self.last_t:
-            return []  # late or duplicate: keep going toward the current target
+        if not math.isfinite(t) or t <= self.last_t or abs(t) > MAX_T:
+            return []  # late, duplicate or absurd: keep going toward the current target
         self.last_t = t
         filled = self.filler.step(x[self.keep])
         for q in self.angles.push(filled):
@@ -212,11 +217,18 @@ class RealtimeRetargeter:
                     self.targets.append(self.target)
         if self.next_out is None:
             self.next_out = t
+        elif t - self.next_out > max(JUMP_S, JUMP_TICKS * self.dt_out):
+            # a jump ahead in the input's clock is a discontinuity, not hours of commands
+            # to catch up on: the command clock restarts at the new time
+            warnings.warn(f"the input's time jumped from {self.last_out:.3f} s to {t:.6g} s;"
+                          " the command clock restarts there", MocaptkWarning, stacklevel=2)
+            self.next_out = t
         out = []
         while self.next_out <= t + 1e-12:
             q = self.tracker.step(self.target)
             self.velocity = np.array(self.tracker.out.new_velocity)
             out.append({"t": self.next_out, "q": q, "qd": self.velocity})
+            self.last_out = self.next_out
             self.next_out += self.dt_out
         return out
 
