@@ -10,11 +10,18 @@ from ..errors import MocaptkWarning
 def split_subject(labels: list[str]) -> tuple[list[str], str]:
     """Strip a ``Subject:`` prefix shared by the labels; return (labels, subject).
 
-    Prefixes are stripped only where that keeps the labels unique (two subjects in one
-    file keep their prefixes). The subject is the most common prefix.
+    A prefix is a subject only when every label carries one (unlabelled points such as
+    ``*0`` aside): a ``:`` in some labels only is part of their names. Prefixes are
+    stripped only where that keeps the labels unique (two subjects in one file keep
+    their prefixes). The subject is the most common prefix.
     """
     prefixes = [s.split(":", 1)[0] for s in labels if ":" in s]
     if not prefixes:
+        return list(labels), ""
+    # a subject prefix is on every label (but unlabelled points, "*0"); a ':' in only
+    # some labels is part of those labels' names
+    named = [s for s in labels if s.strip() and not s.startswith("*")]
+    if any(":" not in s for s in named):
         return list(labels), ""
     stripped = [s.split(":", 1)[1] if ":" in s else s for s in labels]
     if len(set(stripped)) < len(set(labels)):

@@ -16,6 +16,8 @@ import numpy as np
 from ..errors import FormatError
 from ..markers import Markers
 from . import meta as metamod
+from .checks import integer
+from .checks import rate as checked_rate
 from .units import canonical, to_metres
 
 
@@ -52,20 +54,33 @@ def read_trc(path: str | Path) -> Markers:
     if f" {metamod.KEY}=" in lines[0]:
         try:
             meta = json.loads(lines[0].split(f" {metamod.KEY}=", 1)[1])
-        except json.JSONDecodeError:
+        except (json.JSONDecodeError, RecursionError):
+            meta = {}
+        if not isinstance(meta, dict):
             meta = {}
     keys = lines[1].split("\t")
     vals = lines[2].split("\t")
     info = dict(zip([s.strip() for s in keys], [s.strip() for s in vals]))
     try:
-        rate = float(info.get("DataRate") or info["CameraRate"])
-        n_markers = int(info["NumMarkers"])
+        rate = checked_rate(info.get("DataRate") or info["CameraRate"], "DataRate", path)
+        n_markers = integer(info["NumMarkers"], "NumMarkers", path, high=100_000)
         units = info.get("Units", "mm")
     except (KeyError, ValueError):
         raise FormatError("TRC header line 3 lacks DataRate/NumMarkers", path=path) from None
     names = [s.strip() for s in lines[3].split("\t")[2:] if s.strip()]
     if len(names) < n_markers:
         raise FormatError(f"TRC names {len(names)} markers, header says {n_markers}", path=path)
+    if n_markers <= 0 or len(names) > n_markers:
+        if n_markers <= 0 and not names:
+            raise FormatError("TRC file without markers (NumMarkers 0, no names)", path=path)
+        import warnings
+
+        from ..errors import MocaptkWarning
+
+        note = (f"the header's NumMarkers {n_markers} disagrees with the {len(names)} "
+                f"marker names; read {len(names)}")
+        warnings.warn(f"{path}: {note}", MocaptkWarning, stacklevel=3)
+        n_markers = len(names)
     names = names[:n_markers]
     rows = [ln for ln in lines[5:] if ln.strip()]
     ncol = 2 + 3 * n_markers

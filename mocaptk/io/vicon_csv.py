@@ -16,6 +16,8 @@ import numpy as np
 
 from ..errors import FormatError
 from ..markers import Markers
+from .checks import integer
+from .checks import rate as checked_rate
 from .labels import make_unique, split_subject
 from .units import canonical, to_metres
 
@@ -29,7 +31,7 @@ def read_vicon_csv(path: str | Path, *, strip_subject: bool = True) -> Markers:
     except StopIteration:
         raise FormatError("Vicon CSV without a 'Trajectories' section", path=path) from None
     try:
-        rate = float(lines[start + 1].split(",")[0])
+        rate = checked_rate(lines[start + 1].split(",")[0], "the Trajectories rate", path)
         names_row = next(csv.reader([lines[start + 2]]))
         header = next(csv.reader([lines[start + 3]]))
         units_row = next(csv.reader([lines[start + 4]]))
@@ -63,7 +65,8 @@ def read_vicon_csv(path: str | Path, *, strip_subject: bool = True) -> Markers:
         labels, subject = split_subject(labels)
     labels, notes = make_unique(labels, path=path)
     pos = data[:, 2:].reshape(len(rows), n, 3) * factor
-    first = int(data[0, 0]) if len(rows) else 1
+    first = integer(data[0, 0], "the first frame number", path, low=-2 ** 31,
+                    high=2 ** 31) if len(rows) and np.isfinite(data[0, 0]) else 1
     return Markers(
         positions=pos, labels=tuple(labels), rate=rate, first_frame=first,
         units=canonical(unit), subject=subject,

@@ -12,7 +12,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT.parent / "shared" / "data"
-SUFFIX = {"c3d": ".c3d", "mediapipe": ".json", "pbtxt": ".pbtxt", "mp-csv": ".csv",
+SUFFIX = {"vicon-csv": ".csv", "c3d": ".c3d", "mediapipe": ".json", "pbtxt": ".pbtxt", "mp-csv": ".csv",
           "trc": ".trc", "csv": ".csv", "parquet": ".parquet", "trajectory": ".parquet"}
 ABSURD = [b"1e999", b"-1e999", b"inf", b"-inf", b"nan", b"1" + b"0" * 400, b"-1", b"0",
           b"1e308", b"2e7", b"1000000000", b"-0", b"1e-320", b"9" * 30]
@@ -54,10 +54,24 @@ def seeds(work: Path) -> list:
     for fmt, ext in (("trc", ".trc"), ("csv", ".csv"), ("parquet", ".parquet")):
         p = write_markers(m, work / f"seed{ext}", force=True)
         out.append((f"btk_shd01{ext}", fmt, p.read_bytes()))
+    out.append(("btk_shd01.vicon.csv", "vicon-csv", _vicon_csv(m)))
     r = retarget(m, "icub")
     p = export(r.final, work / "seed.icub.parquet", r.limits, force=True)
     out.append(("btk_shd01.icub.parquet", "trajectory", Path(p).read_bytes()))
     return out
+
+
+def _vicon_csv(m) -> bytes:
+    """Vicon Nexus's Trajectories CSV of markers ``m`` (the layout mocaptk reads)."""
+    n = m.n_markers
+    names = ",".join(["", ""] + [x for lab in m.labels for x in (f"Subject:{lab}", "", "")])
+    head = ",".join(["Frame", "Sub Frame"] + ["X", "Y", "Z"] * n)
+    units = ",".join(["", ""] + ["mm"] * 3 * n)
+    rows = []
+    for i, frame in enumerate(m.positions * 1000.0):
+        cells = ["" if not np.isfinite(v) else f"{v:.3f}" for v in frame.ravel()]
+        rows.append(",".join([str(i + 1), "0"] + cells))
+    return "\n".join(["Trajectories", f"{m.rate:g}", names, head, units, *rows, ""]).encode()
 
 
 def flip(data: bytes, rng) -> tuple[bytes, str]:
@@ -181,7 +195,7 @@ def parquet_meta(data: bytes, rng, work: Path) -> tuple[bytes, str]:
     return dst.read_bytes(), what
 
 
-TEXT = ("mediapipe", "pbtxt", "mp-csv", "trc", "csv")
+TEXT = ("mediapipe", "pbtxt", "mp-csv", "trc", "csv", "vicon-csv")
 
 
 def mutant(seeds: list, rng, work: Path | None = None) -> tuple:
