@@ -115,3 +115,38 @@ def test_infinite_coordinates_are_missing_samples_with_a_warning(tmp_path):
         m = read_markers(path)
     assert not np.isinf(m.positions).any()
     assert np.isnan(m.positions[10:12, 3]).all()
+
+
+def test_an_analog_count_that_disagrees_with_the_analog_parameters_warns(tmp_path):
+    data = SOURCE.read_bytes()
+    import mocaptk.io.c3d_binary as cb
+
+    layout = cb.read_layout(data, SOURCE)
+    if not layout.n_analog_per_frame:  # btk_shd01 has no analog: use pycgm's
+        src = C3D / "pycgm_Movement_trial.c3d"
+    else:
+        src = SOURCE
+    raw = bytearray(src.read_bytes())
+    n = struct.unpack("<H", raw[4:6])[0]
+    raw[4:6] = struct.pack("<H", n + 9)
+    path = tmp_path / "analog.c3d"
+    path.write_bytes(bytes(raw))
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            read_markers(path)
+        except FormatError as exc:  # refused is fine too, as long as it names the file
+            assert "analog.c3d" in str(exc)
+            return
+    assert any("analog samples per frame" in str(w.message) for w in caught)
+
+
+def test_a_text_parameter_with_no_width_and_many_dimensions_is_empty_at_once():
+    """ndim >= 3, first dimension 0, the rest 255: 255^(ndim-1) empty strings before."""
+    import time
+
+    from mocaptk.io.c3d_binary import INTEL, _Decoder, _param_value
+
+    t0 = time.perf_counter()
+    assert _param_value(-1, (0, 255, 255, 255, 255), b"", _Decoder(INTEL)) == []
+    assert time.perf_counter() - t0 < 1.0  # it used to build 255^4 strings
