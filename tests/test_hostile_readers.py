@@ -1,0 +1,124 @@
+"""Minimal reproducers of what fuzzing the readers found (issue 20), one per class: each is
+read as valid data or refused with mocaptk's error naming the file; never a traceback,
+a hang, a memory bomb or an infinite value."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import numpy as np
+import pytest
+from conftest import C3D, SAMPLES
+
+from mocaptk.errors import FormatError, MocaptkWarning
+from mocaptk.io import read_markers, write_markers
+
+
+def frames_json(n=5, **extra):
+    frame = [[0.1 * i, 0.2, 0.3, 0.9] for i in range(33)]
+    return {"fps": 30, "frames": [frame] * n, **extra}
+
+
+def write(tmp_path, name, obj):
+    p = tmp_path / name
+    p.write_text(obj if isinstance(obj, str) else json.dumps(obj))
+    return p
+
+
+@pytest.mark.parametrize("text, why", [
+    ("[" * 50_000 + "]" * 50_000, "nested too deeply"),
+    ('{"fps": 1' + "0" * 400 + ', "frames": []}', ""),
+    ('{"fps": "fast", "frames": [[[1, 2, 3, 1]]]}', ""),
+])
+def test_hostile_mediapipe_json_is_refused_naming_the_file(tmp_path, text, why):
+    path = write(tmp_path, "mp.json", text)
+    with pytest.raises(FormatError, match=f"mp.json: .*{why}"):
+        read_markers(path)
+
+
+def test_a2_frame_numbers_far_apart_are_refused_not_allocated(tmp_path):
+    frame = [{"x": 0.1, "y": 0.2, "z": 0.3, "visibility": 0.9}] * 33
+    obj = [{"frame": 0, "landmarks": frame}, {"frame": 10 ** 9, "landmarks": frame}]
+    with pytest.raises(FormatError, match="mp.json: frame numbers run from 0 to 1000000000"):
+        read_markers(write(tmp_path, "mp.json", obj))
+
+
+def test_equal_timestamps_give_no_rate_from_them(tmp_path):
+    res = {"pose_landmarks": [[{"x": 0.1, "y": 0.2, "z": 0.0, "visibility": 0.9}] * 33],
+           "timestamp_ms": 5}
+    path = write(tmp_path, "tasks.json", [res, res, res])
+    with pytest.warns(MocaptkWarning, match="assumed"):
+        m = read_markers(path)
+    assert np.isfinite(m.rate) and m.rate > 0
+
+
+def parquet(tmp_path):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "btk_shd01.c3d")
+    return m, write_markers(m, tmp_path / "m.parquet")
+
+
+def rewrite(path, table, metadata=None):
+    import pyarrow.parquet as pq
+
+    if metadata is not None:
+        table = table.replace_schema_metadata(metadata)
+    pq.write_table(table, path)
+
+
+def test_parquet_with_a_frame_number_of_a_billion_is_refused_not_allocated(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    _, path = parquet(tmp_path)
+    t = pq.read_table(path)
+    frame = t.column("frame").to_numpy().copy()
+    frame[-1] = 10 ** 9
+    rewrite(path, t.set_column(t.column_names.index("frame"), "frame", pa.array(frame)))
+    with pytest.raises(FormatError, match="m.parquet: frame numbers run"):
+        read_markers(path)
+
+
+@pytest.mark.parametrize("meta", [b"[1, 2]", b"\"text\"", b"{"])
+def test_parquet_metadata_that_is_not_an_object_is_refused(tmp_path, meta):
+    import pyarrow.parquet as pq
+
+    _, path = parquet(tmp_path)
+    t = pq.read_table(path)
+    rewrite(path, t, {b"mocaptk": meta})
+    with pytest.raises(FormatError, match="m.parquet: .*metadata"):
+        read_markers(path)
+
+
+def test_a_corrupt_parquet_page_is_the_files_error(tmp_path):
+    _, path = parquet(tmp_path)
+    data = bytearray(path.read_bytes())
+    mid = len(data) // 2
+    data[mid:mid + 64] = bytes(64)
+    path.write_bytes(bytes(data))
+    with pytest.raises(FormatError, match="m.parquet: "):
+        read_markers(path)
+
+
+@pytest.mark.parametrize("cell", ["1e999", "-inf", "1e300"])
+def test_infinite_or_absurd_text_cells_are_missing_samples(tmp_path, cell):
+    m, _ = parquet(tmp_path)
+    path = write_markers(m, tmp_path / "m.csv")
+    lines = path.read_text().split("\n")
+    k = next(i for i, ln in enumerate(lines) if ln and ln[0].isdigit())
+    cells = lines[k].split(",")
+    cells[2] = cell
+    lines[k] = ",".join(cells)
+    path.write_text("\n".join(lines))
+    with pytest.warns(MocaptkWarning, match="read as missing"):
+        got = read_markers(path)
+    assert not np.isinf(got.positions).any() and np.isnan(got.positions).any()
+
+
+def test_the_sample_still_reads_cleanly():
+    """The fixes refuse hostile files, not real ones."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MocaptkWarning)
+        read_markers(SAMPLES / "arm_head_exercise.mediapipe.json")
