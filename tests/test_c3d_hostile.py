@@ -150,3 +150,30 @@ def test_a_text_parameter_with_no_width_and_many_dimensions_is_empty_at_once():
     t0 = time.perf_counter()
     assert _param_value(-1, (0, 255, 255, 255, 255), b"", _Decoder(INTEL)) == []
     assert time.perf_counter() - t0 < 1.0  # it used to build 255^4 strings
+
+
+def test_a_broken_parameter_chain_says_what_it_dropped(tmp_path):
+    """The chain cut before ANALOG's group (a zero name length there, as a corrupt
+    write leaves): its parameters are named in the warning, not dropped silently."""
+    data = bytearray(SOURCE.read_bytes())
+    start = (data[0] - 1) * 512
+    pos, cut = start + 4, None
+    while True:
+        n, gid = data[pos], data[pos + 1]
+        if n == 0 or gid == 0:
+            break
+        n = n if n < 128 else 256 - n
+        name = bytes(data[pos + 2:pos + 2 + n])
+        if gid > 127 and name == b"ANALOG":
+            cut = pos
+            break
+        pos = pos + 2 + n + struct.unpack("<h", data[pos + 2 + n:pos + 4 + n])[0]
+    assert cut is not None
+    data[cut] = 0
+    path = tmp_path / "chain.c3d"
+    path.write_bytes(bytes(data))
+    with pytest.warns(MocaptkWarning, match="chain.c3d: the parameter chain ends .*broken chain"):
+        try:
+            read_markers(path)
+        except FormatError as exc:
+            assert "chain.c3d" in str(exc)

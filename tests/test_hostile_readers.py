@@ -122,3 +122,16 @@ def test_the_sample_still_reads_cleanly():
     with warnings.catch_warnings():
         warnings.simplefilter("error", MocaptkWarning)
         read_markers(SAMPLES / "arm_head_exercise.mediapipe.json")
+
+
+def test_parquet_frames_before_first_frame_are_refused_not_wrapped(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    _, path = parquet(tmp_path)
+    t = pq.read_table(path)
+    frame = t.column("frame").to_numpy().copy()
+    frame[0] = frame.min() - 5
+    rewrite(path, t.set_column(t.column_names.index("frame"), "frame", pa.array(frame)))
+    with pytest.raises(FormatError, match="m.parquet: frame .* comes before first_frame"):
+        read_markers(path)

@@ -126,11 +126,40 @@ def _parse_parameters(data: bytes, start: int, dec: _Decoder, path) -> dict:
             desc = data[p + 1 : p + 1 + dlen].decode("latin-1", "replace").strip()
             params_by_gid.setdefault(gid, {})[name] = Param(ptype, dims, value, desc)
         if offset == 0:
+            pos = p
             break
         if next_pos <= pos:
             raise FormatError("parameter section is corrupted (bad offset)", path=path)
         pos = next_pos
-    return {groups.get(g, f"GROUP{g}"): ps for g, ps in params_by_gid.items()}
+    # the section's declared length (byte 3 of its header, in 512-byte blocks): records
+    # left in it after the chain ended, naming parameters the chain did not reach, mean
+    # a broken chain dropped them (writers also leave stale copies of the ones it has)
+    section_end = min(end, start + 512 * max(data[start + 2], 1))
+    out = {groups.get(g, f"GROUP{g}"): ps for g, ps in params_by_gid.items()}
+    known = set(groups.values()) | {n for ps in params_by_gid.values() for n in ps}
+    lost = sorted(_record_names(data[min(pos + 2, section_end):section_end]) - known)
+    if lost:
+        note = (f"the parameter chain ends at byte {pos - start} of its "
+                f"{section_end - start}-byte section, before {', '.join(lost[:6])}: a broken "
+                "chain; those parameters are not read")
+        warnings.warn(f"{path}: {note}", MocaptkWarning, stacklevel=4)
+    return out
+
+
+_NAME = set(b"ABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_")
+
+
+def _record_names(rest: bytes) -> set[str]:
+    """Names of what look like parameter records (length, group id, an upper-case name
+    of at least 3 characters) in ``rest``."""
+    names = set()
+    for i in range(len(rest) - 4):
+        n, gid = rest[i], rest[i + 1]
+        if 3 <= n <= 32 and gid not in (0, 128) and (gid < 64 or gid > 192):
+            name = rest[i + 2:i + 2 + n]
+            if len(name) == n and all(c in _NAME for c in name):
+                names.add(name.decode())
+    return names
 
 
 def _param_value(ptype: int, dims: tuple, raw: bytes, dec: _Decoder):
