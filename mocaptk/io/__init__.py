@@ -120,10 +120,14 @@ def _finite(data, path: Path):
     from ..markers import Markers
 
     x = data.positions
-    with np.errstate(invalid="ignore"):
-        bad = np.isinf(x) | (np.abs(x) > ABSURD)
-    if not bad.any():
+    if not x.size:
         return data
+    # two passes that skip NaN and allocate nothing; the mask only when they find one
+    if max(float(np.fmax.reduce(x, axis=None)), -float(np.fmin.reduce(x, axis=None))) \
+            <= ABSURD:
+        return data
+    with np.errstate(invalid="ignore"):
+        bad = np.abs(x) > ABSURD
     if not isinstance(data, Markers):
         raise FormatError(f"{int(bad.sum())} infinite or absurd joint values", path=path)
     pos = x.copy()
