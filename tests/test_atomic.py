@@ -47,3 +47,14 @@ def test_a_temporary_left_by_a_killed_write_is_removed_by_the_next_write(tmp_pat
     with atomic_path(out) as tmp:
         tmp.write_bytes(b"again")
     assert parts(tmp_path, "trial") == [live.name]
+
+
+def test_outputs_keep_the_users_umask(tmp_path):
+    old = os.umask(0o027)
+    try:
+        out = tmp_path / "x.json"
+        with atomic_path(out) as tmp:
+            tmp.write_text("{}")
+        assert out.stat().st_mode & 0o777 == 0o640
+    finally:
+        os.umask(old)

@@ -35,6 +35,13 @@ def check_output(out: str | Path, *, inputs: tuple = (), force: bool = False) ->
 STALE_S = 3600.0  # a temporary without a process id this old is debris
 
 
+def _umask() -> int:
+    """The process's umask (reading it means setting it: set it straight back)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def _alive(pid: int) -> bool:
     if pid == os.getpid():
         return True
@@ -87,6 +94,8 @@ def atomic_path(out: str | Path) -> Iterator[Path]:
     tmp = Path(tmp)
     try:
         yield tmp
+        # mkstemp makes the file private (0600): give it the mode any new file gets
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, out)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
