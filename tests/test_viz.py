@@ -227,3 +227,39 @@ def test_stream_log_writes_as_the_stream_runs(tmp_path):
         log.add({"t": 0.0, "q": np.zeros(4)})
         raise RuntimeError("input died")
     assert not list(tmp_path.glob("x.rrd*"))
+
+
+def test_a_missing_viewer_is_one_clear_error(monkeypatch):
+    import shutil
+
+    import pytest
+
+    from mocaptk.errors import MocaptkError
+    from mocaptk.viz.rerun_log import viewer_executable
+
+    assert viewer_executable().endswith("rerun")  # beside this Python, PATH or not
+    monkeypatch.setattr(shutil, "which", lambda *a, **k: None)
+    with pytest.raises(MocaptkError, match="--rrd FILE"):
+        viewer_executable()
+
+
+def test_an_exported_trajectory_alone_plays_on_its_clock_without_a_markers_panel(
+        tmp_path, monkeypatch):
+    from mocaptk.cli import main as cli_main
+    from mocaptk.viz.rerun_log import Recording
+
+    seen = {}
+    original = Recording.blueprint
+
+    def spy(self):
+        seen.update(markers=self.has_markers, panel=self.panel)
+        return original(self)
+
+    monkeypatch.setattr(Recording, "blueprint", spy)
+    out = tmp_path / "t.parquet"
+    assert cli_main(["retarget", str(SAMPLES / "arm_head_exercise.mediapipe.json"), "--robot",
+                     "pepper", "-o", str(out)]) == 0
+    assert cli_main(["view", str(out), "--rrd", str(tmp_path / "t.rrd")]) == 0
+    assert seen["markers"] is False
+    timeline, fps = seen["panel"]
+    assert timeline == "robot_time" and abs(fps - 30.0) < 0.5  # the output's own rate

@@ -50,6 +50,21 @@ ROBOT_LINK_COLOUR = (255, 160, 40)
 ROBOT_RATE = 30.0  # [Hz] robot poses per second of capture (the viewer needs no more)
 
 
+def viewer_executable() -> str:
+    """The Rerun viewer: on PATH, or beside this Python (a venv not activated)."""
+    import shutil
+    import sys
+
+    from ..errors import MocaptkError
+
+    found = shutil.which("rerun") or shutil.which("rerun", path=str(Path(sys.executable).parent))
+    if not found:
+        raise MocaptkError("the Rerun viewer ('rerun', from the rerun-sdk package) is not on "
+                           "PATH nor beside this Python; install rerun-sdk, or save the "
+                           "recording with --rrd FILE and open it with 'rerun FILE'")
+    return found
+
+
 def _vectors(v: np.ndarray):
     """(n, k) floats as Rerun's Arrow layout of k-vectors (fixed-size lists of float32)."""
     import pyarrow as pa
@@ -91,13 +106,16 @@ class Recording(ClosesOnExit):
         if self.tmp:
             self.rec.save(str(self.tmp))
         elif spawn:
-            self.rec.spawn()
+            rr.spawn(recording=self.rec, executable_path=viewer_executable())
         self.spawn = spawn
         self.rate = None
         self.t0 = None  # capture time of frame 0
         self.joints: list[str] = []
         self.stages: list[str] = []
         self.has_robot = False
+        self.has_markers = False
+        # the time panel's timeline and rate (a trajectory alone plays on the robot's)
+        self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
         self.rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
@@ -115,6 +133,7 @@ class Recording(ClosesOnExit):
         """Raw (measured only), rebuilt (filled only, by method) and the skeleton."""
         rr = self.rr
         self.rate, self.t0 = raw.rate, float(raw.time[0])
+        self.has_markers = True
         idx = self._capture_index(raw.time, raw.rate)
         names = list(raw.labels)
         edges = _edges(markerset, names)
@@ -366,7 +385,7 @@ class Recording(ClosesOnExit):
         import rerun.blueprint as rrb
 
         spatial = [rrb.Spatial3DView(origin="/", contents=["/markers/**", "/skeleton/**"],
-                                     name="markers")]
+                                     name="markers")] if self.has_markers else []
         if self.has_robot:
             eye, target = self.robot_eye
             spatial.append(rrb.Spatial3DView(origin="/robot", name="robot",
@@ -378,9 +397,13 @@ class Recording(ClosesOnExit):
                                      + [f"/joints/limits/{j}"],
                                      plot_legend=rrb.PlotLegend(visible=False))
                   for j in self.joints]
-        top = rrb.Horizontal(*spatial) if len(spatial) > 1 else spatial[0]
-        body = rrb.Vertical(top, rrb.Grid(*series)) if series else top
-        return rrb.Blueprint(body, rrb.TimePanel(timeline="frame", fps=self.rate or 30.0),
+        top = (rrb.Horizontal(*spatial) if len(spatial) > 1 else spatial[0]) if spatial \
+            else None
+        parts = [x for x in (top, rrb.Grid(*series) if series else None) if x is not None]
+        body = rrb.Vertical(*parts) if len(parts) > 1 else parts[0]
+        timeline, fps = self.panel
+        return rrb.Blueprint(body, rrb.TimePanel(timeline=timeline,
+                                                 fps=fps or self.rate or 30.0),
                              collapse_panels=False)
 
     def close(self) -> Path | None:
