@@ -13,8 +13,9 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
                  ) -> JointTrajectory:
     """Joint angles of ``robot`` (a name, a robot folder, a URDF path or a Robot).
 
-    Pepper: :func:`~mocaptk.ik.pepper.pepper_angles` (``method``, ``image_size``);
-    NAO: :func:`~mocaptk.ik.nao.nao_angles`; iCub and URDF arms:
+    By the robot's ``kind`` (:mod:`~mocaptk.robot.retarget_map`): ``pepper-like``,
+    :func:`~mocaptk.ik.pepper.pepper_angles` (``method``, ``image_size``); ``nao-like``,
+    :func:`~mocaptk.ik.nao.nao_angles`; ``arm7`` (iCub and URDF arms):
     :func:`~mocaptk.ik.arm.arm_angles` (``arm``, ``solver``, Plug-in Gait
     measurements; a URDF needs ``base`` and ``tip`` links).
     """
@@ -22,11 +23,11 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
     from ..robot.chain import one_arm
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
-    if rob.name == "pepper":
+    if rob.kind == "pepper-like":
         from .pepper import pepper_angles
 
         return pepper_angles(markers, rob, method=method, image_size=image_size)
-    if rob.name == "nao":
+    if rob.kind == "nao-like":
         from .nao import nao_angles
 
         return nao_angles(markers, rob)

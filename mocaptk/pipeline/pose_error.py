@@ -61,14 +61,15 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
     """Per arm: (joint names, axes (n, 3), lower, upper, [(segment, zero-pose link
     direction, joints before it, human direction (T, 3) in root axes)])."""
     out = []
-    if robot.name in ("pepper", "nao"):
+    if robot.kind in ("pepper-like", "nao-like"):
         from ..ik import nao, pepper
 
-        seg = (pepper.arm_segments(markers, image_size=image_size) if robot.name == "pepper"
+        seg = (pepper.arm_segments(markers, image_size=image_size)
+               if robot.kind == "pepper-like"
                else nao.arm_segments(markers))
         R = pepper.body_axes(robot)
         parts = [(seg, pepper.arm4_geometry, ("upper_arm", "forearm"), (2, 4))]
-        if robot.name == "nao" and "legs" in robot.retarget:
+        if robot.kind == "nao-like" and "legs" in robot.retarget:
             parts.append((nao.leg_segments(markers), nao.leg_geometry, ("thigh", "shank"),
                           (2, 3)))
         for human, geometry, names, depth in parts:

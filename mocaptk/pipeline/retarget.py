@@ -83,7 +83,7 @@ CLOCK_TRIES = 4  # Pollard runs, each with the velocity limits lowered by what t
 
 def _ik_columns(markers: Markers, robot):
     """The columns a 7-DoF arm's IK reads (the thorax and arm markers), or None (all)."""
-    if robot.name in ("pepper", "nao") or not robot.retarget.get("arms"):
+    if robot.kind != "arm7" or not robot.retarget.get("arms"):
         return None
     from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
 

@@ -85,7 +85,7 @@ class RealtimeRetargeter:
         from ..robot import load_robot
 
         rob = load_robot(robot) if isinstance(robot, str) else robot
-        if rob.name not in ("pepper", "nao") and not rob.retarget.get("arms"):
+        if rob.kind == "arm7" and not rob.retarget.get("arms"):
             rob, arm = _urdf_arm(rob, base, tip, arm)
         self.robot = rob
         self.labels = tuple(labels)
@@ -93,11 +93,11 @@ class RealtimeRetargeter:
         self.dt_out = 1.0 / float(rate_out or rate)
         limits = limits if limits is not None else rob.limits()
 
-        if rob.name == "pepper":
+        if rob.kind == "pepper-like":
             self.angles = PepperAngles(rob, self.labels, limits, self.rate,
                                        singular_deg=singular_deg, space=space,
                                        image_size=image_size)
-        elif rob.name == "nao":
+        elif rob.kind == "nao-like":
             self.angles = NaoAngles(rob, self.labels, limits, self.rate,
                                     singular_deg=singular_deg, space=space)
         else:

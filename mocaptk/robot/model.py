@@ -67,6 +67,14 @@ class Robot:
                            where=f"robot {self.name!r} limits")
         return full if joints is None else full.select(joints)
 
+    @property
+    def kind(self) -> str:
+        """Which IK drives the robot: ``arm7``, ``pepper-like`` or ``nao-like``
+        (:mod:`~mocaptk.robot.retarget_map`; a bare URDF is an ``arm7``)."""
+        from .retarget_map import kind_of
+
+        return kind_of(self.retarget)
+
     @functools.cached_property
     def cache(self) -> dict:
         """Derived geometry computed once per robot (the IK's arm chains, ...)."""
@@ -180,6 +188,9 @@ def load_robot(name_or_path: str) -> Robot:
     _, names, _ = _urdf_limits(urdf)
     table = _toml(folder / "limits.toml")
     retarget = _toml(folder / "retarget.toml") if (folder / "retarget.toml").is_file() else {}
+    from .retarget_map import validate
+
+    validate(retarget, str(folder / "retarget.toml"))
     return Robot(desc["name"], urdf, names, retarget, table)
 
 
