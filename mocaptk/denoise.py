@@ -32,7 +32,7 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
     the others as they were."""
     rate = float(markers.rate)
     if not 0 < cutoff < rate / 2:
-        raise MocaptkError(f"{markers.provenance.get('source', 'the markers')}: marker "
+        raise MocaptkError(f"{(markers.source or 'the markers')}: marker "
                            f"cut-off {cutoff} Hz must lie between 0 and half the rate "
                            f"({rate / 2:.1f} Hz)")
     sos = signal.butter(order, cutoff, fs=rate, output="sos")

@@ -167,6 +167,11 @@ class Markers:
         """Trajectory of one marker, shape (T, 3), metres."""
         return self.positions[:, self.index(label)]
 
+    @property
+    def source(self) -> str:
+        """The file this came from (``provenance["source"]``), or "" when unknown."""
+        return str(self.provenance.get("source", "") or "")
+
     def replace(self, **changes) -> "Markers":
         """A copy with some fields changed (the original is never modified)."""
         return dataclasses.replace(self, **changes)

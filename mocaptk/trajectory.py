@@ -89,6 +89,11 @@ class JointTrajectory:
                 f"no joint {name!r}; joints are: {', '.join(self.joint_names)}"
             ) from None
 
+    @property
+    def source(self) -> str:
+        """The file this came from (``provenance["source"]``), or "" when unknown."""
+        return str(self.provenance.get("source", "") or "")
+
     def replace(self, **changes) -> "JointTrajectory":
         """A copy with some fields changed (the original is never modified)."""
         return dataclasses.replace(self, **changes)

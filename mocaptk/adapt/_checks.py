@@ -13,7 +13,7 @@ def require_finite(traj: JointTrajectory, stage: str) -> None:
     bad = ~np.isfinite(traj.positions)
     if bad.any():
         t, j = np.argwhere(bad)[0]
-        src = traj.provenance.get("source", "the trajectory")
+        src = traj.source or "the trajectory"
         raise DataError(
             f"{src}: {stage} needs every joint angle, but {int(bad.any(1).sum())} frames "
             f"have none (first: frame {t}, t = {traj.time[t]:.3f} s, joint "

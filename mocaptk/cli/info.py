@@ -25,7 +25,7 @@ def summary(m: Markers) -> dict:
     params = m.provenance.get("parameters", {}).get("MANUFACTURER", {})
     vendor = " ".join(v for k, v in params.items() if k in ("COMPANY", "SOFTWARE", "VERSION_LABEL"))
     return {
-        "file": m.provenance.get("source", ""),
+        "file": m.source,
         "format": m.provenance.get("format", ""),
         "layout": m.provenance.get("layout", ""),
         "vendor": vendor,

@@ -53,7 +53,7 @@ def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     finite differences, and the cubic Hermite between samples). Returns the margins."""
     lim = limits.select(traj.joint_names)
     q, t = traj.positions, traj.time
-    src = traj.provenance.get("source", "the trajectory")
+    src = traj.source or "the trajectory"
     if not np.isfinite(q).all():
         i = int(np.argwhere(~np.isfinite(q))[0, 0])
         raise LimitsError(f"{src}: the final trajectory has NaN at t = {t[i]:.3f} s")

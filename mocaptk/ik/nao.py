@@ -51,7 +51,7 @@ PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "
 def _skeleton(markers: Markers) -> tuple[dict, str]:
     """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) and the input."""
     column = {s.upper(): i for i, s in enumerate(markers.labels)}
-    src = markers.provenance.get("source", "the markers")
+    src = markers.source or "the markers"
 
     def get(names):
         missing = [n for n in names if n.upper() not in column]

@@ -65,7 +65,7 @@ def _landmarks(markers: Markers, names):
     column = {s.lower(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n not in column]
     if missing:
-        src = markers.provenance.get("source", "the landmarks")
+        src = markers.source or "the landmarks"
         raise DataError(f"{src}: Pepper's angles need landmarks {', '.join(missing)}")
     return {n: markers.positions[:, column[n]] for n in names}
 
@@ -103,7 +103,7 @@ def _world_points(markers: Markers, image_size=None):
     p = _landmarks(markers, LANDMARKS)
     if markers.space == "image":
         if image_size is None:
-            raise DataError(f"{markers.provenance.get('source', 'the landmarks')}: image "
+            raise DataError(f"{(markers.source or 'the landmarks')}: image "
                             "landmarks are normalised by the image's width and height; "
                             "give image_size (--image-size W H) to make them pixels")
         scale = np.array([image_size[0], image_size[1], image_size[0]], dtype=float)

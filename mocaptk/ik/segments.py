@@ -42,7 +42,7 @@ def pick(markers: Markers, names, *, markerset: str = "plugin_gait_upper") -> di
     aliases). Raises a DataError naming the source and the missing labels."""
     cols, missing = marker_columns(markers.labels, names, markerset=markerset)
     if missing:
-        src = markers.provenance.get("source", "the markers")
+        src = markers.source or "the markers"
         raise DataError(f"{src}: joint angles need markers {', '.join(missing)}, which are "
                         f"not among {', '.join(markers.labels)}")
     return {n: markers.positions[:, i, :] for n, i in cols.items()}

@@ -216,7 +216,7 @@ def write_markers(markers: Markers, path: str | Path, *, fmt: str | None = None,
         force: Overwrite an existing file (never the input itself).
     """
     fmt = output_format(path, fmt)
-    out = check_output(path, inputs=(markers.provenance.get("source"),), force=force)
+    out = check_output(path, inputs=(markers.source or None,), force=force)
     with atomic_path(out) as tmp:
         if fmt == "c3d":
             from .c3d_write import write_c3d
@@ -244,7 +244,7 @@ def write_trajectory(traj: JointTrajectory, path: str | Path, *, fmt: str | None
     if fmt not in ("csv", "parquet"):
         raise UnsupportedFormatError("joint trajectories are written as .csv or .parquet",
                                      path=path)
-    out = check_output(path, inputs=(traj.provenance.get("source"),), force=force)
+    out = check_output(path, inputs=(traj.source or None,), force=force)
     from .table import write_trajectory_csv, write_trajectory_parquet
 
     with atomic_path(out) as tmp:

@@ -23,7 +23,7 @@ def markers_meta(m: Markers) -> dict:
         "space": m.space,
         "events": [[e.label, e.context, e.time] for e in m.events],
         "fill_methods": {str(k): v for k, v in m.fill_methods.items()},
-        "source": m.provenance.get("source", ""),
+        "source": m.source,
         "layout": m.provenance.get("layout", ""),
         "format": m.provenance.get("format", ""),
         "provenance": m.provenance,

@@ -60,7 +60,7 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
     (with a warning saying how many frames)."""
     ok = np.isfinite(traj.positions).all(1)
     if not ok.any():
-        raise MocaptkError(f"{traj.provenance.get('source', 'the recording')}: no frame has "
+        raise MocaptkError(f"{(traj.source or 'the recording')}: no frame has "
                            "every marker the IK needs")
     a, b = np.flatnonzero(ok)[[0, -1]]
     from ..adapt._checks import _slice
