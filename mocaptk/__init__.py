@@ -6,7 +6,7 @@ The library is a set of pure functions over two data types, :class:`Markers` and
 
 import logging
 
-from .errors import (DataError, FormatError, MocaptkError, MocaptkWarning,
+from .errors import (ConfigError, DataError, FormatError, MocaptkError, MocaptkWarning,
                      OutputExistsError, SameFileError, UnsupportedFormatError)
 from .markers import Analog, Event, Markers, PointChannels
 from .trajectory import JointTrajectory
@@ -16,7 +16,7 @@ __version__ = "0.1.0"
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 __all__ = [
-    "Analog", "DataError", "Event", "FormatError", "JointTrajectory", "Markers",
+    "Analog", "ConfigError", "DataError", "Event", "FormatError", "JointTrajectory", "Markers",
     "MocaptkError", "MocaptkWarning", "OutputExistsError", "PointChannels",
     "SameFileError", "UnsupportedFormatError", "__version__",
 ]

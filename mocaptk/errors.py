@@ -39,6 +39,11 @@ class SameFileError(MocaptkError):
     """The output would overwrite the input."""
 
 
+class ConfigError(MocaptkError):
+    """A configuration or definition file (TOML) that is missing, not valid TOML, or has
+    unknown keys."""
+
+
 class DataError(MocaptkError):
     """The data itself is unusable for the requested operation (shape, NaN, units)."""
 

@@ -39,3 +39,25 @@ def test_a_custom_robot_folder_is_checked_when_loaded(tmp_path):
     with pytest.raises(MocaptkError,
                        match="retarget.toml: a map of kind arm7 has no \\[hom\\]"):
         load_robot(str(folder))
+
+
+@pytest.mark.parametrize("text, message", [("[home\n", "not valid TOML"),
+                                           (None, "no such robot description file")])
+def test_every_toml_is_read_by_one_loader_with_one_error(tmp_path, text, message):
+    from mocaptk.errors import ConfigError
+    from mocaptk.pipeline import load_config
+
+    folder = tmp_path / "myicub"
+    shutil.copytree(data_dir("robots") / "icub", folder)
+    if text is None:
+        (folder / "limits.toml").unlink()
+        target = folder / "limits.toml"
+    else:
+        target = folder / "retarget.toml"
+        target.write_text(text)
+    with pytest.raises(ConfigError, match=f"{target.name}: {message}"):
+        load_robot(str(folder))
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[pollard\n")
+    with pytest.raises(ConfigError, match="bad.toml: not valid TOML"):
+        load_config([bad])

@@ -45,11 +45,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _description(robot) -> str:
-    import tomllib
     from pathlib import Path
 
+    from ..resources import read_toml
+
     path = Path(robot.urdf).parent / "model.toml"
-    if path.is_file():
-        with open(path, "rb") as f:
-            return tomllib.load(f).get("description", "")
-    return ""
+    return read_toml(path, "robot description file").get("description", "") \
+        if path.is_file() else ""

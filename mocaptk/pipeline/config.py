@@ -16,7 +16,8 @@ import copy
 import tomllib
 from pathlib import Path
 
-from ..errors import MocaptkError
+from ..errors import ConfigError
+from ..resources import read_toml
 
 TEMPLATE = '''\
 # mocaptk retarget configuration. Every parameter is shown with its default in the
@@ -123,10 +124,10 @@ def resolve(*overrides: dict, where: str = "retarget configuration") -> dict:
     for o in overrides:
         choice.update({k: v for k, v in (o.get("retarget") or {}).items() if k in choice})
     if choice["preserve"] not in PRESERVE:
-        raise MocaptkError(f"{where}: [retarget] preserve must be {' or '.join(PRESERVE)}, "
+        raise ConfigError(f"{where}: [retarget] preserve must be {' or '.join(PRESERVE)}, "
                            f"not {choice['preserve']!r}")
     if choice["preset"] not in PRESETS:
-        raise MocaptkError(f"{where}: [retarget] preset must be one of "
+        raise ConfigError(f"{where}: [retarget] preset must be one of "
                            f"{', '.join(repr(p) for p in PRESETS)}, not {choice['preset']!r}")
     cfg = merge(base, MODES[choice["preserve"]], "mode")
     cfg = merge(cfg, PRESETS[choice["preset"]], "preset")
@@ -141,11 +142,11 @@ def merge(base: dict, override: dict, where: str) -> dict:
     out = copy.deepcopy(base)
     for section, values in override.items():
         if section not in out or not isinstance(values, dict):
-            raise MocaptkError(f"{where}: unknown section [{section}]; sections are: "
+            raise ConfigError(f"{where}: unknown section [{section}]; sections are: "
                                f"{', '.join(out)}")
         for key, value in values.items():
             if key not in out[section]:
-                raise MocaptkError(f"{where}: [{section}] has no parameter {key!r}; it has: "
+                raise ConfigError(f"{where}: [{section}] has no parameter {key!r}; it has: "
                                    f"{', '.join(out[section])}")
             out[section][key] = value
     return out
@@ -157,13 +158,7 @@ def load_config(paths=(), *, preserve: str | None = None, preset: str | None = N
     files = []
     for p in paths:
         p = Path(p)
-        try:
-            with open(p, "rb") as f:
-                data = tomllib.load(f)
-        except FileNotFoundError:
-            raise MocaptkError(f"{p}: no such configuration file") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise MocaptkError(f"{p}: not valid TOML: {exc}") from None
+        data = read_toml(p, "configuration file")
         merge(defaults(), data, str(p))  # unknown keys are named with the file
         files.append(data)
     cli = {k: v for k, v in (("preserve", preserve), ("preset", preset)) if v is not None}

@@ -10,7 +10,6 @@ skeleton edges for display. :func:`load_markerset` reads one by name or path;
 from __future__ import annotations
 
 import functools
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -111,12 +110,9 @@ def load_markerset(spec: str | Path) -> MarkerSet:
         path = Path(spec)
         if not path.is_file():
             raise MocaptkError("no such marker-set file", path=path)
-        try:
-            with open(path, "rb") as f:
-                raw = tomllib.load(f)
-        except tomllib.TOMLDecodeError as exc:
-            raise FormatError(f"not valid TOML: {exc}", path=path) from None
-        return _build(raw, path)
+        from ..resources import read_toml
+
+        return _build(read_toml(path, "marker-set file"), path)
     return _builtin(spec)
 
 

@@ -9,7 +9,6 @@ the URDF itself, and an arm is chosen with a base and a tip link.
 from __future__ import annotations
 
 import functools
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -31,13 +30,9 @@ def builtin_robots() -> list[str]:
 
 
 def _toml(path: Path) -> dict:
-    try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise MocaptkError(f"{path}: missing") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise MocaptkError(f"{path}: not valid TOML: {exc}") from None
+    from ..resources import read_toml
+
+    return read_toml(path, "robot description file")
 
 
 @dataclass(frozen=True)

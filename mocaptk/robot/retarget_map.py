@@ -17,7 +17,7 @@ Every kind may have ``[human_range]`` (cosine scaling) and ``[home]`` (the neutr
 
 from __future__ import annotations
 
-from ..errors import MocaptkError
+from ..errors import ConfigError
 
 KINDS = ("arm7", "pepper-like", "nao-like")
 COMMON = {"kind", "human_range", "home"}
@@ -42,24 +42,24 @@ def validate(retarget: dict, where: str) -> dict:
     """``retarget`` checked against its kind's keys; returns it."""
     kind = kind_of(retarget)
     if kind not in KINDS:
-        raise MocaptkError(f"{where}: kind must be one of {', '.join(KINDS)}, not {kind!r}")
+        raise ConfigError(f"{where}: kind must be one of {', '.join(KINDS)}, not {kind!r}")
     allowed = SECTIONS[kind]
     for key, value in retarget.items():
         if key not in allowed:
-            raise MocaptkError(f"{where}: a map of kind {kind} has no [{key}]; it has: "
+            raise ConfigError(f"{where}: a map of kind {kind} has no [{key}]; it has: "
                                f"{', '.join(sorted(allowed))}")
         if key in SUB_KEYS and isinstance(value, dict):
             bad = set(value) - SUB_KEYS[key]
             if bad:
-                raise MocaptkError(f"{where}: [{key}] has no {sorted(bad)[0]!r}; it has: "
+                raise ConfigError(f"{where}: [{key}] has no {sorted(bad)[0]!r}; it has: "
                                    f"{', '.join(sorted(SUB_KEYS[key]))}")
     for group in ("arms", "legs"):
         for side, spec in (retarget.get(group) or {}).items():
             if side not in SIDES:
-                raise MocaptkError(f"{where}: [{group}.{side}]: the sides are left and right")
+                raise ConfigError(f"{where}: [{group}.{side}]: the sides are left and right")
             keys = ARM_KEYS[kind] if group == "arms" else {"joints"}
             bad = set(spec) - keys
             if bad:
-                raise MocaptkError(f"{where}: [{group}.{side}] has no {sorted(bad)[0]!r}; "
+                raise ConfigError(f"{where}: [{group}.{side}] has no {sorted(bad)[0]!r}; "
                                    f"it has: {', '.join(sorted(keys))}")
     return retarget
