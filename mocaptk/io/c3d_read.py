@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FormatError
+from ..errors import FormatError, MocaptkError
 from ..markers import Analog, Event, Markers, PointChannels
 from . import c3d_binary as cb
 from .labels import make_unique, split_subject
@@ -86,7 +86,7 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
         analog_scaled = True
         n_frames = xyz.shape[0]
     else:
-        raise ValueError(f"engine must be 'numpy' or 'ezc3d', got {engine!r}")
+        raise MocaptkError(f"engine must be 'numpy' or 'ezc3d', not {engine!r}")
 
     rate = cb._as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
     if not rate or rate <= 0:

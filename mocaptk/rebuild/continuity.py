@@ -19,6 +19,8 @@ import functools
 import numpy as np
 from scipy.interpolate import CubicSpline, make_interp_spline, splev, splrep
 
+from ..errors import MocaptkError
+
 
 def context(seen: np.ndarray, start: int, stop: int, n: int) -> np.ndarray:
     """Frame indices of up to ``n`` measured samples on each side of a gap.
@@ -72,7 +74,7 @@ def fill_spline(pos: np.ndarray, seen: np.ndarray, start: int, stop: int, *,
         Shape (stop - start, 3), or None when too few samples surround the gap.
     """
     if degree not in (3, 5):
-        raise ValueError(f"degree must be 3 or 5, got {degree}")
+        raise MocaptkError(f"the spline degree must be 3 or 5, not {degree}")
     if n_context is None:
         n_context = int(np.clip(stop - start, 2 * degree, 60)) if smooth else degree + 1
     n = n_context

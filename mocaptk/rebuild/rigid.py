@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import MocaptkError
+
 #: Donors whose distance to the target varies more than this (standard deviation, m)
 #: are not used.
 MAX_DONOR_SD = 0.02
@@ -163,7 +165,7 @@ def fill_rigid(pos: np.ndarray, seen: np.ndarray, target: int, donors, start: in
             return None
         return _masked(place(shape[1:], shape[0], cur, vis.astype(float)), vis)
     if reference != "ends":
-        raise ValueError(f"reference must be 'ends' or 'mean', got {reference!r}")
+        raise MocaptkError(f"reference must be 'ends' or 'mean', not {reference!r}")
     refs = [f for f in (start - 1, stop)
             if 0 <= f < T and seen[f, target] and seen[f, donors].sum() >= 3]
     if not refs:
