@@ -10,6 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import signal
 
+from helpers.trajectories import limits, make
+
 from mocaptk.adapt import (
     MovingAverage,
     butterworth,
@@ -22,25 +24,7 @@ from mocaptk.adapt import (
     split_finite,
 )
 from mocaptk.errors import DataError
-from mocaptk.robot import Limits, load_robot
-from mocaptk.trajectory import JointTrajectory
-
-
-def make(q, rate=100.0, names=None):
-    q = np.asarray(q, float)
-    if q.ndim == 1:
-        q = q[:, None]
-    names = names or tuple(f"j{i}" for i in range(q.shape[1]))
-    return JointTrajectory(q, names, np.arange(len(q)) / rate, "test",
-                           provenance={"source": "test"})
-
-
-def limits(names, lo=-2.0, hi=2.0, v=1.0, a=10.0, j=100.0):
-    n = len(names)
-    full = np.ones(n)
-    return Limits(tuple(names), full * lo, full * hi, full * v, full * a, full * j,
-                  {q: ("test", "test") for q in ("position", "velocity", "acceleration",
-                                                  "jerk")})
+from mocaptk.robot import load_robot
 
 
 trajectories = st.builds(

@@ -10,7 +10,7 @@ import pinocchio as pin
 import pytest
 from armsynth import robot_markers
 from conftest import C3D
-from test_robot_models import erd
+from helpers.robots import erd
 
 from mocaptk.errors import DataError, MocaptkError
 from mocaptk.ik import arm_angles

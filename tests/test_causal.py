@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import SAMPLES
-from test_rebuild import head
+from helpers.rigid import head
 
 from mocaptk import DataError
 from mocaptk.io import read_markers

@@ -4,20 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 from conftest import C3D, SAMPLES
-from test_rebuild_methods import head_parallelogram, rigid_motion
+from helpers.rigid import head
 
-from mocaptk import Markers
 from mocaptk.io import read_markers, write_markers
 from mocaptk.rebuild import FILL_CODES, rebuild, rigidity_flags
 from mocaptk.rebuild.markerset import load_markerset
 
-HEAD = ("LFHD", "RFHD", "LBHD", "RBHD")
-
-
-def head(T=400, noise=0.0, seed=0):
-    pos = rigid_motion(head_parallelogram(), T=T, seed=seed)
-    pos = pos + np.random.default_rng(seed).normal(0, noise, pos.shape) if noise else pos
-    return Markers(pos, HEAD, 100.0)
 
 
 def test_rigid_rebuild_of_a_head_marker_is_exact():

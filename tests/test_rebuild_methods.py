@@ -6,26 +6,11 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from helpers.rigid import head_parallelogram, rigid_motion
+
 from mocaptk.rebuild import (constrain_distance, fill_parallelogram, fill_rigid,
                              fill_spline, kabsch)
 from mocaptk.rebuild.continuity import fill_cubic_global, fill_linear
-
-
-def rigid_motion(shape, T=300, seed=0):
-    """``shape`` (n, 3) carried by a smooth, noise-free rigid motion: (T, n, 3)."""
-    rng = np.random.default_rng(seed)
-    t = np.linspace(0, 3, T)[:, None]
-    rot = Rotation.from_rotvec(np.hstack([np.sin(t * w) for w in rng.uniform(0.5, 2, 3)]))
-    move = np.hstack([0.4 * np.cos(t * w) for w in rng.uniform(0.5, 2, 3)])
-    return np.einsum("tij,nj->tni", rot.as_matrix(), shape) + move[:, None, :]
-
-
-def head_parallelogram():
-    # LFHD, RFHD, LBHD, RBHD: a parallelogram, diagonals RBHD-LFHD and RFHD-LBHD
-    lf, rf = np.array([0.08, 0.07, 0.0]), np.array([0.08, -0.07, 0.01])
-    lb = np.array([-0.1, 0.06, 0.03])
-    rb = rf + lb - lf  # the diagonals LF-RB and RF-LB bisect each other
-    return np.stack([lf, rf, lb, rb])
 
 
 def test_kabsch_recovers_a_known_rotation():

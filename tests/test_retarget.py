@@ -11,7 +11,7 @@ import pytest
 from conftest import C3D, MP, SAMPLES
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_adapt import limits, make
+from helpers.trajectories import limits, make
 
 from mocaptk.adapt import butterworth, cosine_scale, guard, pollard
 from mocaptk.cli import main

@@ -2,26 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.metadata
 import math
-from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 import pytest
 
+from helpers.robots import erd
+
 from mocaptk.errors import MocaptkError
 from mocaptk.resources import data_dir
 from mocaptk.robot import builtin_robots, load_robot, write_urdf
-
-
-def erd(path: str) -> Path:
-    """A file of the example-robot-data package (it has no Python module)."""
-    dist = importlib.metadata.distribution("example-robot-data")
-    for f in dist.files:
-        if str(f).endswith(path):
-            return Path(dist.locate_file(f))
-    raise FileNotFoundError(path)
 
 
 def axis_of(model, data, jid):

@@ -303,7 +303,7 @@ def main_error(*args):
 
 def test_a_plain_urdf_arm_streams_and_equals_the_offline_causal_pipeline():
     """Franka Panda (example-robot-data) from the left arm's Plug-in Gait markers."""
-    from test_robot_models import erd
+    from helpers.robots import erd
 
     from mocaptk import MocaptkError
     from mocaptk.robot.chain import urdf_arm

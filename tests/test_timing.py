@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_adapt import limits, make
+from helpers.trajectories import limits, make
 
 from mocaptk.adapt import guard, pollard
 from mocaptk.export import LimitsError, check_limits, export
