@@ -50,10 +50,7 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
             for a, b in _runs(ok[:, k]):
                 if b - a > pad:
                     out[a:b, m] = signal.sosfiltfilt(sos, x[a:b, k], axis=0, padlen=pad)
-    prov = dict(markers.provenance)
-    prov["stages"] = list(prov.get("stages", [])) + [
-        {"denoise": {"filter": "butterworth", "cutoff_hz": cutoff, "order": order,
-                     "zero_phase": True,
-                     "markers": [markers.labels[i] for i in cols] if columns is not None
-                     else "all"}}]
-    return markers.replace(positions=out, provenance=prov)
+    return markers.with_stage("denoise", {
+        "filter": "butterworth", "cutoff_hz": cutoff, "order": order, "zero_phase": True,
+        "markers": [markers.labels[i] for i in cols] if columns is not None else "all"},
+        positions=out)

@@ -179,3 +179,10 @@ class Markers:
     def with_provenance(self, **entries) -> "Markers":
         """A copy whose provenance has ``entries`` added."""
         return self.replace(provenance={**self.provenance, **entries})
+
+    def with_stage(self, name: str, params: dict, **changes) -> "Markers":
+        """A copy with ``changes`` and the stage ``{name: params}`` appended to
+        ``provenance["stages"]`` (the list every stage, markers or joints, writes to)."""
+        prov = dict(self.provenance)
+        prov["stages"] = list(prov.get("stages", [])) + [{name: params}]
+        return self.replace(provenance=prov, **changes)

@@ -248,4 +248,4 @@ def fill_causal(markers: Markers, **options) -> Markers:
         codes[t] = filler.filled
     return markers.replace(
         positions=out, filled_by=codes, fill_methods={v: k for k, v in FILL_CODES.items()},
-    ).with_provenance(rebuild={"method": "causal", "markerset": filler.markerset})
+    ).with_stage("rebuild", {"method": "causal", "markerset": filler.markerset})

@@ -134,7 +134,7 @@ def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
     rebuilt = markers.replace(
         positions=out, residuals=residuals, filled_by=codes,
         fill_methods={code: name for name, code in sorted(table.items(), key=lambda kv: kv[1])},
-    ).with_provenance(rebuild={**params, "filled_samples": report.filled_samples(),
+    ).with_stage("rebuild", {**params, "filled_samples": report.filled_samples(),
                                "left_missing": report.left_missing()})
     return rebuilt, report
 
