@@ -94,6 +94,44 @@ class JointTrajectory:
         """The file this came from (``provenance["source"]``), or "" when unknown."""
         return str(self.provenance.get("source", "") or "")
 
+    @property
+    def rate(self) -> float:
+        """Sampling rate [Hz] of a uniformly sampled trajectory: the recording's own rate
+        (``provenance["rate_hz"]``, as the real-time path takes it) where the median step
+        agrees with it, else the median step's."""
+        if self.n_frames < 2:
+            raise DataError(f"{self.source or 'a trajectory'}: fewer than 2 frames have no "
+                            "rate")
+        step = float(np.median(np.diff(self.time)))
+        nominal = self.provenance.get("rate_hz")
+        if nominal and abs(float(nominal) * step - 1.0) < 1e-9:
+            return float(nominal)
+        return 1.0 / step
+
+    def slice(self, sl: slice) -> "JointTrajectory":
+        """The frames ``sl`` of every per-frame field (positions, time, rates,
+        ``source_time``, flags)."""
+        def cut(x):
+            return None if x is None else x[sl]
+
+        return self.replace(positions=self.positions[sl], time=self.time[sl],
+                            velocities=cut(self.velocities),
+                            accelerations=cut(self.accelerations),
+                            source_time=cut(self.source_time),
+                            flags={k: v[sl] for k, v in self.flags.items()})
+
+    def require_finite(self, stage: str) -> None:
+        """Refuse NaN: name the first frame and joint, and say what to do."""
+        bad = ~np.isfinite(self.positions)
+        if bad.any():
+            t, j = np.argwhere(bad)[0]
+            raise DataError(
+                f"{self.source or 'the trajectory'}: {stage} needs every joint angle, but "
+                f"{int(bad.any(1).sum())} frames have none (first: frame {t}, t = "
+                f"{self.time[t]:.3f} s, joint {self.joint_names[j]}); fill the marker gaps "
+                "first (mocaptk clean, or max_gap=None), or cut the trajectory at the holes "
+                "(split_finite)")
+
     def replace(self, **changes) -> "JointTrajectory":
         """A copy with some fields changed (the original is never modified)."""
         return dataclasses.replace(self, **changes)

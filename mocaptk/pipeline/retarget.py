@@ -63,9 +63,7 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
         raise MocaptkError(f"{(traj.source or 'the recording')}: no frame has "
                            "every marker the IK needs")
     a, b = np.flatnonzero(ok)[[0, -1]]
-    from ..adapt._checks import _slice
-
-    traj = _slice(traj, slice(a, b + 1))
+    traj = traj.slice(slice(a, b + 1))
     ok = ok[a:b + 1]
     if not ok.all():
         q = traj.positions.copy()
