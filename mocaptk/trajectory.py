@@ -132,6 +132,13 @@ class JointTrajectory:
                 "first (mocaptk clean, or max_gap=None), or cut the trajectory at the holes "
                 "(split_finite)")
 
+    def with_stage(self, name: str, params: dict, **changes) -> "JointTrajectory":
+        """A copy with ``changes`` and the stage ``{name: params}`` appended to
+        ``provenance["stages"]``."""
+        prov = dict(self.provenance)
+        prov["stages"] = list(prov.get("stages", [])) + [{name: params}]
+        return self.replace(provenance=prov, **changes)
+
     def replace(self, **changes) -> "JointTrajectory":
         """A copy with some fields changed (the original is never modified)."""
         return dataclasses.replace(self, **changes)

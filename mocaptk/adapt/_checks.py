@@ -23,13 +23,6 @@ def split_finite(traj: JointTrajectory, *, min_frames: int = 2) -> list[JointTra
     return out
 
 
-def with_stage(traj: JointTrajectory, name: str, params: dict, **changes) -> JointTrajectory:
-    """A copy with ``changes`` and the stage appended to the provenance."""
-    prov = dict(traj.provenance)
-    prov["stages"] = list(prov.get("stages", [])) + [{name: params}]
-    return traj.replace(provenance=prov, **changes)
-
-
 def rate_of(traj: JointTrajectory) -> float:
     """:attr:`JointTrajectory.rate`."""
     return traj.rate

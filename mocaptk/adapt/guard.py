@@ -7,7 +7,6 @@ import math
 import numpy as np
 
 from ..trajectory import JointTrajectory
-from ._checks import require_finite, with_stage
 
 MARGIN = math.radians(0.5)  # inside each end of the range
 
@@ -22,12 +21,12 @@ def guard_bounds(limits, margin: float = MARGIN) -> tuple[np.ndarray, np.ndarray
 def guard(traj: JointTrajectory, limits, *, margin: float = MARGIN) -> JointTrajectory:
     """Clamp every joint into ``[lower + margin, upper - margin]`` (the margin shrinks to
     a quarter of the range for very narrow joints). Flags ``clamped`` frames."""
-    require_finite(traj, "the position guard")
+    traj.require_finite("the position guard")
     lo, hi = guard_bounds(limits.select(traj.joint_names), margin)
     out = np.clip(traj.positions, lo, hi)
     clamped = (out != traj.positions).any(1)
     flags = dict(traj.flags)
     flags["clamped"] = clamped
-    return with_stage(traj, "guard", {"margin_deg": math.degrees(margin),
+    return traj.with_stage("guard", {"margin_deg": math.degrees(margin),
                                       "clamped_frames": int(clamped.sum())},
                       positions=out, flags=flags)

@@ -22,7 +22,6 @@ import numpy as np
 
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
-from ._checks import rate_of, require_finite, with_stage
 
 DIRECTIONS = ("both", "forward", "backward")
 KS = 0.25  # per frame^2: critically damped, settles in a few frames, stable (< 1)
@@ -111,9 +110,9 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
     if direction not in DIRECTIONS:
         raise MocaptkError(f"direction must be one of {', '.join(DIRECTIONS)}, "
                            f"not {direction!r}")
-    require_finite(traj, "the Pollard filter")
+    traj.require_finite("the Pollard filter")
     lim = limits.select(traj.joint_names)
-    rate = rate_of(traj)  # per frame as the real-time filter computes it
+    rate = traj.rate  # per frame as the real-time filter computes it
     v = lim.velocity / rate
     a = lim.acceleration / rate ** 2 if acceleration else None
     q = traj.positions
@@ -129,7 +128,7 @@ def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float
                                                            np.r_[b[1], b[1]]))
         J = q.shape[1]
         out = 0.5 * (both[:, :J] + both[::-1, J:])
-    return with_stage(traj, "pollard", {"direction": direction, "ks_per_frame2": ks,
+    return traj.with_stage("pollard", {"direction": direction, "ks_per_frame2": ks,
                                         "acceleration_limited": acceleration,
                                         "velocity": lim.sources["velocity"][0]},
                       positions=out)

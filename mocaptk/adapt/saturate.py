@@ -20,7 +20,6 @@ import math
 import numpy as np
 
 from ..trajectory import JointTrajectory
-from ._checks import require_finite, with_stage
 from .guard import MARGIN, guard_bounds
 
 KNEE = math.radians(4.0)  # width of the rounded corner inside each end of the range
@@ -69,14 +68,14 @@ def saturate(traj: JointTrajectory, limits, *, knee: float = KNEE,
              margin: float = MARGIN) -> JointTrajectory:
     """Every joint bent smoothly into the guard's bounds ``[lower + margin, upper -
     margin]`` (see the module). Flags ``saturated`` frames (some joint past a knee)."""
-    require_finite(traj, "saturation")
+    traj.require_finite("saturation")
     lo, hi = guard_bounds(limits.select(traj.joint_names), margin)
     out = saturate_array(traj.positions, lo, hi, knee)
     k = np.minimum(knee, 0.25 * (hi - lo))
     bent = ((traj.positions > hi - k) | (traj.positions < lo + k)).any(1)
     flags = dict(traj.flags)
     flags["saturated"] = bent
-    return with_stage(traj, "saturate", {"knee_deg": math.degrees(knee),
+    return traj.with_stage("saturate", {"knee_deg": math.degrees(knee),
                                          "margin_deg": math.degrees(margin),
                                          "saturated_frames": int(bent.sum())},
                       positions=out, flags=flags)

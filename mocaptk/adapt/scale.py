@@ -25,7 +25,6 @@ import numpy as np
 from ..errors import MocaptkError
 from ..resources import load_toml
 from ..trajectory import JointTrajectory
-from ._checks import require_finite, with_stage
 
 HUMAN_SOURCES = ("table", "recording")
 MIN_SPAN = math.radians(10.0)
@@ -81,14 +80,14 @@ def human_ranges(traj: JointTrajectory, robot, *, human: str = "table",
 def cosine_scale(traj: JointTrajectory, robot, limits, *, human: str = "table",
                  percentiles=(1.0, 99.0)) -> JointTrajectory:
     """Every joint mapped from its human range onto the robot's range ``limits``."""
-    require_finite(traj, "range scaling")
+    traj.require_finite("range scaling")
     lim = limits.select(traj.joint_names)
     b0, b1, src = human_ranges(traj, robot, human=human, percentiles=percentiles)
     scaled = np.isfinite(b0)
     out = traj.positions.copy()
     out[:, scaled] = cosine_map(traj.positions[:, scaled], b0[scaled], b1[scaled],
                                 lim.lower[scaled], lim.upper[scaled])
-    return with_stage(traj, "scale", {
+    return traj.with_stage("scale", {
         "method": "cosine", "human": human,
         "human_range_deg": {n: ([round(math.degrees(a), 2), round(math.degrees(b), 2), s]
                                 if np.isfinite(a) else [None, None, s])

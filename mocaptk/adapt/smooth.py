@@ -18,7 +18,6 @@ from scipy import signal
 
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
-from ._checks import rate_of, require_finite, with_stage
 
 
 def _pad(n: int, taps: int) -> int:
@@ -32,7 +31,7 @@ def moving_average(traj: JointTrajectory, *, taps: int = 4,
     returns the trajectory unchanged."""
     if taps < 1:
         raise MocaptkError(f"taps must be at least 1, not {taps}")
-    require_finite(traj, "smoothing")
+    traj.require_finite("smoothing")
     b, a = np.full(taps, 1.0 / taps), np.array([1.0])
     q = traj.positions
     if taps == 1:  # a one-tap average is the signal itself (scipy refuses it)
@@ -42,22 +41,22 @@ def moving_average(traj: JointTrajectory, *, taps: int = 4,
     else:
         zi = signal.lfilter_zi(b, a)[:, None] * q[:1]
         out, _ = signal.lfilter(b, a, q, axis=0, zi=zi)
-    return with_stage(traj, "smooth", {"filter": "moving_average", "taps": taps,
+    return traj.with_stage("smooth", {"filter": "moving_average", "taps": taps,
                                        "zero_phase": zero_phase}, positions=out)
 
 
 def butterworth(traj: JointTrajectory, *, cutoff: float = 6.0, order: int = 4) -> JointTrajectory:
     """Zero-lag Butterworth low-pass at ``cutoff`` [Hz] (forward-backward: the magnitude
     response is squared, so the -3 dB point sits a little below ``cutoff``)."""
-    require_finite(traj, "smoothing")
-    rate = rate_of(traj)
+    traj.require_finite("smoothing")
+    rate = traj.rate
     if not 0 < cutoff < rate / 2:
         raise MocaptkError(f"cutoff {cutoff} Hz must lie between 0 and half the rate "
                            f"({rate / 2:.1f} Hz)")
     sos = signal.butter(order, cutoff, fs=rate, output="sos")
     q = traj.positions
     out = signal.sosfiltfilt(sos, q, axis=0, padlen=_pad(len(q), 3 * order)) if len(q) > 1 else q
-    return with_stage(traj, "smooth", {"filter": "butterworth", "cutoff_hz": cutoff,
+    return traj.with_stage("smooth", {"filter": "butterworth", "cutoff_hz": cutoff,
                                        "order": order}, positions=out)
 
 

@@ -13,7 +13,6 @@ import math
 
 import numpy as np
 
-from ..adapt._checks import require_finite, with_stage
 from ..adapt.guard import guard_bounds
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
@@ -86,7 +85,7 @@ def with_home_moves(traj: JointTrajectory, robot, limits, *, rate: float | None 
     frame back home after it, each meeting the trajectory's own velocity there (at rest
     when it starts and ends at rest, or has no velocities). ``source_time``
     is NaN during both moves; the flag ``approach`` marks them."""
-    require_finite(traj, "the home moves")
+    traj.require_finite("the home moves")
     lim = limits.select(traj.joint_names)
     rate = rate or 1.0 / float(np.median(np.diff(traj.time)))
     home = home_pose(robot, limits, traj.joint_names)
@@ -115,8 +114,8 @@ def with_home_moves(traj: JointTrajectory, robot, limits, *, rate: float | None 
              for k, v in traj.flags.items()}
     flags["approach"] = np.r_[np.ones(n_in, bool), np.zeros(traj.n_frames, bool),
                               np.ones(n_out, bool)]
-    return with_stage(
-        traj, "home_moves", {"method": "ruckig", "home_deg": np.degrees(home).round(3).tolist(),
+    return traj.with_stage(
+        "home_moves", {"method": "ruckig", "home_deg": np.degrees(home).round(3).tolist(),
                              "approach_s": approach_s, "return_s": return_s,
                              "jerk": lim.sources["jerk"][0]},
         positions=np.vstack([p_in, traj.positions, p_out]),

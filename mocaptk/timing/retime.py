@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..adapt._checks import rate_of, require_finite, with_stage
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
 
@@ -182,12 +181,12 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
 
     if timing not in TIMINGS:
         raise MocaptkError(f"timing must be one of {', '.join(TIMINGS)}, not {timing!r}")
-    require_finite(traj, "time-parameterisation")
+    traj.require_finite("time-parameterisation")
     if traj.n_frames < 2:
         raise MocaptkError("time-parameterisation needs at least 2 frames")
     ta.setup_logging("WARNING")
     lim = limits.select(traj.joint_names)
-    in_rate = rate_of(traj)
+    in_rate = traj.rate
     rate = rate or in_rate
     s = traj.time - traj.time[0]
     q = traj.positions
@@ -254,8 +253,8 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
         k *= ratio / HERMITE_MAX
         tau, pos, vel, acc = _sample(out, k, rate, lim)
     human = s[-1]
-    return with_stage(
-        traj, "timing",
+    return traj.with_stage(
+        "timing",
         {"method": "toppra", "timing": timing, "rate_hz": rate, "stretch": k,
          "duration_s": float(tau[-1]), "capture_duration_s": float(human),
          "velocity": lim.sources["velocity"][0],
@@ -317,7 +316,7 @@ def decimate(traj: JointTrajectory, every: int) -> JointTrajectory:
     idx = np.arange(0, traj.n_frames, every)
     if idx[-1] != traj.n_frames - 1:
         idx = np.r_[idx, traj.n_frames - 1]
-    return with_stage(traj, "timing", {"method": "decimate", "every": every},
+    return traj.with_stage("timing", {"method": "decimate", "every": every},
                       positions=traj.positions[idx], time=traj.time[idx],
                       velocities=None, accelerations=None,
                       source_time=traj.time[idx].copy(),
