@@ -228,6 +228,30 @@ def _fits(data_len: int, start_block: int, n_points: int, n_analog: int, width: 
     return start_block >= 2 and per > 0 and data_len - 512 < end <= data_len
 
 
+def _pick(layout: C3DLayout, data_len: int, width: int, frames: int, path, what: str,
+          header, name: str, value, **alternative) -> bool:
+    """Whether to take the parameter ``name`` = ``value`` over the header's ``what`` =
+    ``header``: the one whose data block fits the file's length (``alternative``: the
+    layout fields that reading changes), with a warning naming both; neither fitting
+    refuses the file."""
+    fit = {"data_start": layout.data_start, "n_points": layout.n_points}
+    by_header = _fits(data_len, fit["data_start"], fit["n_points"], layout.n_analog_per_frame,
+                      width, frames)
+    fit.update(alternative)
+    by_param = _fits(data_len, fit["data_start"], fit["n_points"], layout.n_analog_per_frame,
+                     width, frames)
+    if by_param and not by_header:
+        _warn(layout, f"the header's {what} {header} disagrees with {name} = {value}; the "
+                      f"data block fits {value}: read that")
+        return True
+    if by_header:
+        _warn(layout, f"{name} = {value} disagrees with the header's {what} {header}; the "
+                      "data block fits the header's: read that")
+        return False
+    raise FormatError(f"the header's {what} {header} and {name} = {value} disagree, and "
+                      "the data block fits neither", path=path)
+
+
 def validate(layout: C3DLayout, data_len: int, path) -> None:
     """Cross-check what the header says against the parameters, in place: where the two
     disagree, the reading whose data block fits the file's length is taken, with a
@@ -253,38 +277,15 @@ def validate(layout: C3DLayout, data_len: int, path) -> None:
     used = layout.get("POINT", "USED")
     if used is not None and _as_int(used) != layout.n_points:
         n_used = _as_int(used)
-        by_header = _fits(data_len, layout.data_start, layout.n_points,
-                          layout.n_analog_per_frame, width, frames)
-        by_params = _fits(data_len, layout.data_start, n_used, layout.n_analog_per_frame,
-                          width, frames)
-        if by_params and not by_header:
-            _warn(layout, f"the header's point count {layout.n_points} disagrees with "
-                          f"POINT:USED = {n_used}; the data block fits {n_used}: read that")
+        if _pick(layout, data_len, width, frames, path, "point count", layout.n_points,
+                 "POINT:USED", n_used, n_points=n_used):
             layout.n_points = n_used
-        elif by_header:
-            _warn(layout, f"POINT:USED = {n_used} disagrees with the header's point count "
-                          f"{layout.n_points}; the data block fits the header's: read that")
-        else:
-            raise FormatError(f"the header's point count {layout.n_points} and POINT:USED = "
-                              f"{n_used} disagree, and the data block fits neither", path=path)
     ds = layout.get("POINT", "DATA_START")
     if ds is not None and (_as_int(ds) & 0xFFFF) != layout.data_start:
         n_ds = _as_int(ds) & 0xFFFF
-        by_header = _fits(data_len, layout.data_start, layout.n_points,
-                          layout.n_analog_per_frame, width, frames)
-        by_params = _fits(data_len, n_ds, layout.n_points, layout.n_analog_per_frame, width,
-                          frames)
-        if by_params and not by_header:
-            _warn(layout, f"the header's data start (block {layout.data_start}) disagrees "
-                          f"with POINT:DATA_START = {n_ds}; the data fits {n_ds}: read from it")
+        if _pick(layout, data_len, width, frames, path, "data start block", layout.data_start,
+                 "POINT:DATA_START", n_ds, data_start=n_ds):
             layout.data_start = n_ds
-        elif by_header:
-            _warn(layout, f"POINT:DATA_START = {n_ds} disagrees with the header's data start "
-                          f"(block {layout.data_start}); the data fits the header's")
-        else:
-            raise FormatError(f"the header's data start (block {layout.data_start}) and "
-                              f"POINT:DATA_START = {n_ds} disagree, and the data fits "
-                              "neither", path=path)
     an_used = layout.get("ANALOG", "USED")
     an_rate = _as_float(layout.get("ANALOG", "RATE"), 0.0)
     if an_used is not None and an_rate > 0 and layout.n_analog_per_frame:

@@ -27,14 +27,22 @@ def integer(value, what: str, path, *, low: int = 0, high: int | None = None) ->
     return n
 
 
-def rate(value, what: str, path) -> float:
-    """A sampling rate [Hz]: finite and positive."""
+def number(value, what: str, path) -> float:
+    """A finite number from the file."""
     try:
         x = float(value)
     except (TypeError, ValueError, OverflowError):
-        raise FormatError(f"{what} must be a number of Hz, not {str(value)[:40]!r}",
+        raise FormatError(f"{what} must be a number, not {str(value)[:40]!r}",
                           path=path) from None
-    if not math.isfinite(x) or x <= 0:
+    if not math.isfinite(x):
+        raise FormatError(f"{what} must be finite, not {x}", path=path)
+    return x
+
+
+def rate(value, what: str, path) -> float:
+    """A sampling rate [Hz]: finite and positive."""
+    x = number(value, f"{what} (Hz)", path)
+    if x <= 0:
         raise FormatError(f"{what} must be a positive number of Hz, not {x}", path=path)
     return x
 

@@ -20,7 +20,7 @@ import numpy as np
 from ..errors import FormatError, MocaptkWarning
 from ..markers import Markers
 from ..resources import load_toml
-from .checks import frame_span, integer
+from .checks import frame_span, integer, number
 from .checks import rate as checked_rate
 
 N_LANDMARKS = 33
@@ -172,7 +172,7 @@ def _parse_tasks(objs: list, kind: str, path) -> _Frames:
         image.append(_lm_array(_first_person(o.get(img_key)), path))
         world.append(_lm_array(_first_person(o.get(world_key)), path))
         ts = next((o[k] for k in _TIME_KEYS if k in o), None)
-        times.append(None if ts is None else _number(ts, "a timestamp", path))
+        times.append(None if ts is None else number(ts, "a timestamp", path))
     spaces = {}
     if any(f is not None for f in image):
         spaces["image"] = image
@@ -184,18 +184,6 @@ def _parse_tasks(objs: list, kind: str, path) -> _Frames:
     if all(t is not None for t in times) and len(times) > 1:
         fr.times = [t / 1000.0 for t in times]
     return fr
-
-
-def _number(value, what: str, path) -> float:
-    """A finite number from the file."""
-    try:
-        x = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise FormatError(f"{what} must be a number, not {str(value)[:40]!r}",
-                          path=path) from None
-    if not math.isfinite(x):
-        raise FormatError(f"{what} must be finite, not {x}", path=path)
-    return x
 
 
 _BLOCK_RE = re.compile(r"(\w+)\s*\{|\}|(\w+)\s*:\s*([-+0-9.eEnaNinf]+)")
