@@ -16,7 +16,7 @@ from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arm7 import SINGULAR_DEG, ArmChain, arm_chain, pattern_problems, solve_arm
 from .result import trajectory
-from .segments import arm_vectors
+from .segments import both_arm_vectors
 
 SOLVERS = ("auto", "analytic", "numerical")
 
@@ -65,10 +65,11 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
     rob = load_robot(robot) if isinstance(robot, str) else robot
     limits = rob.limits(position=position_limits)
     cols, names, flags = [], [], {}
+    vectors = both_arm_vectors(markers, _sides(arm), shoulder_offset=shoulder_offset,
+                               elbow_width=elbow_width)
     for side in _sides(arm):
         chain = arm_chain(rob, side, limits=limits)
-        vec = arm_vectors(markers, side, shoulder_offset=shoulder_offset,
-                          elbow_width=elbow_width)
+        vec = vectors[side]
         q, f = solve_chain(rob, chain, vec.upper, vec.fore, vec.bar, vec.hand,
                            solver=solver, singular_deg=singular_deg, causal=causal)
         cols.append(q)

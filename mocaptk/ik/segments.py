@@ -111,6 +111,18 @@ class ArmVectors:
     centres: dict
 
 
+def both_arm_vectors(markers: Markers, sides=("left", "right"), *,
+                     shoulder_offset: float = 0.0, elbow_width: float = 0.0) -> dict:
+    """:func:`arm_vectors` of several arms, the markers looked up and the thorax frame
+    built once: side -> ArmVectors."""
+    letters = [{"left": "L", "right": "R"}[side] for side in sides]
+    mk = pick(markers, THORAX_MARKERS + tuple(s + n for s in letters for n in ARM_MARKERS))
+    F0 = thorax_frame(mk["LSHO"], mk["RSHO"], mk["T10"], mk["STRN"])
+    return {side: segment_vectors(mk, s, shoulder_offset=shoulder_offset,
+                                  elbow_width=elbow_width, thorax=F0)
+            for side, s in zip(sides, letters)}
+
+
 def arm_vectors(markers: Markers, side: str, *, shoulder_offset: float = 0.0,
                 elbow_width: float = 0.0) -> ArmVectors:
     """The four segment directions of the ``"left"`` or ``"right"`` arm.
@@ -125,10 +137,12 @@ def arm_vectors(markers: Markers, side: str, *, shoulder_offset: float = 0.0,
 
 
 def segment_vectors(mk: dict, s: str, *, shoulder_offset: float = 0.0,
-                    elbow_width: float = 0.0) -> ArmVectors:
+                    elbow_width: float = 0.0, thorax: np.ndarray | None = None) -> ArmVectors:
     """:class:`ArmVectors` of arm ``s`` (``"L"`` or ``"R"``) from marker positions
-    ``mk`` (name -> (T, 3)): the thorax markers and that arm's."""
-    F0 = thorax_frame(mk["LSHO"], mk["RSHO"], mk["T10"], mk["STRN"])
+    ``mk`` (name -> (T, 3)): the thorax markers and that arm's (``thorax``: their frame,
+    when already built)."""
+    F0 = thorax if thorax is not None else thorax_frame(mk["LSHO"], mk["RSHO"], mk["T10"],
+                                                         mk["STRN"])
     sjc = mk[s + "SHO"] - shoulder_offset * F0[..., 2]
     wjc = 0.5 * (mk[s + "WRA"] + mk[s + "WRB"])
     ejc = chord_centre(mk[s + "ELB"], sjc, wjc, 0.5 * elbow_width, 1.0 if s == "L" else -1.0)

@@ -72,7 +72,8 @@ def _stats(x: np.ndarray) -> dict:
     x = x[np.isfinite(x)]
     if not x.size:
         return {"median_deg": float("nan"), "p95_deg": float("nan")}
-    return {"median_deg": float(np.median(x)), "p95_deg": float(np.percentile(x, 95))}
+    med, p95 = np.percentile(x, [50, 95])  # one partial sort for both
+    return {"median_deg": float(med), "p95_deg": float(p95)}
 
 
 def segment_report(errors: dict, reachable: np.ndarray) -> dict:
