@@ -214,3 +214,17 @@ def test_the_paper001_preset_keeps_the_seeds_chain():
     assert r.final.time[body][-1] - r.final.time[body][0] == pytest.approx(
         r.ik.time[-1] - r.ik.time[0])
     within_limits_densely(r.final, r.limits)
+
+
+def test_a_template_written_by_config_init_does_not_pin_the_mode(tmp_path):
+    """`mocaptk config init` writes the mode-dependent lines commented (#~), so a session
+    file made from it still follows --preserve and --preset."""
+    path = tmp_path / "session.toml"
+    assert main(["config", "init", str(path)]) == 0
+    timing = load_config([path], preserve="timing")
+    assert timing["pollard"]["enabled"] is True and timing["timing"]["method"] == "none"
+    paper = load_config([path], preset="paper001")
+    assert paper["scale"]["method"] == "cosine" and paper["denoise"]["cutoff_hz"] == 0.0
+    pinned = tmp_path / "pinned.toml"
+    pinned.write_text(path.read_text().replace('#~ method = "toppra"', 'method = "toppra"'))
+    assert load_config([pinned], preserve="timing")["timing"]["method"] == "toppra"

@@ -21,8 +21,9 @@ from ..resources import read_toml
 
 TEMPLATE = '''\
 # mocaptk retarget configuration. Every parameter is shown with its default in the
-# default mode (preserve = "pose"); the lines marked [mode] take another default in
-# preserve = "timing" or under a preset. Files merge in order:
+# default mode (preserve = "pose"). The lines that start with "#~" take their default
+# from the mode or the preset (preserve = "timing", preset = "paper001" set others):
+# remove the "#~ " to pin one whatever the mode. Files merge in order:
 #   mocaptk retarget IN --config session.toml --config trial.toml
 # (the trial's values override the session's).
 
@@ -38,7 +39,7 @@ method = "auto"         # auto | spline | rigid | lowrank | linear
 max_gap = "0.5s"        # longest gap bridged by interpolation ("none": no limit)
 
 [denoise]
-cutoff_hz = 6.0         # [mode] marker low-pass before the IK, zero lag (0: off)
+#~ cutoff_hz = 6.0         # [mode] marker low-pass before the IK, zero lag (0: off)
 
 [ik]
 arm = "both"            # iCub / URDF arms: left | right | both
@@ -54,31 +55,31 @@ position = ""           # limit profiles ("": the robot's default; mocaptk robot
 velocity = ""
 
 [smooth]
-filter = "butterworth"  # [mode] butterworth | moving_average | none (marker noise only)
+#~ filter = "butterworth"  # [mode] butterworth | moving_average | none (marker noise only)
 cutoff_hz = 6.0         # Butterworth cut-off (zero lag, forward-backward)
 order = 4
 taps = 4                # moving average length (paper 001: 4)
-zero_phase = true       # [mode] moving average forward-backward (false: causal, as paper 001)
+#~ zero_phase = true       # [mode] moving average forward-backward (false: causal, as paper 001)
 
 [scale]
-method = "none"         # [mode] none | cosine (paper 001 eq. 35: compresses the whole range)
+#~ method = "none"         # [mode] none | cosine (paper 001 eq. 35: compresses the whole range)
 human = "table"         # table (formats/human_rom.toml where the robot maps it) | recording
 
 [saturate]
-enabled = true          # [mode] bend angles past a limit smoothly onto it (nearest reachable)
+#~ enabled = true          # [mode] bend angles past a limit smoothly onto it (nearest reachable)
 knee_deg = 4.0          # width of the rounded corner inside each end of the range
 
 [pollard]
-enabled = false         # [mode] (timing: true) velocity filter, forward and backward averaged
+#~ enabled = false         # [mode] (timing: true) velocity filter, forward and backward averaged
 direction = "both"      # both (off-line, no lag) | forward (causal) | backward
 ks = 0.25               # stiffness per frame^2, in (0, 1)
-acceleration = true     # [mode] also clip the acceleration at the robot's limit
+#~ acceleration = true     # [mode] also clip the acceleration at the robot's limit
 
 [guard]
 margin_deg = 0.5        # final clamp, inside each end of the range
 
 [timing]
-method = "toppra"       # [mode] (timing: none) toppra | decimate | none (the capture's clock)
+#~ method = "toppra"       # [mode] (timing: none) toppra | decimate | none (the capture's clock)
 timing = "human"        # human (never faster than the capture) | optimal
 rate_hz = 0.0           # output rate (0: the recording's)
 decimate = 5            # method = "decimate": keep every n-th frame (paper 000)
@@ -112,8 +113,9 @@ PRESETS = {
 
 
 def defaults() -> dict:
-    """The default configuration (``preserve = "pose"``, no preset) as a dict."""
-    return tomllib.loads(TEMPLATE)
+    """The default configuration (``preserve = "pose"``, no preset) as a dict: the
+    template with its mode-dependent ``#~`` lines read too."""
+    return tomllib.loads(TEMPLATE.replace("\n#~ ", "\n"))
 
 
 def resolve(*overrides: dict, where: str = "retarget configuration") -> dict:
