@@ -21,8 +21,3 @@ def split_finite(traj: JointTrajectory, *, min_frames: int = 2) -> list[JointTra
         if b - a >= min_frames:
             out.append(traj.slice(slice(a, b)))
     return out
-
-
-def rate_of(traj: JointTrajectory) -> float:
-    """:attr:`JointTrajectory.rate`."""
-    return traj.rate

@@ -384,14 +384,14 @@ def solve_arm(chain: ArmChain, upper, fore, bar, hand, *, singular_deg: float = 
     # marker glitch, or motion too fast for the capture rate): the angles follow it
     turn = np.zeros(T, dtype=bool)
     cos_jump = np.cos(np.radians(JUMP_DEG))
-    for v_ in (u, f, b, h):
+    for v in (u, f, b, h):
         with np.errstate(invalid="ignore"):
-            turn[1:] |= np.einsum("ti,ti->t", v_[1:], v_[:-1]) < cos_jump
+            turn[1:] |= np.einsum("ti,ti->t", v[1:], v[:-1]) < cos_jump
     flags["input_jump"] = turn & valid
     ok = np.isfinite(q).all(1)
     changed = np.zeros(T, dtype=bool)
-    for b in (b_elbow, b_shoulder, b_wrist):
-        changed[1:] |= b[1:] != b[:-1]
+    for branch in (b_elbow, b_shoulder, b_wrist):
+        changed[1:] |= branch[1:] != branch[:-1]
     flags["branch"] = changed & ok & np.r_[False, ok[:-1]]
     return q, flags
 
@@ -411,21 +411,6 @@ def _select(c0, c1, lo, hi, causal: bool, reach=None):
         v1 = v1 + reach(np.clip(c1, lo, hi))
     idx = choose(np.stack([c0, c1], 1), np.stack([v0, v1], 1))
     return take(np.stack([c0, c1], 1), idx), idx
-
-
-def chain_rotate(w: np.ndarray, q: np.ndarray, v: np.ndarray, n: int) -> np.ndarray:
-    """``R1(q1) ... Rn(qn) v`` row-wise: ``w`` (>= n, 3) root axes, ``q`` (T, >= n),
-    ``v`` (3,) or (T, 3): a link-n-fixed zero-pose direction in root axes at ``q``."""
-    out = np.broadcast_to(v, (q.shape[0], 3))
-    for k in range(n - 1, -1, -1):
-        out = rotate(w[k], q[:, k], out)
-    return out
-
-
-def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Angle [rad] between unit rows; 0 where either is NaN."""
-    c = np.clip(np.einsum("ti,ti->t", a, b), -1.0, 1.0)
-    return np.nan_to_num(np.arccos(c), nan=0.0)
 
 
 def _pick(a1s, a2s, lo, hi, mid, causal: bool = True, reach=None):

@@ -20,40 +20,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import DataError, MocaptkError
-from ..ik.arm7 import chain_rotate
 from ..ik.kernels import link_angles
-from ..ik.subproblems import dot, unit
-
-ARM_SEGMENTS = ("upper_arm", "forearm", "hand")
-
-
-def angle_deg(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Angle [deg] between rows of ``a`` and ``b`` (T, 3); NaN where either is NaN."""
-    a, b = unit(a), unit(b)
-    c = np.linalg.norm(np.cross(a, b), axis=-1)
-    return np.degrees(np.arctan2(c, dot(a, b)))
-
-
-def arm_directions(chain, q: np.ndarray) -> dict:
-    """The robot's segment directions (T, 3), root axes, for arm angles ``q`` (T, 7)."""
-    w = chain.axes
-    return {"upper_arm": chain_rotate(w, q, chain.upper, 3),
-            "forearm": chain_rotate(w, q, chain.fore, 4),
-            "hand": chain_rotate(w, q, chain.hand, 7)}
-
+from ..ik.subproblems import unit
 
 def human_arm_directions(vec, chain) -> dict:
     """The human's segment directions (T, 3) from :class:`~mocaptk.ik.segments.ArmVectors`
     (thorax frame), in the robot's root axes."""
     R = chain.thorax_to_root
     return {"upper_arm": vec.upper @ R.T, "forearm": vec.fore @ R.T, "hand": vec.hand @ R.T}
-
-
-def arm_pose_errors(human: dict, chain, q: np.ndarray) -> dict:
-    """Per segment, the angle [deg] (T,) between the robot's direction at ``q`` (T, 7) and
-    the human's (``human_arm_directions``, the same T frames)."""
-    robot = arm_directions(chain, q)
-    return {s: angle_deg(robot[s], human[s]) for s in ARM_SEGMENTS}
 
 
 def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_size,
