@@ -159,7 +159,6 @@ class _Reports:
 
 
 def _stdin(args, out) -> None:
-    import math
     import warnings
 
     from ..errors import MocaptkWarning
@@ -171,7 +170,7 @@ def _stdin(args, out) -> None:
         from ..io.mediapipe import landmark_labels
 
         labels = list(landmark_labels())
-    rt, report, last_t = None, _Reports(), -math.inf
+    rt, report = None, _Reports()
     for lineno, line in enumerate(sys.stdin, start=1):
         line = line.strip()
         if not line:
@@ -207,11 +206,9 @@ def _stdin(args, out) -> None:
             if unknown:
                 report("names", lineno, f"unknown marker names ignored: "
                                         f"{', '.join(sorted(unknown)[:5])}")
-        if not math.isfinite(t) or t <= last_t or abs(t) > 1e9:
+        if not rt.accepts(t):
             report("time", lineno, f"t = {t:.6g} is not a time after the last frame's; "
                                    "frame ignored")
-        else:
-            last_t = t
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", MocaptkWarning)
             commands = rt.step(t, frame)

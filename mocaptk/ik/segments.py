@@ -111,12 +111,17 @@ class ArmVectors:
     centres: dict
 
 
+def arm_marker_names(letters: str = "LR") -> tuple:
+    """The thorax markers and those of the arms ``letters`` (``"L"``, ``"R"``, ``"LR"``)."""
+    return THORAX_MARKERS + tuple(s + n for s in letters for n in ARM_MARKERS)
+
+
 def both_arm_vectors(markers: Markers, sides=("left", "right"), *,
                      shoulder_offset: float = 0.0, elbow_width: float = 0.0) -> dict:
     """:func:`arm_vectors` of several arms, the markers looked up and the thorax frame
     built once: side -> ArmVectors."""
     letters = [{"left": "L", "right": "R"}[side] for side in sides]
-    mk = pick(markers, THORAX_MARKERS + tuple(s + n for s in letters for n in ARM_MARKERS))
+    mk = pick(markers, arm_marker_names(letters))
     F0 = thorax_frame(mk["LSHO"], mk["RSHO"], mk["T10"], mk["STRN"])
     return {side: segment_vectors(mk, s, shoulder_offset=shoulder_offset,
                                   elbow_width=elbow_width, thorax=F0)
@@ -132,7 +137,7 @@ def arm_vectors(markers: Markers, side: str, *, shoulder_offset: float = 0.0,
         elbow_width: Plug-in Gait's elbow width, [m] (0: EJC = the marker).
     """
     s = {"left": "L", "right": "R"}[side]
-    mk = pick(markers, THORAX_MARKERS + tuple(s + n for n in ARM_MARKERS))
+    mk = pick(markers, arm_marker_names(s))
     return segment_vectors(mk, s, shoulder_offset=shoulder_offset, elbow_width=elbow_width)
 
 

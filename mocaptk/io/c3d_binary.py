@@ -334,9 +334,10 @@ def frame_count(layout: C3DLayout, available: int) -> tuple[int, int]:
             if last_t - first_t + 1 > n:
                 first, n = first_t, last_t - first_t + 1
     long_frames = layout.get("POINT", "LONG_FRAMES")
-    if long_frames is not None and np.isfinite(_as_float(long_frames)) and \
-            _as_float(long_frames) > n:
-        n = int(min(round(_as_float(long_frames)), 2 ** 40))
+    if long_frames is not None:
+        lf = _as_float(long_frames)
+        if np.isfinite(lf) and lf > n:
+            n = int(min(round(lf), 2 ** 40))
     pf = layout.get("POINT", "FRAMES")
     if pf is not None:
         pf = _as_int(pf) & 0xFFFF

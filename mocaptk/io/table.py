@@ -103,6 +103,7 @@ def read_parquet(path: str | Path):
 
 def _read_markers_parquet(path: Path, meta: dict) -> Markers:
     from .checks import frame_span, integer
+    from .checks import rate as checked_rate
 
     t = _table(path)
     labels = meta.get("labels")
@@ -150,8 +151,6 @@ def _read_markers_parquet(path: Path, meta: dict) -> Markers:
         filled_by = np.zeros((T, M), dtype=np.int8)
         filled_by[fi, mi] = col.indices.to_numpy()
         methods = dict(enumerate(names))
-    from .checks import rate as checked_rate
-
     return Markers(
         positions=pos, labels=tuple(labels), rate=checked_rate(meta.get("rate"), "rate", path),
         time=time if np.isfinite(time).all() else None, first_frame=first,

@@ -90,10 +90,10 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
     """The report as a JSON-ready dict (angles in degrees).
 
     Args:
-        segments: Optional callable ``segments(keep, q_ik, q_final, limits)`` ->
+        segments: Optional callable ``segments(keep, q_ik, q_final, final_names)`` ->
             ``{segment: {"ik", "clamped_ik", "final"} -> (T,) deg, "reachable" -> (T,)}``
             for the kept IK frames (the robot's and the input's own forward kinematics;
-            see :func:`~mocaptk.pipeline.pose_error.arm_segments`).
+            see :func:`~mocaptk.pipeline.pose_error.segment_errors`).
     """
     idx = [ik.joint_names.index(n) for n in final.joint_names]
     _, qf, keep = on_capture_clock(ik, final)

@@ -83,10 +83,9 @@ def _ik_columns(markers: Markers, robot):
     """The columns a 7-DoF arm's IK reads (the thorax and arm markers), or None (all)."""
     if robot.kind != "arm7" or not robot.retarget.get("arms"):
         return None
-    from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
+    from ..ik.segments import arm_marker_names, marker_columns
 
-    cols, _ = marker_columns(markers.labels, THORAX_MARKERS + tuple(
-        s + n for s in "LR" for n in ARM_MARKERS))
+    cols, _ = marker_columns(markers.labels, arm_marker_names("LR"))
     return sorted(cols.values()) or None
 
 

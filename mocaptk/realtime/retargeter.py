@@ -166,8 +166,7 @@ class RealtimeRetargeter:
         """A retargeter with the parameters of a ``mocaptk retarget`` configuration (a
         partial dict, or ``load_config(paths, preserve="timing")``: a configuration
         resolved in the pose mode carries that mode's values), in its timing mode, each
-        stage in
-        its causal form: the causal filler for the rebuild, no marker low-pass, the moving
+        stage in its causal form: the causal filler for the rebuild, no marker low-pass, the moving
         average for either smoother (Butterworth's is zero-phase; a warning says so), the
         forward Pollard filter, ruckig instead of toppra. ``options`` (``rate_out``,
         ``space``, ...) are passed on."""
@@ -200,13 +199,18 @@ class RealtimeRetargeter:
                    base=cfg["ik"]["base"] or None, tip=cfg["ik"]["tip"] or None, **options)
 
     # ------------------------------------------------------------ the step
+    def accepts(self, t: float) -> bool:
+        """Whether a frame captured at ``t`` [s] is taken: a finite time after the last
+        frame's, on a capture's clock (:meth:`step` ignores any other)."""
+        return math.isfinite(t) and t > self.last_t and abs(t) <= MAX_T
+
     def step(self, t: float, frame: np.ndarray) -> list[dict]:
         """Take one frame (M, 3) [m], NaN where missing, captured at ``t`` [s]; return the
         commands due up to ``t``: ``{"t", "q", "qd"}`` with arrays in joint order."""
         x = np.asarray(frame, dtype=float)
         if x.shape != (len(self.labels), 3):
             raise DataError(f"frame must have shape ({len(self.labels)}, 3), got {x.shape}")
-        if not math.isfinite(t) or t <= self.last_t or abs(t) > MAX_T:
+        if not self.accepts(t):
             return []  # late, duplicate or absurd: keep going toward the current target
         self.last_t = t
         filled = self.filler.step(x[self.keep])

@@ -9,7 +9,7 @@ only where it is not. ``timing="optimal"`` drops that cap (time-optimal). The ro
 and ends at rest.
 
 toppra's parameterisation overshoots between its grid points where the path bends more
-than the grid resolves, so the result is sampled densely (five times the output rate);
+than the grid resolves, so the result is sampled densely (``DENSE`` times the output rate);
 where a velocity or acceleration exceeds its limit, the path speed is first lowered
 around those instants (up to three times, easing in and out over a few grid points: no
 new solve), then the grid intervals there are split and toppra solves again once (the

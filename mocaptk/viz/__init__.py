@@ -58,7 +58,7 @@ def log_trajectory(traj, robot=None, *, path=None, spawn=False, stage="ik", mark
             rec.markers(markers)
         elif traj.source_time is not None and traj.n_frames > 1:
             # an exported trajectory alone: it plays on its own (the robot's) clock
-            rec.panel = ("robot_time", 1.0 / float(np.median(np.diff(traj.time))))
+            rec.panel = ("robot_time", traj.rate)
         rec.joints_stage(traj, stage)
         if robot is not None:
             rec.limits(robot.limits(), traj.joint_names, traj.time)
