@@ -4,10 +4,12 @@ and NAO."""
 
 from .angles import joint_angles
 from .arm import SOLVERS, arm_angles
-from .arm7 import ArmChain, arm_chain, solve_arm
+from ..robot.arm_chain import ArmChain, arm_chain
+from .arm7 import solve_arm
 from .nao import nao_angles
 from .pepper import pepper_angles
-from .segments import ArmVectors, arm_vectors, thorax_frame
+from .frames import thorax_frame
+from .segments import ArmVectors, arm_vectors
 
 __all__ = ["SOLVERS", "ArmChain", "ArmVectors", "arm_angles", "arm_chain", "arm_vectors",
            "joint_angles", "nao_angles", "pepper_angles", "solve_arm", "thorax_frame"]

@@ -14,7 +14,8 @@ import numpy as np
 from ..errors import MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .arm7 import SINGULAR_DEG, ArmChain, arm_chain, pattern_problems, solve_arm
+from ..robot.arm_chain import ArmChain, arm_chain, pattern_problems
+from .arm7 import SINGULAR_DEG, solve_arm
 from .result import trajectory
 from .segments import both_arm_vectors
 

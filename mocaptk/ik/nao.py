@@ -28,18 +28,20 @@ import numpy as np
 from ..errors import DataError, MocaptkError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
+from ..robot.arm_chain import arm4_geometry, body_axes
+from .arm4 import solve_arm4
 from .arm7 import SINGULAR_DEG
-from .pepper import _WORLD_TO_BODY, _template, arm4_geometry, body_axes, body_frame, solve_arm4
+from .frames import WORLD_TO_BODY, body_frame, initial_pose, to_frame, unit
+from .kernels.legs import legs_all
 from .result import trajectory
-from .segments import to_frame
-from .subproblems import unit
 
-_MP = {"nose": "nose", "lear": "left_ear", "rear": "right_ear"}
+#: skeleton point -> the MediaPipe landmark it is
+LANDMARKS = {"nose": "nose", "lear": "left_ear", "rear": "right_ear"}
 for _s, _n in (("l", "left"), ("r", "right")):
-    _MP.update({f"{_s}sho": f"{_n}_shoulder", f"{_s}elb": f"{_n}_elbow",
-                f"{_s}wri": f"{_n}_wrist", f"{_s}hip": f"{_n}_hip", f"{_s}kne": f"{_n}_knee",
-                f"{_s}ank": f"{_n}_ankle", f"{_s}hee": f"{_n}_heel",
-                f"{_s}toe": f"{_n}_foot_index"})
+    LANDMARKS.update({f"{_s}sho": f"{_n}_shoulder", f"{_s}elb": f"{_n}_elbow",
+                      f"{_s}wri": f"{_n}_wrist", f"{_s}hip": f"{_n}_hip",
+                      f"{_s}kne": f"{_n}_knee", f"{_s}ank": f"{_n}_ankle",
+                      f"{_s}hee": f"{_n}_heel", f"{_s}toe": f"{_n}_foot_index"})
 
 
 #: the full-body Plug-in Gait markers (and bone outputs) of the skeleton
@@ -48,24 +50,23 @@ PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "
        "LTOE", "RTOE")
 
 
-def _skeleton(markers: Markers) -> tuple[dict, str]:
-    """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) and the input."""
-    column = {s.upper(): i for i, s in enumerate(markers.labels)}
-    src = markers.source or "the markers"
-
-    def get(names):
-        missing = [n for n in names if n.upper() not in column]
-        if missing:
-            raise DataError(f"{src}: NAO's angles need {', '.join(missing)}")
-        return {n: markers.positions[:, column[n.upper()]] for n in names}
-
-    if markers.space == "world":
-        raw = get(list(_MP.values()))
-        return {k: raw[v] @ _WORLD_TO_BODY.T for k, v in _MP.items()}, "world"
-    if markers.space != "lab":
+def inputs(space: str) -> tuple:
+    """The landmarks (``"world"``) or Plug-in Gait markers (``"lab"``) the skeleton is
+    built from."""
+    if space == "world":
+        return tuple(LANDMARKS.values())
+    if space != "lab":
         raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
-                           f"Plug-in Gait markers), not space {markers.space!r}")
-    pig = get(list(PIG))
+                           f"Plug-in Gait markers), not space {space!r}")
+    return PIG
+
+
+def skeleton(raw: dict, space: str) -> dict:
+    """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) from the
+    :func:`inputs` (name -> (T, 3))."""
+    if space == "world":
+        return {k: raw[v] @ WORLD_TO_BODY.T for k, v in LANDMARKS.items()}
+    pig = raw
     p = {"lear": 0.5 * (pig["LBHD"] + pig["LFHD"]), "rear": 0.5 * (pig["RBHD"] + pig["RFHD"]),
          "nose": 0.5 * (pig["LFHD"] + pig["RFHD"])}
     for s in ("L", "R"):
@@ -74,33 +75,38 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
                   k + "wri": 0.5 * (pig[s + "WRA"] + pig[s + "WRB"]), k + "hip": pig[s + "FEP"],
                   k + "kne": pig[s + "FEO"], k + "ank": pig[s + "TIO"], k + "hee": pig[s + "HEE"],
                   k + "toe": pig[s + "TOE"]})
-    return p, "markers"
+    return p
 
 
-def _leg(F, hip, knee, ankle, heel, toe):
-    """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll), each (T,), torso frame F."""
-    t = unit(to_frame(F, knee - hip))
-    s = unit(to_frame(F, ankle - knee))
-    f = unit(to_frame(F, toe - heel))
-    roll = np.arctan2(t[:, 1], -t[:, 2])
-    pitch = np.arctan2(-t[:, 0], np.hypot(t[:, 1], t[:, 2]))
-
-    def ry_t(a, v):  # Ry(a)^T v
-        c, sn = np.cos(a), np.sin(a)
-        return np.stack([c * v[:, 0] - sn * v[:, 2], v[:, 1], sn * v[:, 0] + c * v[:, 2]], 1)
-
-    def rx_t(a, v):  # Rx(a)^T v
-        c, sn = np.cos(a), np.sin(a)
-        return np.stack([v[:, 0], c * v[:, 1] + sn * v[:, 2], -sn * v[:, 1] + c * v[:, 2]], 1)
-
-    s1 = ry_t(pitch, rx_t(roll, s))           # shank in the thigh's frame
-    knee_a = np.arctan2(-s1[:, 0], -s1[:, 2])
-    f1 = ry_t(knee_a, ry_t(pitch, rx_t(roll, f)))   # foot in the shank's frame
-    ankle = np.arctan2(-f1[:, 2], f1[:, 0])
-    return np.stack([roll, pitch, knee_a, ankle, -roll], axis=1)
+def _skeleton(markers: Markers) -> tuple[dict, str]:
+    """Skeleton points (T, 3) in body-like axes and the input."""
+    names = inputs(markers.space)
+    column = {s.upper(): i for i, s in enumerate(markers.labels)}
+    missing = [n for n in names if n.upper() not in column]
+    if missing:
+        raise DataError(f"{markers.source or 'the markers'}: NAO's angles need "
+                        f"{', '.join(missing)}")
+    raw = {n: markers.positions[:, column[n.upper()]] for n in names}
+    return skeleton(raw, markers.space), ("world" if markers.space == "world" else "markers")
 
 
-def _torso(p: dict) -> np.ndarray:
+def legs(F: np.ndarray, p: dict, k: str) -> np.ndarray:
+    """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll) (T, 5) of leg ``k``
+    (``"l"``/``"r"``) in the torso frames ``F`` (:mod:`.kernels.legs`)."""
+    P = np.stack([p[k + n] for n in ("hip", "kne", "ank", "hee", "toe")], axis=1)
+    return legs_all(np.ascontiguousarray(F, dtype=np.float64),
+                    np.ascontiguousarray(P, dtype=np.float64))
+
+
+def head(F: np.ndarray, p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(HeadYaw, the nose's elevation) (T,): HeadPitch is the elevation's initial-pose
+    value (world landmarks; 0 from markers) minus it."""
+    n = unit(to_frame(F, p["nose"] - 0.5 * (p["lear"] + p["rear"])))
+    return np.arctan2(n[:, 1], n[:, 0]), np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
+
+
+def torso(p: dict) -> np.ndarray:
+    """The torso frames (T, 3, 3) of skeleton points: NAO's torso axes."""
     return body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))
 
 
@@ -108,7 +114,7 @@ def arm_segments(markers: Markers) -> dict:
     """side -> (upper arm, forearm) directions (T, 3) in the human torso frame (x forward,
     y left, z up), as NAO's angles see them."""
     p, _ = _skeleton(markers)
-    F = _torso(p)
+    F = torso(p)
     return {side: (unit(to_frame(F, p[k + "elb"] - p[k + "sho"])),
                    unit(to_frame(F, p[k + "wri"] - p[k + "elb"])))
             for side, k in (("left", "l"), ("right", "r"))}
@@ -118,31 +124,10 @@ def leg_segments(markers: Markers) -> dict:
     """side -> (thigh, shank) directions (T, 3) in the human torso frame, as NAO's angles
     see them."""
     p, _ = _skeleton(markers)
-    F = _torso(p)
+    F = torso(p)
     return {side: (unit(to_frame(F, p[k + "kne"] - p[k + "hip"])),
                    unit(to_frame(F, p[k + "ank"] - p[k + "kne"])))
             for side, k in (("left", "l"), ("right", "r"))}
-
-
-def leg_geometry(robot, side: str):
-    """(joints HipRoll, HipPitch, KneePitch; their zero-pose axes (3, 3); thigh (3,) from
-    the hip pitch joint to the knee; shank (3,) from the knee to the ankle), torso axes."""
-    import pinocchio as pin
-
-    from ..robot.model import joint_axis
-
-    m = robot.pin_model
-    d = m.createData()
-    pin.forwardKinematics(m, d, pin.neutral(m))
-    legs = robot.retarget["legs"][side]["joints"]
-    hip_roll, hip_pitch, knee, ankle = legs[0], legs[1], legs[2], legs[3]
-
-    def origin(j):
-        return d.oMi[m.getJointId(j)].translation.copy()
-
-    axes = np.array([joint_axis(m, d, m.getJointId(j)) for j in (hip_roll, hip_pitch, knee)])
-    return ((hip_roll, hip_pitch, knee), axes, unit(origin(knee) - origin(hip_pitch)),
-            unit(origin(ankle) - origin(knee)))
 
 
 def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_DEG,
@@ -161,7 +146,7 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     R_bt = body_axes(rob)
     p, space = _skeleton(markers)
     T = markers.n_frames
-    F = _torso(p)
+    F = torso(p)
     lim = rob.limits()
     q = {}
     singular = np.zeros(T, dtype=bool)
@@ -174,12 +159,10 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
                               singular_deg=singular_deg, causal=causal)
         singular |= sing
         q.update(zip(joints, qa.T))
-        legs = _leg(F, p[k + "hip"], p[k + "kne"], p[k + "ank"], p[k + "hee"], p[k + "toe"])
-        q.update(zip(rob.retarget["legs"][side]["joints"], legs.T))
-    n = unit(to_frame(F, p["nose"] - 0.5 * (p["lear"] + p["rear"])))
-    elev = np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1]))
-    base = _template(elev[:, None], markers.rate)[0] if space == "world" else 0.0
-    q["HeadYaw"], q["HeadPitch"] = np.arctan2(n[:, 1], n[:, 0]), base - elev
+        q.update(zip(rob.retarget["legs"][side]["joints"], legs(F, p, k).T))
+    yaw, elev = head(F, p)
+    base = initial_pose(elev[:, None], markers.rate)[0] if space == "world" else 0.0
+    q["HeadYaw"], q["HeadPitch"] = yaw, base - elev
     for j in rob.retarget["zero"]["joints"]:
         q[j] = np.zeros(T)
     for j, src in rob.retarget.get("tied", {}).items():

@@ -22,8 +22,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .arm7 import ArmChain, _violation
-from .subproblems import wrap_near
+from ..robot.arm_chain import ArmChain
+from .fill import wrap_near
+from .kernels.vec import violation
 
 RCOND = 1e-8       # singular values below this (relative) count as zero
 MAX_STEP = 0.5     # [rad] longest step of one iteration
@@ -98,7 +99,8 @@ class ArmSolver:
         return wrap_near(q, mid)
 
     def _violation(self, q) -> float:
-        return float(_violation(q[None], self.chain.lower, self.chain.upper_limit)[0])
+        return float(violation(np.asarray(q, dtype=np.float64), self.chain.lower,
+                               self.chain.upper_limit, 0, 7))
 
     def solve(self, upper, fore, bar, hand, *, starts: int = 8, seed: int = 0) -> np.ndarray:
         """Angles (T, 7) from thorax-frame directions (T, 3); NaN rows stay NaN."""

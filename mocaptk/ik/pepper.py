@@ -44,21 +44,18 @@ import numpy as np
 
 from ..errors import DataError, MocaptkError
 from ..markers import Markers
+from ..robot.arm_chain import arm4_geometry, body_axes
 from ..trajectory import JointTrajectory
-from .arm7 import SINGULAR_DEG, _fill, _pick, axes_matrix
+from .arm7 import SINGULAR_DEG
+from .frames import WORLD_TO_BODY, body_frame, dot, initial_pose, thorax_frame, to_frame, unit
+from .arm4 import solve_arm4
 from .result import trajectory
-from .segments import pick, thorax_frame, to_frame
-from .subproblems import dot, norm, rotate, sub1, sub2, unit, wrap_near
+from .segments import pick
 
 METHODS = ("model", "paper")
-TEMPLATE_SECONDS = 0.5   # the initial pose is measured over the first half second
 YAW_LEVEL_DEG = 20.0     # paper method: wrist within +-20 deg of the elbow's level = level
 STRAIGHT_DEG = 15.0      # paper method: an elbow bent less than this keeps a neutral yaw
 HEAD_RADIUS = 0.26       # nose's distance from the neck axis, in shoulder widths (2D head)
-# Elbow yaw comes from the neighbouring frames while the forearm lies within this angle of
-# the elbow-yaw axis: there the yaw barely moves the hand and landmark noise swings it
-# (Pepper's straight arm sits 9 degrees off that axis).
-ELBOW_YAW_DEG = 20.0
 
 
 def _landmarks(markers: Markers, names):
@@ -70,132 +67,9 @@ def _landmarks(markers: Markers, names):
     return {n: markers.positions[:, column[n]] for n in names}
 
 
-def _template(x: np.ndarray, rate: float) -> np.ndarray:
-    """Median over the first TEMPLATE_SECONDS of frames where ``x`` is finite."""
-    n = max(1, round(TEMPLATE_SECONDS * rate))
-    finite = np.isfinite(x).all(axis=tuple(range(1, x.ndim)))
-    idx = np.flatnonzero(finite)[:n]
-    if idx.size == 0:
-        raise DataError("no frame with the initial pose: every landmark is missing at the "
-                        "start")
-    return np.median(x[idx], axis=0)
-
-
 #: the MediaPipe landmarks Pepper's angles use
 LANDMARKS = ("nose", "left_ear", "right_ear", "left_shoulder", "right_shoulder",
              "left_elbow", "right_elbow", "left_wrist", "right_wrist", "left_hip", "right_hip")
-
-
-def body_axes(robot) -> np.ndarray:
-    """The robot's body axes (``[body] axes`` of its retarget map) as a matrix: each human
-    body axis in robot axes."""
-    return axes_matrix(robot.retarget.get("body", {}).get("axes", {}),
-                       f"robot {robot.name!r} retarget.toml [body] axes")
-
-
-def _world_points(markers: Markers, image_size=None):
-    """(points dict in world-landmark axes, space used) from MediaPipe landmarks."""
-    if markers.space == "world":
-        return _landmarks(markers, LANDMARKS), "world"
-    if markers.space not in ("image", "pixels"):
-        raise MocaptkError(f"Pepper's angles from landmarks need MediaPipe world or image "
-                           f"landmarks, not space {markers.space!r}")
-    p = _landmarks(markers, LANDMARKS)
-    if markers.space == "image":
-        if image_size is None:
-            raise DataError(f"{(markers.source or 'the landmarks')}: image "
-                            "landmarks are normalised by the image's width and height; "
-                            "give image_size (--image-size W H) to make them pixels")
-        scale = np.array([image_size[0], image_size[1], image_size[0]], dtype=float)
-        p = {k: v * scale for k, v in p.items()}
-    # depth from the template: arms in front of the body (toward the camera, -z)
-    for side in ("left", "right"):
-        sh, el, wr = p[f"{side}_shoulder"], p[f"{side}_elbow"], p[f"{side}_wrist"]
-        out = [sh[..., :2]]
-        z = np.zeros(sh.shape[0])
-        zs = [z]
-        for a, b in ((sh, el), (el, wr)):
-            d2 = np.sum((b[:, :2] - a[:, :2]) ** 2, axis=1)
-            length = np.sqrt(_template(d2[:, None], markers.rate)[0])
-            z = z - np.sqrt(np.clip(length * length - d2, 0.0, None))
-            zs.append(z)
-            out.append(b[..., :2])
-        for name, xy, zz in zip(("shoulder", "elbow", "wrist"), out, zs):
-            p[f"{side}_{name}"] = np.concatenate([xy, zz[:, None]], axis=1)
-    for k in ("nose", "left_ear", "right_ear", "left_hip", "right_hip"):
-        p[k] = np.concatenate([p[k][:, :2], np.zeros((p[k].shape[0], 1))], axis=1)
-    return p, "image"
-
-
-# world-landmark axes -> body axes (x forward, y left, z up)
-_WORLD_TO_BODY = np.array([[0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]])
-
-
-def body_frame(left_sh, right_sh, up):
-    """Frames (T, 3, 3), columns x (forward), y (left), z (up), from the shoulders and an
-    upward torso direction."""
-    y = unit(left_sh - right_sh)
-    z = unit(up - dot(up, y)[:, None] * y)
-    return np.stack([np.cross(y, z), y, z], axis=-1)
-
-
-
-def arm4_geometry(robot, side: str):
-    """(joint names, zero-pose axes (4, 3), upper (3,), fore (3,)) of a Pepper/NAO arm:
-    the upper arm along the elbow yaw axis, the forearm from the elbow yaw joint's origin
-    to the wrist's (``[arms] upper`` / ``fore`` of the retarget map)."""
-    import pinocchio as pin
-
-    from ..robot.model import joint_axis
-
-    spec = robot.retarget["arms"][side]
-    m = robot.pin_model
-    d = m.createData()
-    pin.forwardKinematics(m, d, pin.neutral(m))
-
-    def origin(j):
-        return d.oMi[m.getJointId(j)].translation.copy()
-
-    axes = [joint_axis(m, d, m.getJointId(j)) for j in spec["joints"]]
-    # the upper arm is the humeral rotation's axis (the elbow yaw joint), pointing from
-    # shoulder to elbow: the line between the two joints' origins is off it by the
-    # link's own offset (NAO 8 deg, Pepper 5 deg), which a hanging arm would otherwise
-    # have to make up with shoulder and elbow roll
-    up = axes[2] * np.sign(float(axes[2] @ (origin(spec["upper"][1]) - origin(spec["upper"][0])))
-                           or 1.0)
-    fo = unit(origin(spec["fore"][1]) - origin(spec["fore"][0]))
-    return tuple(spec["joints"]), np.array(axes), up, fo
-
-
-def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causal=False,
-               prev=None):
-    """(q (T, 4), singular (T,)) of a pitch-roll-yaw-roll arm from body-frame unit
-    directions of the upper arm ``u`` and forearm ``f``. ``causal``: undefined angles
-    are held from the last good frame (``prev``: the frame before), not interpolated."""
-    T = u.shape[0]
-    mid = 0.5 * (lo + hi)
-    s_thr = np.sin(np.radians(singular_deg))
-    q = np.full((T, 4), np.nan)
-    q1s, q2s, c1 = sub2(axes[0], axes[1], np.broadcast_to(p_u, (T, 3)), u)
-    q[:, :2] = _pick(q1s, q2s, lo[:2], hi[:2], mid[:2])[0]
-    sh_sing = c1 < s_thr
-    if sh_sing.any():
-        q[:, 0] = _fill(q[:, 0], sh_sing | ~np.isfinite(q[:, 0]), mid[0], causal=causal,
-                        prev=None if prev is None else float(prev[0]))
-        q2, _ = sub1(axes[1], np.broadcast_to(p_u, (T, 3)), rotate(axes[0], -q[:, 0], u))
-        q[sh_sing, 1] = wrap_near(q2, mid[1])[sh_sing]
-    fb = rotate(axes[1], -q[:, 1], rotate(axes[0], -q[:, 0], f))
-    q3s, q4s, c3 = sub2(axes[2], axes[3], np.broadcast_to(p_f, (T, 3)), fb)
-    q[:, 2:] = _pick(q3s, q4s, lo[2:], hi[2:], mid[2:])[0]
-    el_sing = c3 < np.sin(np.radians(max(singular_deg, ELBOW_YAW_DEG)))
-    if el_sing.any():
-        q[:, 2] = _fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2], causal=causal,
-                        prev=None if prev is None else float(prev[2]))
-        q4, _ = sub1(axes[3], np.broadcast_to(p_f, (T, 3)), rotate(axes[2], -q[:, 2], fb))
-        q[el_sing, 3] = wrap_near(q4, mid[3])[el_sing]
-    bad = ~(np.isfinite(u).all(1) & np.isfinite(f).all(1))
-    q[bad] = np.nan
-    return q, (sh_sing | el_sing) & ~bad
 
 
 def _angle(a, b):
@@ -276,54 +150,117 @@ def _arm_segments(body: dict, F: np.ndarray) -> dict:
     return seg
 
 
-def world_parts(body: dict) -> dict:
-    """From 3D landmarks in body axes (name -> (T, 3)): the arm segments in the body frame
-    (``seg``), and the raw head yaw, nose elevation, trunk roll and pitch (T,) that the
-    initial-pose template turns into HeadPitch, HipRoll and HipPitch."""
-    torso = (0.5 * (body["left_shoulder"] + body["right_shoulder"])
-             - 0.5 * (body["left_hip"] + body["right_hip"]))
-    F = body_frame(body["left_shoulder"], body["right_shoulder"], torso)
-    n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
-    up = torso / norm(torso)[:, None]
-    return {"seg": _arm_segments(body, F), "yaw": np.arctan2(n[:, 1], n[:, 0]),
-            "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
-            "roll": np.arctan2(-up[:, 1], up[:, 2]), "pitch": np.arctan2(up[:, 0], up[:, 2])}
+def body_points(p: dict, space: str, image_size=None, source: str = "") -> dict:
+    """Landmarks name -> (T, 3) in body axes, camera-fixed, from MediaPipe landmarks
+    ``p`` in ``space``: ``"world"`` (metres) or ``"image"``/``"pixels"`` (the image
+    plane; the depth still unknown, 0)."""
+    plane_space(space)
+    if space == "world":
+        return {k: v @ WORLD_TO_BODY.T for k, v in p.items()}
+    scale = np.array([1.0, 1.0, 0.0])
+    if space == "image":
+        if image_size is None:
+            raise DataError(f"{source or 'the landmarks'}: image landmarks are normalised "
+                            "by the image's width and height; give image_size "
+                            "(--image-size W H) to make them pixels")
+        scale[:2] = image_size[:2]
+    return {k: (v * scale) @ WORLD_TO_BODY.T for k, v in p.items()}
+
+
+def plane_space(space: str) -> str:
+    """``"world"`` or ``"image"`` (pixels or normalised): which measures apply. Raises
+    for a space that is not MediaPipe landmarks."""
+    if space not in ("world", "image", "pixels"):
+        raise MocaptkError(f"Pepper's angles from landmarks need MediaPipe world or image "
+                           f"landmarks, not space {space!r}")
+    return "world" if space == "world" else "image"
+
+
+#: the measures whose initial-pose values the angles are read against, per input space
+TEMPLATE = {"world": ("elev", "roll", "pitch"),
+            "image": ("d2_0", "d2_1", "d2_2", "d2_3", "width", "dy", "dz", "lw", "lt")}
+_ARM = (("left", "shoulder", "elbow"), ("left", "elbow", "wrist"),
+        ("right", "shoulder", "elbow"), ("right", "elbow", "wrist"))
+
+
+def measures(body: dict, space: str) -> dict:
+    """What each frame of landmarks (:func:`body_points`) gives before the initial pose
+    is known: name -> (T,), the keys of :data:`TEMPLATE` among them.
+
+    World landmarks: the arm segments in the body frame (``seg``), the head yaw, the
+    nose's elevation and the trunk's roll and pitch. Image landmarks: the squared image
+    lengths of the four arm segments (the depth comes from their initial lengths), and
+    the head and trunk measures of paper 000 eq. 7-10."""
+    ls, rs = body["left_shoulder"], body["right_shoulder"]
+    sh_mid = 0.5 * (ls + rs)
+    torso = sh_mid - 0.5 * (body["left_hip"] + body["right_hip"])
+    if space == "world":
+        F = body_frame(ls, rs, torso)
+        n = to_frame(F, body["nose"] - 0.5 * (body["left_ear"] + body["right_ear"]))
+        up = unit(torso)
+        return {"seg": _arm_segments(body, F), "yaw": np.arctan2(n[:, 1], n[:, 0]),
+                "elev": np.arctan2(n[:, 2], np.hypot(n[:, 0], n[:, 1])),
+                "roll": np.arctan2(-up[:, 1], up[:, 2]),
+                "pitch": np.arctan2(up[:, 0], up[:, 2])}
+    out = {"body": body, "lean": torso[:, 1]}
+    for k, (side, a, b) in enumerate(_ARM):
+        d = body[f"{side}_{b}"] - body[f"{side}_{a}"]
+        out[f"d2_{k}"] = dot(d, d)
+    d = body["nose"] - sh_mid
+    out.update(width=np.sqrt(dot(ls - rs, ls - rs)), dy=d[:, 1], dz=d[:, 2],
+               lw=np.sqrt(dot(body["left_hip"] - body["right_hip"],
+                              body["left_hip"] - body["right_hip"])),
+               lt=np.sqrt(dot(torso, torso)))
+    return out
+
+
+def template_of(m: dict, space: str, rate: float) -> dict:
+    """The initial-pose value of each of ``space``'s :data:`TEMPLATE` measures."""
+    return {k: float(initial_pose(m[k][:, None], rate)[0]) for k in TEMPLATE[space]}
+
+
+def parts(m: dict, template: dict, space: str) -> tuple[dict, np.ndarray, np.ndarray]:
+    """(side -> (upper arm, forearm) in the body frame, head yaw and pitch (T, 2), hip
+    roll and pitch (T, 2)) from the :func:`measures` and their initial-pose values."""
+    t = template
+    if space == "world":
+        head = np.stack([m["yaw"], t["elev"] - m["elev"]], axis=1)
+        hip = np.stack([m["roll"] - t["roll"], m["pitch"] - t["pitch"]], axis=1)
+        return m["seg"], head, hip
+    # depth from the template: each segment keeps its initial length, the arm in front
+    # of the body (toward the camera: +x in body axes)
+    body = dict(m["body"])
+    for side in ("left", "right"):
+        x = np.zeros_like(m["lean"])
+        for k, (sd, _, b) in enumerate(_ARM):
+            if sd == side:
+                length = np.sqrt(t[f"d2_{k}"])
+                x = x + np.sqrt(np.clip(length * length - m[f"d2_{k}"], 0.0, None))
+                p = body[f"{side}_{b}"].copy()
+                p[:, 0] = x
+                body[f"{side}_{b}"] = p
+    up = np.zeros_like(body["left_shoulder"])
+    up[:, 2] = 1.0  # no depth for the torso: upright, hips lean only in the image
+    F = body_frame(body["left_shoulder"], body["right_shoulder"], up)
+    r = HEAD_RADIUS * t["width"]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        head = np.stack([np.arcsin(np.clip((m["dy"] - t["dy"]) / r, -1, 1)),
+                         -np.arcsin(np.clip((m["dz"] - t["dz"]) / r, -1, 1))], axis=1)
+        # leaning to the subject's left is negative roll
+        hip = np.stack([-np.sign(m["lean"]) * np.arccos(np.clip(m["lw"] / t["lw"], -1, 1)),
+                        np.arccos(np.clip(m["lt"] / t["lt"], -1, 1))], axis=1)
+    return _arm_segments(body, F), head, hip
 
 
 def _segments(markers: Markers, image_size):
     """Body-frame upper-arm and forearm vectors per side, head (T, 2), hip (T, 2)."""
     if markers.space == "lab":
         return _segments_markers(markers)
-    p, space = _world_points(markers, image_size)
-    body = {k: v @ _WORLD_TO_BODY.T for k, v in p.items()}  # body axes, camera-fixed
-    sh_mid = 0.5 * (body["left_shoulder"] + body["right_shoulder"])
-    hip_mid = 0.5 * (body["left_hip"] + body["right_hip"])
-    torso = sh_mid - hip_mid
-    rate = markers.rate
-    if space == "world":
-        w = world_parts(body)
-        seg = w["seg"]
-        head = np.stack([w["yaw"], _template(w["elev"][:, None], rate)[0] - w["elev"]], axis=1)
-        hip = np.stack([w["roll"] - _template(w["roll"][:, None], rate)[0],
-                        w["pitch"] - _template(w["pitch"][:, None], rate)[0]], axis=1)
-    else:  # no depth for the torso: upright, hips lean only in the image
-        F = body_frame(body["left_shoulder"], body["right_shoulder"],
-                       np.broadcast_to([0.0, 0.0, 1.0], torso.shape))
-        seg = _arm_segments(body, F)
-        width = norm(body["left_shoulder"] - body["right_shoulder"])
-        r = HEAD_RADIUS * _template(width[:, None], rate)[0]
-        d = body["nose"] - sh_mid
-        dy = d[:, 1] - _template(d[:, 1:2], rate)[0]      # to the subject's left
-        dz = d[:, 2] - _template(d[:, 2:3], rate)[0]      # up
-        head = np.stack([np.arcsin(np.clip(dy / r, -1, 1)),
-                         -np.arcsin(np.clip(dz / r, -1, 1))], axis=1)
-        lw = norm(body["left_hip"] - body["right_hip"])
-        lt = norm(torso)
-        lean = torso[:, 1]  # leaning to the subject's left is negative roll
-        roll = -np.sign(lean) * np.arccos(np.clip(lw / _template(lw[:, None], rate)[0], -1, 1))
-        pitch = np.arccos(np.clip(lt / _template(lt[:, None], rate)[0], -1, 1))
-        hip = np.stack([roll, pitch], axis=1)
-    return seg, head, hip, space
+    space = plane_space(markers.space)
+    body = body_points(_landmarks(markers, LANDMARKS), markers.space, image_size,
+                       markers.source)
+    m = measures(body, space)
+    return (*parts(m, template_of(m, space, markers.rate), space), space)
 
 
 def _segments_markers(markers: Markers):

@@ -1,13 +1,13 @@
 """Pose error: the robot's segment directions by forward kinematics against the human's.
 
 For a 7-DoF arm (iCub, URDF arms) the robot's upper arm, forearm and hand directions are
-the zero-pose link directions of its :class:`~mocaptk.ik.arm7.ArmChain` carried through
+the zero-pose link directions of its :class:`~mocaptk.robot.arm_chain.ArmChain` carried through
 the product of exponentials ``R1(q1) ... Rk(qk)`` (root axes); the human's are the
 marker segments in the thorax frame (SPEC section 3), expressed in the same root axes.
 The error of a segment is the angle between the two, in degrees, per frame.
 
-Pepper's and NAO's arms: upper arm and forearm (:func:`~mocaptk.ik.pepper.arm4_geometry`);
-NAO's legs: thigh and shank (:func:`~mocaptk.ik.nao.leg_geometry`), in the torso frame
+Pepper's and NAO's arms: upper arm and forearm (:func:`~mocaptk.robot.arm_chain.arm4_geometry`);
+NAO's legs: thigh and shank (:func:`~mocaptk.robot.arm_chain.leg_geometry`), in the torso frame
 (NAO's trunk is its root frame, and its head angles are relative to the first half second
 of the recording, so neither has a direction to compare).
 
@@ -20,8 +20,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import DataError, MocaptkError
-from ..ik.kernels import link_angles
-from ..ik.subproblems import unit
+from ..ik.frames import unit
+from ..ik.kernels.links import link_angles
+from ..robot.arm_chain import arm4_geometry, arm_chain, body_axes, leg_geometry
+
 
 def human_arm_directions(vec, chain) -> dict:
     """The human's segment directions (T, 3) from :class:`~mocaptk.ik.segments.ArmVectors`
@@ -41,10 +43,10 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
         seg = (pepper.arm_segments(markers, image_size=image_size)
                if robot.kind == "pepper-like"
                else nao.arm_segments(markers))
-        R = pepper.body_axes(robot)
-        parts = [(seg, pepper.arm4_geometry, ("upper_arm", "forearm"), (2, 4))]
+        R = body_axes(robot)
+        parts = [(seg, arm4_geometry, ("upper_arm", "forearm"), (2, 4))]
         if robot.kind == "nao-like" and "legs" in robot.retarget:
-            parts.append((nao.leg_segments(markers), nao.leg_geometry, ("thigh", "shank"),
+            parts.append((nao.leg_segments(markers), leg_geometry, ("thigh", "shank"),
                           (2, 3)))
         for human, geometry, names, depth in parts:
             for side in ("left", "right"):
@@ -54,7 +56,6 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
                 out.append((side, joints, axes, lim.lower, lim.upper,
                             [(names[0], p_a, depth[0], a), (names[1], p_b, depth[1], b)]))
         return out
-    from ..ik.arm7 import arm_chain
     from ..ik.segments import arm_vectors
 
     for side in robot.retarget.get("arms", {}):

@@ -1,12 +1,14 @@
-"""Per-frame joint angles for the real-time retargeter, nothing looking ahead.
+"""Per-frame joint angles for the real-time retargeter, nothing looking ahead: the
+off-line IK's own kernels and functions, one frame at a time.
 
-* :class:`ArmAngles`: iCub (or a URDF arm) from Plug-in Gait markers, the frame-chain IK
-  with undefined angles held from the last frame.
+* :class:`ArmAngles`: iCub (or a URDF arm) from Plug-in Gait markers: one compiled call a
+  frame (:func:`mocaptk.ik.kernels.arm7.markers_frame`), undefined angles held from the
+  last frame.
 * :class:`PepperAngles`: Pepper from MediaPipe world or image landmarks (paper 000 by the
   exact model inverse). The head pitch and the hips are read relative to the initial
-  pose, so the first half second (TEMPLATE_SECONDS of frames with the landmarks) is a
-  calibration: no angles until it is complete, then those frames and every later one, in
-  order.
+  pose, so the first half second (:data:`~mocaptk.ik.frames.TEMPLATE_SECONDS` of frames
+  with the landmarks) is a calibration: no angles until it is complete, then those frames
+  and every later one, in order.
 * :class:`NaoAngles`: NAO's body from world landmarks or full-body Plug-in Gait markers.
 
 ``push(frame)`` returns the list of angle vectors (possibly empty) that the frame makes
@@ -21,65 +23,64 @@ import math
 import numpy as np
 
 from ..errors import DataError
-from ..ik.arm7 import SINGULAR_DEG, arm_chain
-from ..ik.arm7_frame import frame_chain, segment_frame, solve_arm_frame, thorax_axes
-from ..ik.frame_math import diff, in_frame, mat_vec, unit
-from ..ik.nao import _MP, PIG
-from ..ik.nao_frame import head_frame, leg_frame, skeleton_frame, torso_frame
-from ..ik.pepper import LANDMARKS, TEMPLATE_SECONDS, arm4_geometry, body_axes
-from ..ik.pepper_frame import (
-    IMAGE_TEMPLATE,
-    arm4,
-    body_points,
-    image_parts_frame,
-    image_raw,
-    image_template_values,
-    solve_arm4_frame,
-    world_parts_frame,
-)
+from ..ik import nao, pepper
+from ..ik.arm4 import ELBOW_YAW_DEG
+from ..ik.arm7 import SINGULAR_DEG
+from ..ik.frames import template_frames, to_frame, unit
+from ..ik.kernels import arm4 as K4
+from ..ik.kernels import arm7 as K7
+from ..ik.kernels.vec import tuple3
 from ..ik.segments import ARM_MARKERS, THORAX_MARKERS, marker_columns
+from ..robot.arm_chain import arm4_geometry, arm_chain, body_axes
 
 
 class ArmAngles:
-    """Arms of iCub or a URDF arm from markers (``labels`` order), one frame at a time, by
-    the per-frame (plain float) version of the frame-chain IK."""
+    """Arms of iCub or a URDF arm from markers (``labels`` order), one frame at a time."""
 
     def __init__(self, robot, labels, limits, *, arm="both", shoulder_offset=0.0,
                  elbow_width=0.0, singular_deg=SINGULAR_DEG):
         self.sides = ("left", "right") if arm == "both" else (arm,)
         chains = [arm_chain(robot, s, limits=limits) for s in self.sides]
-        self.chains = [frame_chain(c) for c in chains]
         self.names = tuple(j for c in chains for j in c.joints)
-        need = list(THORAX_MARKERS) + [s[0].upper() + m for s in self.sides for m in ARM_MARKERS]
-        self.col, missing = marker_columns(labels, need)
+        consts = [K7.consts(c) for c in chains]
+        self.W, self.Ls, self.lims, self.Rs = (np.ascontiguousarray(np.stack(x))
+                                               for x in zip(*consts))
+        self.need = [list(THORAX_MARKERS) + [s[0].upper() + m for m in ARM_MARKERS]
+                     for s in self.sides]
+        col, missing = marker_columns(labels, [n for need in self.need for n in need])
         if missing:
             raise DataError(f"real-time IK needs markers {', '.join(missing)}, not among "
                             f"{', '.join(labels)}")
-        self.shoulder_offset, self.elbow_width = shoulder_offset, elbow_width
-        self.singular_deg = singular_deg
-        self.prev = [None] * len(self.sides)
+        self.col = col
+        self.lateral = np.array([1.0 if s == "left" else -1.0 for s in self.sides])
+        self.shoulder_offset, self.elbow_width = float(shoulder_offset), float(elbow_width)
+        self.s_thr = math.sin(math.radians(singular_deg))
+        self.prev = np.full((len(self.sides), 7), np.nan)
+        self.has_prev = np.zeros(len(self.sides), dtype=np.bool_)
+
+    @property
+    def col(self) -> dict:
+        return self._col
+
+    @col.setter
+    def col(self, col: dict) -> None:
+        self._col = dict(col)
+        self.cols = np.array([[col[n] for n in need] for need in self.need], dtype=np.int64)
 
     def push(self, x: np.ndarray) -> list:
-        rows = x.tolist()
-        p = {n: rows[i] for n, i in self.col.items()}
-        axes = thorax_axes(p)
-        out = []
-        for k, (side, chain) in enumerate(zip(self.sides, self.chains)):
-            vec = segment_frame(p, side[0].upper(), self.shoulder_offset, self.elbow_width,
-                                axes)
-            q = solve_arm_frame(chain, *vec, prev=self.prev[k], singular_deg=self.singular_deg)
-            out += q
-        if not all(map(math.isfinite, out)):
-            return [None]
-        for k in range(len(self.sides)):
-            self.prev[k] = out[7 * k:7 * k + 7]
-        return [np.array(out)]
+        out = np.empty(7 * len(self.sides))
+        ok = K7.markers_frame(np.ascontiguousarray(x, dtype=np.float64), self.cols,
+                              self.lateral, self.shoulder_offset, self.elbow_width, self.W,
+                              self.Ls, self.lims, self.Rs, self.prev, self.has_prev,
+                              self.s_thr, out)
+        return [out] if ok else [None]
 
 
 class InitialPose:
-    """The initial pose, as the off-line template (``pepper._template``): the median of
-    the first ``n`` finite values of each measure. Frames are kept until every measure
-    has its ``n`` values; then they are handed back, to be turned into angles in order."""
+    """The initial pose, as off-line (:func:`~mocaptk.ik.frames.initial_pose`): the
+    median of the first ``n`` finite values of each measure. Frames are kept until every
+    measure has its ``n`` values; then they are handed back, to be turned into angles in
+    order."""
 
     def __init__(self, n: int, keys):
         self.n = n
@@ -101,39 +102,46 @@ class InitialPose:
         return out
 
 
-def _arms4(robot, limits):
-    """The body-axes matrix (rows) and each side's (joints, :class:`Arm4`) of a
-    pitch-roll-yaw-roll-armed robot (Pepper, NAO)."""
-    R_bt = body_axes(robot)
-    arms = []
-    for side in ("left", "right"):
-        joints, axes, p_u, p_f = arm4_geometry(robot, side)
-        lim = limits.select(joints)
-        arms.append((joints, arm4(axes, p_u, p_f, lim.lower, lim.upper)))
-    return tuple(tuple(float(x) for x in r) for r in R_bt), arms
+class _Arms4:
+    """Both pitch-roll-yaw-roll arms of a robot (Pepper, NAO), one frame at a time
+    (:func:`mocaptk.ik.kernels.arm4.solve_frame`)."""
 
+    def __init__(self, robot, limits, singular_deg):
+        self.R_bt = body_axes(robot)
+        self.joints, self.consts = [], []
+        for side in ("left", "right"):
+            joints, axes, p_u, p_f = arm4_geometry(robot, side)
+            lim = limits.select(joints)
+            self.joints.append(joints)
+            self.consts.append(K4.consts(axes, p_u, p_f, lim.lower, lim.upper))
+        self.s_sh = math.sin(math.radians(singular_deg))
+        self.s_el = math.sin(math.radians(max(singular_deg, ELBOW_YAW_DEG)))
+        self.prev = np.full((2, 4), np.nan)
+        self.has_prev = [False, False]
 
-def _arm4_angles(arms, R_bt, segments, prev, singular_deg) -> list:
-    """Both arms' angles from their (upper arm, forearm) body-frame vectors; ``prev``
-    (a list per arm) is updated with each arm's last finite angles."""
-    out = []
-    for k, ((_, arm), (u, f)) in enumerate(zip(arms, segments)):
-        q = solve_arm4_frame(arm, mat_vec(R_bt, unit(u)), mat_vec(R_bt, unit(f)), prev[k],
-                             singular_deg)
-        if all(map(math.isfinite, q)):
-            prev[k] = q
-        out += q
-    return out
+    def angles(self, segments) -> list:
+        """Both arms' angles from their (upper arm, forearm) body-frame vectors (1, 3)."""
+        out = []
+        for k, (u, f) in enumerate(segments):
+            q = np.empty(4)
+            w, L, lim = self.consts[k]
+            K4.solve_frame(w, L, lim, tuple3(unit(u[0]) @ self.R_bt.T),
+                           tuple3(unit(f[0]) @ self.R_bt.T), self.prev[k], self.has_prev[k],
+                           self.s_sh, self.s_el, q)
+            if np.isfinite(q).all():
+                self.prev[k], self.has_prev[k] = q, True
+            out += q.tolist()
+        return out
 
 
 class PepperAngles:
     """Pepper's 12 angles from MediaPipe landmarks (33, 3), one frame at a time, by the
-    per-frame (plain float) versions of the off-line steps. ``space`` ``"world"``
+    off-line steps (:mod:`mocaptk.ik.pepper`) on that frame. ``space`` ``"world"``
     (metres), ``"image"`` (normalised: ``image_size`` (W, H) makes them pixels) or
     ``"pixels"``; image landmarks take their depth and head and hip references from the
     initial pose, as off-line."""
 
-    LANDMARKS = LANDMARKS
+    LANDMARKS = pepper.LANDMARKS
 
     def __init__(self, robot, labels, limits, rate, *, singular_deg=SINGULAR_DEG,
                  space: str = "world", image_size=None):
@@ -147,48 +155,36 @@ class PepperAngles:
         if space == "image" and image_size is None:
             raise DataError("image landmarks are normalised by the image's width and height; "
                             "give image_size (--image-size W H) to make them pixels")
-        self.space = space
-        self.scale = tuple(map(float, image_size[:2])) if space == "image" else (1.0, 1.0)
+        self.space, self.image_size = space, image_size
+        self.kind = pepper.plane_space(space)
         self.col = {n: column[n] for n in self.LANDMARKS}
-        self.R_bt, self.arms = _arms4(robot, limits)
-        self.names = tuple(j for joints, _ in self.arms for j in joints) + tuple(
+        self.arms = _Arms4(robot, limits, singular_deg)
+        self.names = tuple(j for joints in self.arms.joints for j in joints) + tuple(
             robot.retarget["head"]["joints"]) + tuple(robot.retarget["hip"]["joints"])
-        self.pose = InitialPose(max(1, round(TEMPLATE_SECONDS * rate)),
-                                IMAGE_TEMPLATE if space != "world" else ("elev", "roll", "pitch"))
-        self.singular_deg = singular_deg
-        self.prev = [None, None]
+        self.pose = InitialPose(template_frames(rate), pepper.TEMPLATE[self.kind])
 
-    def _raw(self, x):
-        rows = x.tolist()
-        if self.space == "world":
-            return world_parts_frame(body_points(rows, self.col))
-        return image_raw(rows, self.col, self.scale)
+    def _measures(self, x):
+        body = pepper.body_points({n: x[i][None] for n, i in self.col.items()}, self.space,
+                                  self.image_size)
+        return pepper.measures(body, self.kind)
 
-    def _angles(self, r):
-        t = self.pose.template
-        if self.space == "world":
-            seg = r["seg"]
-            rest = [r["yaw"], t["elev"] - r["elev"], r["roll"] - t["roll"],
-                    r["pitch"] - t["pitch"]]
-        else:
-            parts = image_parts_frame(r, t)
-            seg, rest = parts["seg"], [*parts["head"], *parts["hip"]]
-        out = _arm4_angles(self.arms, self.R_bt, seg.values(), self.prev, self.singular_deg)
-        out += rest
+    def _angles(self, m):
+        seg, head, hip = pepper.parts(m, self.pose.template, self.kind)
+        out = self.arms.angles(seg.values())
+        out += [*head[0], *hip[0]]
         return np.array(out) if all(map(math.isfinite, out)) else None
 
     def push(self, x: np.ndarray) -> list:
-        r = self._raw(x)
+        m = self._measures(x)
         if self.pose.template is None:  # no angles until the initial pose is known
-            values = (image_template_values(r) if self.space != "world" else
-                      {k: r[k] for k in ("elev", "roll", "pitch")})
-            return [self._angles(b) for b in self.pose.add(r, values)]
-        return [self._angles(r)]
+            values = {k: float(m[k][0]) for k in pepper.TEMPLATE[self.kind]}
+            return [self._angles(b) for b in self.pose.add(m, values)]
+        return [self._angles(m)]
 
 
 class NaoAngles:
     """NAO's body angles from MediaPipe world landmarks or full-body Plug-in Gait markers,
-    one frame at a time, by the per-frame (plain float) versions of ``nao_angles``' steps.
+    one frame at a time, by the off-line steps (:mod:`mocaptk.ik.nao`) on that frame.
     From landmarks the head pitch is read against the first half second, as off-line:
     no angles until that calibration is complete."""
 
@@ -199,45 +195,43 @@ class NaoAngles:
                             f"Plug-in Gait markers), not {space!r} input")
         column = {s.upper(): i for i, s in enumerate(labels)}
         self.space = space
-        need = list(_MP.values()) if self.space == "world" else list(PIG)
+        need = nao.inputs(space)
         missing = [n for n in need if n.upper() not in column]
         if missing:
             raise DataError(f"NAO's angles need {', '.join(missing)}, not among "
                             f"{', '.join(labels)}")
         self.col = {n: column[n.upper()] for n in need}
-        self.R_bt, self.arms = _arms4(robot, limits)
+        self.arms = _Arms4(robot, limits, singular_deg)
         self.legs = {side: tuple(robot.retarget["legs"][side]["joints"])
                      for side in ("left", "right")}
         self.zero = tuple(robot.retarget["zero"]["joints"])
         self.tied = dict(robot.retarget.get("tied", {}))
         have = {"HeadYaw", "HeadPitch", *self.zero, *self.tied}
-        for joints, _ in self.arms:
+        for joints in self.arms.joints:
             have.update(joints)
         for joints in self.legs.values():
             have.update(joints)
         self.names = tuple(j for j in robot.joint_names if j in have)
         # from landmarks HeadPitch is read against the initial pose's nose elevation
-        self.pose = InitialPose(max(1, round(TEMPLATE_SECONDS * rate)),
+        self.pose = InitialPose(template_frames(rate),
                                 ("elev",) if self.space == "world" else ())
-        self.singular_deg = singular_deg
-        self.prev = [None, None]
 
     def _raw(self, x):
-        p = skeleton_frame(x.tolist(), self.col, self.space)
-        F = torso_frame(p)
-        return p, F, head_frame(F, p)
+        p = nao.skeleton({n: x[i][None] for n, i in self.col.items()}, self.space)
+        F = nao.torso(p)
+        return p, F, nao.head(F, p)
 
     def _angles(self, raw):
         p, F, (yaw, elev) = raw
-        q = {"HeadYaw": yaw, "HeadPitch": self.pose.template.get("elev", 0.0) - elev}
-        seg = [(in_frame(F, diff(p[s + "elb"], p[s + "sho"])),
-                in_frame(F, diff(p[s + "wri"], p[s + "elb"]))) for s in ("l", "r")]
-        angles = _arm4_angles(self.arms, self.R_bt, seg, self.prev, self.singular_deg)
-        for k, (joints, _) in enumerate(self.arms):
+        q = {"HeadYaw": float(yaw[0]),
+             "HeadPitch": self.pose.template.get("elev", 0.0) - float(elev[0])}
+        seg = [(to_frame(F, p[s + "elb"] - p[s + "sho"]), to_frame(F, p[s + "wri"] - p[s + "elb"]))
+               for s in ("l", "r")]
+        angles = self.arms.angles(seg)
+        for k, joints in enumerate(self.arms.joints):
             q.update(zip(joints, angles[4 * k:4 * k + 4]))
         for side, s in (("left", "l"), ("right", "r")):
-            q.update(zip(self.legs[side], leg_frame(F, *(p[s + n] for n in (
-                "hip", "kne", "ank", "hee", "toe")))))
+            q.update(zip(self.legs[side], nao.legs(F, p, s)[0].tolist()))
         for j in self.zero:
             q[j] = 0.0
         for j, src in self.tied.items():
@@ -248,5 +242,5 @@ class NaoAngles:
     def push(self, x: np.ndarray) -> list:
         raw = self._raw(x)
         if self.pose.template is None:
-            return [self._angles(b) for b in self.pose.add(raw, {"elev": raw[2][1]})]
+            return [self._angles(b) for b in self.pose.add(raw, {"elev": float(raw[2][1][0])})]
         return [self._angles(raw)]

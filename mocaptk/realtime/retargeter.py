@@ -3,8 +3,8 @@ approach; the off-line pipeline's stages with nothing that looks ahead).
 
 Per frame: the causal gap filler (:class:`~mocaptk.rebuild.CausalFiller`, kept to the
 markers the angles use and their rigid donors), the joint angles (the frame-chain IK for
-arms, Pepper's and NAO's vector-angle methods; each in plain floats, see
-:mod:`mocaptk.ik.frame_math`; an angle undefined at a singular pose is held from the
+arms, Pepper's and NAO's vector-angle methods; the off-line IK's own compiled kernels,
+see :mod:`mocaptk.ik.kernels`; an angle undefined at a singular pose is held from the
 last frame), the causal moving average with its state carried, the smooth saturation
 into the range (cosine range scaling from the human range table instead, on request),
 the forward Pollard filter (starting at rest; velocity- and acceleration-limited), the
@@ -240,7 +240,7 @@ class RealtimeRetargeter:
 def _urdf_arm(robot, base, tip, arm):
     """A plain URDF arm as a one-arm robot (``robot.chain.one_arm``), checked to fit the
     analytic chain: the numerical solver is not a per-frame real-time step."""
-    from ..ik.arm7 import arm_chain, pattern_problems
+    from ..robot.arm_chain import arm_chain, pattern_problems
     from ..robot.chain import one_arm
 
     rob, side = one_arm(robot, base, tip, arm)

@@ -14,28 +14,18 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(ROOT / "tests" / "ik"))
 sys.path.insert(0, str(Path(__file__).parent))
 
 from run import best  # noqa: E402
 
+from helpers.rotations import chain_directions  # noqa: E402
+
 from mocaptk.ik import arm_angles, arm_chain, solve_arm  # noqa: E402
-from mocaptk.ik.subproblems import rotate  # noqa: E402
 from mocaptk.io import read_markers  # noqa: E402
 from mocaptk.robot import load_robot  # noqa: E402
 
 DATA = ROOT.parent / "shared" / "data" / "c3d"
-
-
-def directions(chain, q):
-    T = len(q)
-
-    def fwd(v, n):
-        out = np.broadcast_to(v, (T, 3))
-        for k in reversed(range(n)):
-            out = rotate(chain.axes[k], q[:, k], out)
-        return out @ chain.thorax_to_root
-
-    return [fwd(chain.upper, 3), fwd(chain.fore, 4), fwd(chain.bar, 5), fwd(chain.hand, 7)]
 
 
 def main() -> None:
@@ -46,7 +36,7 @@ def main() -> None:
     rng = np.random.default_rng(0)
     mid, half = 0.5 * (chain.lower + chain.upper_limit), 0.5 * (chain.upper_limit - chain.lower)
     q = mid + 0.9 * half * np.sin(2 * np.pi * (rng.uniform(0.05, 0.5, 7) * t + rng.uniform(0, 1, 7)))
-    d = directions(chain, q)
+    d = chain_directions(chain, q)
     dt = best(lambda: solve_arm(chain, *d))
     print("Arm IK (iCub left arm, smooth motion through 90 % of every range)")
     print(f"  analytic, directions -> angles: {T / dt / 1e3:8.0f} k arm-frames/s "

@@ -11,16 +11,18 @@ import pytest
 from armsynth import robot_markers
 from conftest import C3D
 from helpers.robots import erd
+from helpers.rotations import rotate, wrap_near
 
 from mocaptk.errors import DataError, MocaptkError
 from mocaptk.ik import arm_angles
-from mocaptk.ik.arm7 import ArmChain, arm_chain, pattern_problems, solve_arm
+from mocaptk.ik.arm7 import solve_arm
+from mocaptk.ik.kernels.vec import sub2
 from mocaptk.ik.numerical import ArmSolver
 from mocaptk.ik.segments import arm_vectors
-from mocaptk.ik.subproblems import rotate, sub2, wrap_near
 from mocaptk.io import read_markers
 from mocaptk.markers import Markers
 from mocaptk.robot import load_robot
+from mocaptk.robot.arm_chain import ArmChain, arm_chain, pattern_problems
 
 ICUB = load_robot("icub")
 ARMS = ICUB.retarget["arms"]["left"]["joints"] + ICUB.retarget["arms"]["right"]["joints"]
@@ -56,7 +58,9 @@ def test_subproblem2_finds_both_solutions():
     a1, a2 = rng.uniform(-3, 3, 100), rng.uniform(-3, 3, 100)
     p = np.array([0.3, 0.5, 0.8]) / np.linalg.norm([0.3, 0.5, 0.8])
     q = rotate(w1, a1, rotate(w2, a2, np.broadcast_to(p, (100, 3))))
-    s1, s2, _ = sub2(w1, w2, np.broadcast_to(p, (100, 3)), q)
+    sols = [sub2(tuple(w1), tuple(w2), tuple(p), tuple(r)) for r in q]
+    s1 = np.array([s[0] for s in sols])
+    s2 = np.array([s[1] for s in sols])
     err = np.minimum(angle_error(s1[:, 0], a1) + angle_error(s2[:, 0], a2),
                      angle_error(s1[:, 1], a1) + angle_error(s2[:, 1], a2))
     assert err.max() < 1e-9

@@ -1,5 +1,5 @@
-"""Compiled per-frame loops (numba) for what numpy would spend its time calling on:
-the directions a joint chain's links take, and the angles between them and given ones.
+"""Forward kinematics of link directions, compiled: where a joint chain puts its links at
+given angles, and how far [rad] they are from given (human) directions.
 
 ``R(w, a) v = v cos a + (w x v) sin a + w (w . v) (1 - cos a)`` (Rodrigues), applied from
 the last joint to the first: ``R1(q1) ... Rn(qn) v``. NaN angles give NaN directions.
