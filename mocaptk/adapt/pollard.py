@@ -12,8 +12,9 @@ v dt per frame), Ks a stiffness per frame^2:
 
 The forward pass lags; the backward pass (the same recursion from the last frame) leads;
 off-line their average ``(theta_F + theta_B) / 2`` has no lag and is itself within the
-limits (eq. 33's minus sign is a typo). The frame recursion is the one Python loop; it
-runs the forward and the time-reversed backward pass together, vectorised over joints.
+limits (eq. 33's minus sign is a typo). The recursion is a compiled kernel
+(:func:`.kernels.pollard_step`, the real-time step too); off-line it runs the forward and
+the time-reversed backward pass together, as extra columns.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
+from .kernels import ACCELERATION, BRAKE, VELOCITY, pollard_loop
 
 DIRECTIONS = ("both", "forward", "backward")
 KS = 0.25  # per frame^2: critically damped, settles in a few frames, stable (< 1)
@@ -38,61 +40,30 @@ def pollard_pass(q: np.ndarray, vmax: np.ndarray, *, ks: float = KS,
     if not 0 < ks < 1:
         raise MocaptkError(f"Ks must lie in (0, 1) per frame^2 for a stable tracker, not {ks}")
     T, K = q.shape
-    out = np.empty_like(q)
-    out[0] = q[0]
-    c1, c2 = 2.0 * np.sqrt(ks), ks
-    lo, hi = -vmax, vmax
-    alo, ahi = (None, None) if amax is None else (-amax, amax)
+    q = np.ascontiguousarray(q, dtype=np.float64)
+    vmax = np.broadcast_to(np.asarray(vmax, dtype=np.float64), (K,)).copy()
     if v0 is not None:
-        vF = np.clip(np.broadcast_to(np.asarray(v0, dtype=float), (K,)), lo, hi)
+        vF = np.clip(np.broadcast_to(np.asarray(v0, dtype=float), (K,)), -vmax, vmax)
     else:
-        vF = np.clip(q[1] - q[0], lo, hi) if T > 1 else np.zeros(K)
-    prev = q[0] - vF
-    theta = out[0].copy()
-    brake = None if bounds is None or amax is None else brake_terms(amax, *bounds)
-    for i in range(T - 1):
-        theta, vF = pollard_update(theta, vF, q[i], prev, c1, c2, lo, hi, alo, ahi, brake)
-        out[i + 1] = theta
-        prev = q[i]
-    return out
+        vF = np.clip(q[1] - q[0], -vmax, vmax) if T > 1 else np.zeros(K)
+    mode, a, qlo, qhi = limits_mode(amax, bounds, K)
+    if T == 0:
+        return q.copy()
+    return pollard_loop(q, np.ascontiguousarray(vF, dtype=np.float64), 2.0 * np.sqrt(ks), ks,
+                        vmax, a, qlo, qhi, mode)
 
 
-def brake_terms(amax: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple:
-    """The constants of :func:`pollard_update`'s braking: (lower, upper, 2a, a^2 / 4,
-    a / 2) with ``a`` the acceleration limit per frame^2."""
-    a = np.asarray(amax, dtype=float)
-    return (np.asarray(lower, dtype=float), np.asarray(upper, dtype=float), 2.0 * a,
-            0.25 * a * a, 0.5 * a)
-
-
-def pollard_update(theta, vF, qi, prev, c1, c2, lo, hi, alo=None, ahi=None, brake=None):
-    """One step of the recursion: (theta_F,i+1, thd_F,i+1) from the filter's state
-    (``theta``, ``vF``) and the samples ``qi`` = theta_i, ``prev`` = theta_{i-1};
-    ``c1 = 2 sqrt(Ks)``, ``c2 = Ks``; velocity bounds ``lo``, ``hi`` per frame and
-    optional acceleration bounds ``alo``, ``ahi`` per frame^2. With ``brake``
-    (:func:`brake_terms` of the position bounds) the velocity towards each bound is held
-    to what can still stop there at the acceleration limit (``v (v + a) / 2a <=
-    distance``): the tracker then never runs past a bound, which a clamp afterwards
-    would turn into a jolt."""
-    acc = c1 * (qi - prev - vF) + c2 * (qi - theta)
-    if alo is not None:
-        np.clip(acc, alo, ahi, out=acc)
-        if brake is not None:
-            qlo, qhi, two_a, a2, a_half = brake
-            up = np.maximum(qhi - theta, 0.0)
-            up *= two_a
-            up += a2
-            np.sqrt(up, out=up)
-            up -= a_half
-            down = np.maximum(theta - qlo, 0.0)
-            down *= two_a
-            down += a2
-            np.sqrt(down, out=down)
-            np.subtract(a_half, down, out=down)
-            hi = np.minimum(hi, up)
-            lo = np.maximum(lo, down)
-    vF = np.clip(vF + acc, lo, hi)
-    return theta + vF, vF
+def limits_mode(amax, bounds, K: int) -> tuple:
+    """(:func:`~.kernels.pollard_step`'s mode, acceleration limits, lower and upper
+    bounds) as arrays of K, from the optional ``amax`` and ``bounds``."""
+    z = np.zeros(K)
+    if amax is None:
+        return VELOCITY, z, z, z
+    a = np.broadcast_to(np.asarray(amax, dtype=np.float64), (K,)).copy()
+    if bounds is None:
+        return ACCELERATION, a, z, z
+    return BRAKE, a, *(np.broadcast_to(np.asarray(b, dtype=np.float64), (K,)).copy()
+                       for b in bounds)
 
 
 def pollard(traj: JointTrajectory, limits, *, direction: str = "both", ks: float = KS,

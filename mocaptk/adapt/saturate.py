@@ -21,46 +21,37 @@ import numpy as np
 
 from ..trajectory import JointTrajectory
 from .guard import MARGIN, guard_bounds
+from .kernels import saturate_frame, saturate_rows
 
 KNEE = math.radians(4.0)  # width of the rounded corner inside each end of the range
 
 
+def knees(lo: np.ndarray, hi: np.ndarray, knee: float = KNEE) -> tuple:
+    """(top, bottom, width) of each joint's knees inside ``[lo, hi]``: the knee shrinks
+    to a quarter of the range for narrow joints."""
+    k = np.minimum(knee, 0.25 * (np.asarray(hi, float) - np.asarray(lo, float)))
+    return (np.ascontiguousarray(hi - k, dtype=np.float64),
+            np.ascontiguousarray(lo + k, dtype=np.float64), np.ascontiguousarray(k))
+
+
 def saturate_array(q: np.ndarray, lo: np.ndarray, hi: np.ndarray, knee: float = KNEE
                    ) -> np.ndarray:
-    """``q`` (..., J) bent smoothly into ``[lo, hi]`` (J,); the knee shrinks to a quarter
-    of the range for narrow joints."""
-    k = np.minimum(knee, 0.25 * (hi - lo))
-    top, bottom = hi - k, lo + k
-    out = np.array(q, dtype=float, copy=True)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        above, below = out > top, out < bottom
-        kk = np.broadcast_to(k, out.shape)
-        tt, bb = np.broadcast_to(top, out.shape), np.broadcast_to(bottom, out.shape)
-        out[above] = tt[above] + kk[above] * np.tanh((out[above] - tt[above]) / kk[above])
-        out[below] = bb[below] - kk[below] * np.tanh((bb[below] - out[below]) / kk[below])
-    return out
+    """``q`` (T, J) bent smoothly into ``[lo, hi]`` (J,) (:func:`.kernels.saturate_frame`
+    on every frame)."""
+    return saturate_rows(np.ascontiguousarray(q, dtype=np.float64), *knees(lo, hi, knee))[0]
 
 
 class FrameSaturation:
-    """:func:`saturate_array` one frame at a time (real time): the knees precomputed, and
-    only the joints past one bent, in plain floats."""
+    """:func:`saturate_array` one frame at a time (real time)."""
 
     def __init__(self, lo: np.ndarray, hi: np.ndarray, knee: float = KNEE):
-        k = np.minimum(knee, 0.25 * (hi - lo))
-        self.top, self.bottom, self.k = hi - k, lo + k, k
+        self.top, self.bottom, self.k = knees(lo, hi, knee)
 
     def __call__(self, q: np.ndarray) -> np.ndarray:
-        """``q`` (J,) bent into the range (a new array when any joint is past a knee)."""
-        past = np.flatnonzero((q > self.top) | (q < self.bottom))
-        if not past.size:
-            return q
-        out = q.copy()
-        for j in past:
-            x, k = float(q[j]), float(self.k[j])
-            if x > self.top[j]:
-                out[j] = self.top[j] + k * math.tanh((x - self.top[j]) / k)
-            else:
-                out[j] = self.bottom[j] - k * math.tanh((self.bottom[j] - x) / k)
+        """``q`` (J,) bent into the range (a new array)."""
+        out = np.empty(q.shape[0])
+        saturate_frame(np.ascontiguousarray(q, dtype=np.float64), self.top, self.bottom,
+                       self.k, out)
         return out
 
 
@@ -70,9 +61,8 @@ def saturate(traj: JointTrajectory, limits, *, knee: float = KNEE,
     margin]`` (see the module). Flags ``saturated`` frames (some joint past a knee)."""
     traj.require_finite("saturation")
     lo, hi = guard_bounds(limits.select(traj.joint_names), margin)
-    out = saturate_array(traj.positions, lo, hi, knee)
-    k = np.minimum(knee, 0.25 * (hi - lo))
-    bent = ((traj.positions > hi - k) | (traj.positions < lo + k)).any(1)
+    out, bent = saturate_rows(np.ascontiguousarray(traj.positions, dtype=np.float64),
+                              *knees(lo, hi, knee))
     flags = dict(traj.flags)
     flags["saturated"] = bent
     return traj.with_stage("saturate", {"knee_deg": math.degrees(knee),

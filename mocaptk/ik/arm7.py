@@ -23,11 +23,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .branch import JUMP_DEG, choose, take
+from .branch import JUMP_DEG, choose, range_costs, take
 from .fill import soft_fill
-from .frames import unit
 from .kernels import arm7 as K
-from .kernels.vec import violation_rows
+from .kernels.vec import root_units, turned
 
 SINGULAR_DEG = 8.0  # below this angle a direction counts as aligned with an axis
 BLEND_DEG = 12.0    # off-line, below this angle an ill-defined angle fades to its neighbours'
@@ -64,7 +63,7 @@ def solve_arm(chain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_D
         flags["singular"] = bits > 0
         changed = np.r_[False, code[1:] != code[:-1]]
     else:
-        q, flags, changed = _solve_offline(w, L, lim, *(unit(v @ R.T) for v in vecs),
+        q, flags, changed = _solve_offline(w, L, lim, *(root_units(R, v) for v in vecs),
                                            s_thr, np.sin(np.radians(max(BLEND_DEG,
                                                                         singular_deg))))
         ok = np.isfinite(q).all(1)
@@ -72,25 +71,20 @@ def solve_arm(chain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_D
     # the input itself turning by more than a branch change's worth in one frame (a
     # marker glitch, or motion too fast for the capture rate): the angles follow it
     turn = np.zeros(q.shape[0], dtype=bool)
-    cos_jump = np.cos(np.radians(JUMP_DEG))
     for v in vecs:
-        v = unit(v)
-        with np.errstate(invalid="ignore"):
-            turn[1:] |= np.einsum("ti,ti->t", v[1:], v[:-1]) < cos_jump
+        turned(v, float(np.cos(np.radians(JUMP_DEG))), turn)
     flags["input_jump"] = turn & np.isfinite(vecs[0]).all(1) & np.isfinite(vecs[1]).all(1)
     return q, flags
 
 
-def _select(c0, c1, lim, k0: int, reach=None):
-    """(chosen (T, k), branch index (T,)) between two candidate solutions (T, k) of the
-    joints from ``k0``: the sequence of least cost plus jumps over all frames
+def _select(c, lim, k0: int, reach=None):
+    """(chosen (T, k), branch index (T,)) between two candidate solutions (T, 2, k) of
+    the joints from ``k0``: the sequence of least cost plus jumps over all frames
     (:func:`.branch.choose`), the cost the range violation plus ``reach`` (T, 2)."""
-    v = np.stack([violation_rows(c0, lim[0], lim[1], k0),
-                  violation_rows(c1, lim[0], lim[1], k0)], 1)
+    cost = range_costs(c, lim[0], lim[1], k0)
     if reach is not None:
-        v = v + reach
-    c = np.stack([c0, c1], 1)
-    idx = choose(c, v)
+        cost += reach
+    idx = choose(c, cost)
     return take(c, idx), idx
 
 
@@ -108,12 +102,12 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
                          s_thr, s_hi, mid[k], neutral[k])
 
     q4s, c_elbow = K.elbow_all(w, L, lim, U, F)
-    q4, b_elbow = _select(q4s[:, :1], q4s[:, 1:], lim, 3)
+    q4, b_elbow = _select(q4s[:, :, None], lim, 3)
     q4 = np.ascontiguousarray(q4[:, 0])
     straight = c_elbow < s_thr
     cands = K.shoulder_all(w, L, lim, U, F, q4)
     q = np.full((T, 7), np.nan)
-    q[:, :3], b_shoulder = _select(cands[:, 0], cands[:, 1], lim, 0,
+    q[:, :3], b_shoulder = _select(cands, lim, 0,
                                    K.shoulder_reach_all(w, L, lim, U, F, q4, cands))
     q[:, 3] = q4
 
@@ -124,7 +118,7 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
         q[:, 2], weak_e = fill(q[:, 2], c_elbow, 2, ~valid)
     if weak_e.any():
         c12 = K.shoulder_given_q3_all(w, L, lim, U, np.ascontiguousarray(q[:, 2]))
-        q12, b12 = _select(c12[:, 0], c12[:, 1], lim, 0)
+        q12, b12 = _select(c12, lim, 0)
         q[weak_e, :2] = q12[weak_e]
         b_shoulder = np.where(weak_e, 2 + b12, b_shoulder)
 
@@ -147,8 +141,7 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
 
     # wrist from the hand vector
     c67, c6, HR = K.wrist_all(w, L, lim, q, H)
-    q[:, 5:7], b_wrist = _select(c67[:, 0], c67[:, 1], lim, 5,
-                                 K.wrist_reach_all(w, L, lim, HR, c67))
+    q[:, 5:7], b_wrist = _select(c67, lim, 5, K.wrist_reach_all(w, L, lim, HR, c67))
     wr_sing = c6 < s_thr
     weak_w = wr_sing
     if (c6 < s_hi).any():

@@ -19,6 +19,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from .kernels.vec import violation
+
 JUMP_WEIGHT = 0.5   # range violation [rad] worth one radian of joint jump
 JUMP_DEG = 30.0     # a jump larger than this between frames is a branch change
 
@@ -27,13 +29,13 @@ JUMP_DEG = 30.0     # a jump larger than this between frames is a branch change
 def _viterbi(cands, cost, weight):  # pragma: no cover - compiled
     """Branch index (T,) minimising the summed ``cost`` (T, B) plus ``weight`` times the
     wrapped L1 jump between consecutive frames' candidates ``cands`` (T, B, k); a NaN in
-    a jump costs nothing."""
+    a jump, or a NaN cost, costs nothing."""
     T, B = cost.shape
     K = cands.shape[2]
     total = np.empty((T, B))
     back = np.zeros((T, B), dtype=np.int64)
     for j in range(B):
-        total[0, j] = cost[0, j]
+        total[0, j] = cost[0, j] if cost[0, j] == cost[0, j] else 0.0
     for t in range(1, T):
         for j in range(B):
             best, arg = np.inf, 0
@@ -41,13 +43,14 @@ def _viterbi(cands, cost, weight):  # pragma: no cover - compiled
                 d = 0.0
                 for k in range(K):
                     x = cands[t, j, k] - cands[t - 1, i, k]
-                    x = abs((x + np.pi) % (2.0 * np.pi) - np.pi)
+                    x += np.pi
+                    x = abs(x - 2.0 * np.pi * np.floor(x / (2.0 * np.pi)) - np.pi)
                     if x == x:  # not NaN
                         d += x
                 c = total[t - 1, i] + weight * d
                 if c < best:
                     best, arg = c, i
-            total[t, j] = best + cost[t, j]
+            total[t, j] = best + (cost[t, j] if cost[t, j] == cost[t, j] else 0.0)
             back[t, j] = arg
     out = np.empty(T, dtype=np.int64)
     best, arg = np.inf, 0
@@ -68,13 +71,24 @@ def choose(cands: np.ndarray, cost: np.ndarray, *, weight: float = JUMP_WEIGHT
     if cost.shape[0] == 0:
         return np.zeros(0, dtype=np.int64)
     return _viterbi(np.ascontiguousarray(cands, dtype=np.float64),
-                    np.nan_to_num(np.ascontiguousarray(cost, dtype=np.float64), nan=0.0),
-                    float(weight))
+                    np.ascontiguousarray(cost, dtype=np.float64), float(weight))
+
+
+@njit(cache=True)
+def range_costs(cands, lo, hi, k0):  # pragma: no cover - compiled
+    """How far each candidate (T, B, k) of joints ``k0`` on lies outside the ranges
+    (:func:`.kernels.vec.violation`): (T, B), NaN where a candidate is."""
+    T, B, k = cands.shape
+    out = np.empty((T, B))
+    for t in range(T):
+        for j in range(B):
+            out[t, j] = violation(cands[t, j], lo, hi, k0, k)
+    return out
 
 
 def take(cands: np.ndarray, idx: np.ndarray) -> np.ndarray:
     """``cands[t, idx[t]]`` for every frame: shape (T, k)."""
-    return np.take_along_axis(cands, idx[:, None, None], axis=1)[:, 0]
+    return cands[np.arange(idx.size), idx]
 
 
 def jump_flags(q: np.ndarray, *, degrees: float = JUMP_DEG) -> np.ndarray:

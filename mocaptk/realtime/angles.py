@@ -67,6 +67,13 @@ class ArmAngles:
         self._col = dict(col)
         self.cols = np.array([[col[n] for n in need] for need in self.need], dtype=np.int64)
 
+    def warm(self) -> None:
+        """Compile (or load) the kernel on a frame of missing markers; no state changes."""
+        x = np.full((int(self.cols.max()) + 1, 3), np.nan)
+        K7.markers_frame(x, self.cols, self.lateral, 0.0, 0.0, self.W, self.Ls, self.lims,
+                         self.Rs, self.prev.copy(), self.has_prev.copy(), self.s_thr,
+                         np.empty(7 * len(self.sides)))
+
     def push(self, x: np.ndarray) -> list:
         out = np.empty(7 * len(self.sides))
         ok = K7.markers_frame(np.ascontiguousarray(x, dtype=np.float64), self.cols,
@@ -119,6 +126,13 @@ class _Arms4:
         self.prev = np.full((2, 4), np.nan)
         self.has_prev = [False, False]
 
+    def warm(self) -> None:
+        """Compile (or load) the kernel on a missing frame; no state changes."""
+        w, L, lim = self.consts[0]
+        nan = (np.nan, np.nan, np.nan)
+        K4.solve_frame(w, L, lim, nan, nan, self.prev[0].copy(), False, self.s_sh, self.s_el,
+                       np.empty(4))
+
     def angles(self, segments) -> list:
         """Both arms' angles from their (upper arm, forearm) body-frame vectors (1, 3)."""
         out = []
@@ -162,6 +176,9 @@ class PepperAngles:
         self.names = tuple(j for joints in self.arms.joints for j in joints) + tuple(
             robot.retarget["head"]["joints"]) + tuple(robot.retarget["hip"]["joints"])
         self.pose = InitialPose(template_frames(rate), pepper.TEMPLATE[self.kind])
+
+    def warm(self) -> None:
+        self.arms.warm()
 
     def _measures(self, x):
         body = pepper.body_points({n: x[i][None] for n, i in self.col.items()}, self.space,
@@ -215,6 +232,11 @@ class NaoAngles:
         # from landmarks HeadPitch is read against the initial pose's nose elevation
         self.pose = InitialPose(template_frames(rate),
                                 ("elev",) if self.space == "world" else ())
+
+    def warm(self) -> None:
+        self.arms.warm()
+        nao.legs(np.zeros((1, 3, 3)), {k + n: np.zeros((1, 3)) for k in "lr"
+                                       for n in ("hip", "kne", "ank", "hee", "toe")}, "l")
 
     def _raw(self, x):
         p = nao.skeleton({n: x[i][None] for n, i in self.col.items()}, self.space)

@@ -25,7 +25,8 @@ import warnings
 import numpy as np
 
 from ..adapt.guard import MARGIN, guard_bounds
-from ..adapt.pollard import KS, brake_terms, pollard_update
+from ..adapt.kernels import pollard_step
+from ..adapt.pollard import KS, limits_mode
 from ..adapt.saturate import KNEE, FrameSaturation
 from ..adapt.scale import cosine_map, table_ranges
 from ..adapt.smooth import MovingAverage
@@ -124,10 +125,7 @@ class RealtimeRetargeter:
         self.theta = None
         self.g_lo, self.g_hi = guard_bounds(self.limits, guard_margin)
         self.saturate = FrameSaturation(self.g_lo, self.g_hi, knee) if saturate else None
-        self.v_lo = -self.vmax
-        self.a_lo = None if self.amax is None else -self.amax
-        self.brake = None if self.amax is None else brake_terms(self.amax, self.g_lo,
-                                                                  self.g_hi)
+        self.mode = limits_mode(self.amax, (self.g_lo, self.g_hi), len(self.names))
         home = home_pose(rob, limits, self.names)
         self.target = home.copy()
         self.tracker = Tracker(home, self.limits, dt=self.dt_out)
@@ -138,6 +136,19 @@ class RealtimeRetargeter:
         self.next_out = None
         self.last_out = -math.inf
         self.velocity = np.zeros(len(self.names))
+        self._warm()
+
+    def _warm(self) -> None:
+        """Compile, or load from the cache, every kernel a frame calls, before the first
+        frame (a cold compile takes seconds; loading, a few hundred milliseconds). No
+        state changes."""
+        self.angles.warm()
+        n = len(self.names)
+        mode, a, qlo, qhi = self.mode
+        pollard_step(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), self.c1, self.c2,
+                     self.vmax, a, qlo, qhi, mode)
+        if self.saturate is not None:
+            self.saturate(np.zeros(n))
 
     # ------------------------------------------------------------ stages
     def adapt(self, q: np.ndarray) -> np.ndarray:
@@ -155,9 +166,9 @@ class RealtimeRetargeter:
             self.theta, self.vF = s.copy(), np.zeros_like(s)
             self.last, self.last2 = s, s
         else:
-            self.theta, self.vF = pollard_update(self.theta, self.vF, self.last, self.last2,
-                                                 self.c1, self.c2, self.v_lo, self.vmax,
-                                                 self.a_lo, self.amax, self.brake)
+            mode, a, qlo, qhi = self.mode
+            pollard_step(self.theta, self.vF, self.last, self.last2, self.c1, self.c2,
+                         self.vmax, a, qlo, qhi, mode)
             self.last2, self.last = self.last, s
         return np.clip(self.theta, self.g_lo, self.g_hi)
 

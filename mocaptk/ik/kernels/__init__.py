@@ -9,16 +9,6 @@ looped over frames off-line, called frame by frame in real time.
 * :mod:`.links`: forward kinematics of link directions (the pose error).
 
 Compiled code is cached on disk (numba's ``cache=True``): beside the package where it
-can write there, else in the user's cache directory, or in ``NUMBA_CACHE_DIR`` when
-set. :func:`warm` compiles (or loads) them all.
+can write there, else in the user's cache directory (``~/.cache/numba`` or the platform's
+own), or in ``NUMBA_CACHE_DIR`` when set. The first run compiles; later runs load.
 """
-
-from __future__ import annotations
-
-
-def warm() -> None:
-    """Compile, or load from the cache, every kernel the real-time step calls, on a
-    small input, so that the first real frame does not pay for it."""
-    from . import warmup
-
-    warmup.run()

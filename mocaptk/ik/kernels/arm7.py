@@ -73,12 +73,12 @@ def consts(chain) -> tuple:
     return w, L, lim, np.ascontiguousarray(chain.thorax_to_root, dtype=np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _mid(lim, k):
     return 0.5 * (lim[0, k] + lim[1, k])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def elbow(w, L, lim, u, f):
     """(the two elbow angles, wrapped near the range's middle; conditioning: |u x f|,
     small for a straight arm) from root-axes unit directions ``u``, ``f``."""
@@ -87,13 +87,13 @@ def elbow(w, L, lim, u, f):
     return wrap(e0, m), wrap(e1, m), norm(cross(u, f))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _triad(a, b):
     n = unit(cross(a, b))
     return a, n, cross(a, n)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _apply(A, B, v):
     """``triad(A) triad(B)^T v`` for triads given by their columns."""
     c0, c1, c2 = dot(B[0], v), dot(B[1], v), dot(B[2], v)
@@ -102,7 +102,7 @@ def _apply(A, B, v):
             A[0][2] * c0 + A[1][2] * c1 + A[2][2] * c2)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder(w, L, lim, u, f, q4):
     """Both (q1, q2, q3) solutions, wrapped near their ranges' middles, given the elbow
     ``q4``: the upper-arm frame taking the robot's upper arm and forearm onto ``u`` and
@@ -113,35 +113,31 @@ def shoulder(w, L, lim, u, f, q4):
     B = _triad(row(L, 0), rotate(row(w, 3), q4, row(L, 1)))
     q1s, q2s, _ = sub2(w0, w1, w2, _apply(A, B, w2))
     target = _apply(A, B, perp)
-    out = np.empty((2, 3))
-    for j in range(2):
-        q1, q2 = q1s[j], q2s[j]
-        q3 = sub1(w2, perp, rotate(w1, -q2, rotate(w0, -q1, target)))[0]
-        out[j, 0], out[j, 1], out[j, 2] = (wrap(q1, _mid(lim, 0)), wrap(q2, _mid(lim, 1)),
-                                           wrap(q3, _mid(lim, 2)))
-    return out
+    m0, m1, m2 = _mid(lim, 0), _mid(lim, 1), _mid(lim, 2)
+    q3a = sub1(w2, perp, rotate(w1, -q2s[0], rotate(w0, -q1s[0], target)))[0]
+    q3b = sub1(w2, perp, rotate(w1, -q2s[1], rotate(w0, -q1s[1], target)))[0]
+    return ((wrap(q1s[0], m0), wrap(q2s[0], m1), wrap(q3a, m2)),
+            (wrap(q1s[1], m0), wrap(q2s[1], m1), wrap(q3b, m2)))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_given_q3(w, L, lim, u, q3):
     """Both (q1, q2) solutions (rows), wrapped, that put the upper arm along ``u`` with
     the humeral rotation ``q3`` given."""
     p = rotate(row(w, 2), q3, row(L, 0))
     q1s, q2s, _ = sub2(row(w, 0), row(w, 1), p, u)
-    out = np.empty((2, 2))
-    for j in range(2):
-        out[j, 0], out[j, 1] = wrap(q1s[j], _mid(lim, 0)), wrap(q2s[j], _mid(lim, 1))
-    return out
+    m0, m1 = _mid(lim, 0), _mid(lim, 1)
+    return ((wrap(q1s[0], m0), wrap(q2s[0], m1)), (wrap(q1s[1], m0), wrap(q2s[1], m1)))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_cond(w, q1, q2):
     """How far the upper-arm axis is from the first shoulder axis (small: q1 undefined)."""
     a3 = rotate(row(w, 0), q1, rotate(row(w, 1), q2, row(w, 2)))
     return norm(cross(row(w, 0), a3))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
     """(q2, q3) with the first shoulder angle ``q1`` given: q2 from the upper arm (with
     q3 as it is), then, unless the arm is ``straight``, q3 from the forearm."""
@@ -154,7 +150,7 @@ def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
     return q2, q3
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def forearm(w, L, lim, q, b):
     """(forearm rotation q5, wrapped; its conditioning) from the wrist bar ``b`` with
     ``q[0:4]`` known."""
@@ -162,40 +158,39 @@ def forearm(w, L, lim, q, b):
     return wrap(q5, _mid(lim, 4)), c5
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrist(w, L, lim, q, h):
     """(both (q6, q7) solutions (rows), wrapped; conditioning of q6; the hand in the
     zero-pose frame of link 5) from the hand ``h`` with ``q[0:5]`` known."""
     hr = chain_back(w, q, 5, h)
     q6s, q7s, c6 = sub2(row(w, 5), row(w, 6), row(L, 3), hr)
-    out = np.empty((2, 2))
-    for j in range(2):
-        out[j, 0], out[j, 1] = wrap(q6s[j], _mid(lim, 5)), wrap(q7s[j], _mid(lim, 6))
-    return out, c6, hr
+    m5, m6 = _mid(lim, 5), _mid(lim, 6)
+    return ((wrap(q6s[0], m5), wrap(q7s[0], m6)), (wrap(q6s[1], m5), wrap(q7s[1], m6))), c6, hr
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrist_given_q6(w, L, lim, hr, q6):
     """q7, wrapped, with q6 given (``hr``: the hand in link 5's zero-pose frame)."""
     return wrap(sub1(row(w, 6), row(L, 3), rotate(row(w, 5), -q6, hr))[0], _mid(lim, 6))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _held(prev, has_prev, k, lim, default):
     """An undefined angle in real time: the last frame's, else ``default``."""
     p = prev[k] if has_prev else NAN
     return wrap(p if math.isfinite(p) else default, _mid(lim, k))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def _pick2(c, lim, k0):
-    """The row of ``c`` (2, n) inside (or least outside) the ranges from joint ``k0``."""
-    n = c.shape[1]
+    """Which of the two solutions ``c`` (each a tuple of n angles) lies inside (or least
+    outside) the ranges from joint ``k0``."""
+    n = len(c[0])
     return 1 if violation(c[1], lim[0], lim[1], k0, n) < violation(
         c[0], lim[0], lim[1], k0, n) else 0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     """One frame, causally: the 7 angles into ``q`` from the thorax-frame directions
     (3-tuples), each subproblem's solution the one inside (or least outside) the
@@ -217,13 +212,13 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     straight = c_el < s_thr
     cands = shoulder(w, L, lim, u, f, q[3])
     bs = _pick2(cands, lim, 0)
-    q[0], q[1], q[2] = cands[bs, 0], cands[bs, 1], cands[bs, 2]
+    q[0], q[1], q[2] = cands[bs]
     if straight:
         bits |= STRAIGHT
         q[2] = _held(prev, has_prev, 2, lim, lim[2, 2])
         c12 = shoulder_given_q3(w, L, lim, u, q[2])
         b12 = _pick2(c12, lim, 0)
-        q[0], q[1] = c12[b12, 0], c12[b12, 1]
+        q[0], q[1] = c12[b12]
         bs = 2 + b12
     if shoulder_cond(w, q[0], q[1]) < s_thr:
         bits |= SHOULDER
@@ -236,7 +231,7 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
         c5 < s_thr or not math.isfinite(q5)) else q5
     c67, c6, hr = wrist(w, L, lim, q, h)
     bw = _pick2(c67, lim, 5)
-    q[5], q[6] = c67[bw, 0], c67[bw, 1]
+    q[5], q[6] = c67[bw]
     if c6 < s_thr:
         bits |= WRIST
         q[5] = _held(prev, has_prev, 5, lim, lim[2, 5])
@@ -244,7 +239,7 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     return bits, be + 2 * bs + 8 * bw
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
     """:func:`solve_frame` over frames (T, 3) each, the angles of every frame with all
     seven finite carried to the next: (q (T, 7), flag bits (T,), branch codes (T,))."""
@@ -267,7 +262,7 @@ def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
 
 
 # ------------------------------------------------------------ off-line: each step over frames
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def elbow_all(w, L, lim, U, F):
     """:func:`elbow` of every frame: (candidates (T, 2), conditioning (T,))."""
     T = U.shape[0]
@@ -277,17 +272,19 @@ def elbow_all(w, L, lim, U, F):
     return out, cond
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_all(w, L, lim, U, F, q4):
     """:func:`shoulder` of every frame: (T, 2, 3)."""
     T = U.shape[0]
     out = np.empty((T, 2, 3))
     for t in range(T):
-        out[t] = shoulder(w, L, lim, row(U, t), row(F, t), q4[t])
+        c = shoulder(w, L, lim, row(U, t), row(F, t), q4[t])
+        for j in range(2):
+            out[t, j, 0], out[t, j, 1], out[t, j, 2] = c[j]
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_reach_all(w, L, lim, U, F, q4, cands):
     """How far [rad] the upper arm and forearm the robot can take are from ``U``, ``F``,
     for each shoulder candidate (T, 2, 3) and the elbow ``q4``, clamped into their
@@ -307,17 +304,19 @@ def shoulder_reach_all(w, L, lim, U, F, q4, cands):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_given_q3_all(w, L, lim, U, q3):
     """:func:`shoulder_given_q3` of every frame: (T, 2, 2)."""
     T = U.shape[0]
     out = np.empty((T, 2, 2))
     for t in range(T):
-        out[t] = shoulder_given_q3(w, L, lim, row(U, t), q3[t])
+        c = shoulder_given_q3(w, L, lim, row(U, t), q3[t])
+        for j in range(2):
+            out[t, j, 0], out[t, j, 1] = c[j]
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_cond_all(w, q):
     T = q.shape[0]
     out = np.empty(T)
@@ -326,7 +325,7 @@ def shoulder_cond_all(w, q):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def shoulder_given_q1_all(w, L, lim, U, F, q, straight, sel):
     """:func:`shoulder_given_q1` at the frames ``sel``: ``q`` (T, 7) updated in place."""
     for t in range(q.shape[0]):
@@ -335,7 +334,7 @@ def shoulder_given_q1_all(w, L, lim, U, F, q, straight, sel):
                                                  q[t, 2], q[t, 3], straight[t])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def forearm_all(w, L, lim, q, B):
     T = q.shape[0]
     out, cond = np.empty(T), np.empty(T)
@@ -344,7 +343,7 @@ def forearm_all(w, L, lim, q, B):
     return out, cond
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrist_all(w, L, lim, q, H):
     """:func:`wrist` of every frame: (candidates (T, 2, 2), conditioning (T,), the hand
     in link 5's frame (T, 3))."""
@@ -352,12 +351,13 @@ def wrist_all(w, L, lim, q, H):
     out, cond, HR = np.empty((T, 2, 2)), np.empty(T), np.empty((T, 3))
     for t in range(T):
         c, cond[t], hr = wrist(w, L, lim, q[t], row(H, t))
-        out[t] = c
+        for j in range(2):
+            out[t, j, 0], out[t, j, 1] = c[j]
         HR[t, 0], HR[t, 1], HR[t, 2] = hr
     return out, cond, HR
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrist_reach_all(w, L, lim, HR, cands):
     """How far [rad] the hand the robot can take is from ``HR``, for each wrist
     candidate (T, 2, 2) clamped into its range: (T, 2), a NaN angle counting 0."""
@@ -372,7 +372,7 @@ def wrist_reach_all(w, L, lim, HR, cands):
     return out
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrist_given_q6_all(w, L, lim, HR, q6):
     T = HR.shape[0]
     out = np.empty(T)
@@ -382,7 +382,7 @@ def wrist_given_q6_all(w, L, lim, HR, q6):
 
 
 # ------------------------------------------------------------ real time: markers in, angles out
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def markers_frame(X, cols, lateral, shoulder_offset, elbow_width, W, Ls, lims, Rs, prev,
                   has_prev, s_thr, out):
     """One frame of markers ``X`` (M, 3) to the angles of ``n`` arms, into ``out``

@@ -25,42 +25,42 @@ NAN = math.nan
 TWO_PI = 2.0 * math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def scale(s, v):
     return (s * v[0], s * v[1], s * v[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def mean2(a, b):
     return (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def norm(v):
     return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def unit(v):
     """``v / |v|``; NaN for a zero or NaN vector."""
     n = norm(v)
@@ -69,18 +69,18 @@ def unit(v):
     return (v[0] / n, v[1] / n, v[2] / n)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def finite(v):
     return math.isfinite(v[0]) and math.isfinite(v[1]) and math.isfinite(v[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def row(a, i):
     """Row ``i`` of an (n, 3) array as a tuple."""
     return (a[i, 0], a[i, 1], a[i, 2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def mat_vec(R, v):
     """``R v`` for a 3x3 array."""
     return (R[0, 0] * v[0] + R[0, 1] * v[1] + R[0, 2] * v[2],
@@ -88,20 +88,20 @@ def mat_vec(R, v):
             R[2, 0] * v[0] + R[2, 1] * v[1] + R[2, 2] * v[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def in_axes(x, y, z, v):
     """``v`` in the frame whose axes (lab) are ``x``, ``y``, ``z``."""
     return (dot(x, v), dot(y, v), dot(z, v))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def plane(w, v):
     """``v`` minus its component along the unit axis ``w``."""
     d = dot(w, v)
     return (v[0] - d * w[0], v[1] - d * w[1], v[2] - d * w[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def rotate(w, a, v):
     """``R(w, a) v``."""
     d = dot(w, v)
@@ -112,13 +112,14 @@ def rotate(w, a, v):
             (v[2] - d * w[2]) * c + d * w[2] + s * k[2])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def wrap(a, centre):
     """``a`` shifted by a multiple of 2 pi to within pi of ``centre``."""
-    return centre + (a - centre + math.pi) % TWO_PI - math.pi
+    x = a - centre + math.pi
+    return centre + (x - TWO_PI * math.floor(x / TWO_PI)) - math.pi
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def clip(x, lo, hi):
     """``x`` clipped into [lo, hi]; NaN stays NaN."""
     if x < lo:
@@ -128,14 +129,14 @@ def clip(x, lo, hi):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def angle_between(a, b):
     """The angle [rad] between two directions of any length (NaN if either is)."""
     c = cross(a, b)
     return math.atan2(norm(c), dot(a, b))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def sub1(w, p, q):
     """(angle of ``R(w, a) p = q`` on the plane normal to ``w``, conditioning: the
     shorter projection's length, near 0 where the angle is undefined)."""
@@ -145,7 +146,7 @@ def sub1(w, p, q):
     return math.atan2(dot(cross(w, a), b), dot(a, b)), cond
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def sub2(w1, w2, p, q):
     """Both solutions of ``R(w1, a1) R(w2, a2) p = q`` (``|p| = |q|``, ``w1 != +-w2``):
     ((a1, a1'), (a2, a2'), conditioning of a1: near 0 where ``q`` lies along ``w1``).
@@ -168,7 +169,7 @@ def sub2(w1, w2, p, q):
     return (a1p, a1m), (a2p, a2m), norm(cross(w1, q))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def sub_angle(w, p, v, target):
     """Both angles ``a`` with ``p . R(w, a) v = target`` (the nearest where out of
     reach), NaN where ``p`` and ``v`` leave the angle undefined."""
@@ -184,7 +185,7 @@ def sub_angle(w, p, v, target):
     return phi + delta, phi - delta
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def violation(q, lo, hi, k0, n):
     """How far angles ``q[0:n]`` lie outside the ranges ``lo[k0:k0+n]``,
     ``hi[k0:k0+n]`` [rad], plus a small pull to each range's middle so that ties go to
@@ -200,7 +201,7 @@ def violation(q, lo, hi, k0, n):
     return out + 1e-3 * mid
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def chain_link(w, k0, q, n, v):
     """``R_k0(q[0]) ... R_{k0+n-1}(q[n-1]) v``: a link-fixed direction carried through
     ``n`` joints (axes ``w[k0:k0+n]``, zero-pose root axes)."""
@@ -209,7 +210,7 @@ def chain_link(w, k0, q, n, v):
     return v
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def chain_back(w, q, n, v):
     """``(R_0(q[0]) ... R_{n-1}(q[n-1]))^T v``: a root-axes direction in the zero-pose
     frame of link ``n``."""
@@ -224,11 +225,21 @@ def tuple3(v) -> tuple:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-@njit(cache=True)
-def violation_rows(c, lo, hi, k0):
-    """:func:`violation` of each row of ``c`` (T, n) (joints ``k0`` on): (T,)."""
-    T, n = c.shape
-    out = np.empty(T)
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def root_units(R, V):
+    """``unit(R v)`` of every row of ``V`` (T, 3): directions in another frame's axes."""
+    T = V.shape[0]
+    out = np.empty((T, 3))
     for t in range(T):
-        out[t] = violation(c[t], lo, hi, k0, n)
+        out[t, 0], out[t, 1], out[t, 2] = unit(mat_vec(R, row(V, t)))
     return out
+
+
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def turned(V, cos_max, out):
+    """``out[t] |= `` the direction ``V[t]`` turned by more than ``acos(cos_max)`` since
+    ``V[t - 1]`` (both finite; any length)."""
+    for t in range(1, V.shape[0]):
+        a, b = unit(row(V, t)), unit(row(V, t - 1))
+        if dot(a, b) < cos_max:
+            out[t] = True
