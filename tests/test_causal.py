@@ -74,14 +74,14 @@ def test_the_whole_frame_path_equals_the_general_one():
 
     class General(CausalFiller):
         def step(self, frame):
-            self._steady = False  # never take the whole-frame path
+            self.state.steady[0] = False  # never take the whole-frame path
             return super().step(frame)
 
     m = gappy_sample()
     fast, slow = CausalFiller(m.labels, m.rate), General(m.labels, m.rate)
     used = 0
     for x in m.positions:
-        used += fast._steady and bool(np.isfinite(x).all())
+        used += bool(fast.state.steady[0]) and bool(np.isfinite(x).all())
         np.testing.assert_array_equal(fast.step(x), slow.step(x))
         np.testing.assert_array_equal(fast.filled, slow.filled)
     assert used > m.n_frames // 3  # the cheap path was taken
