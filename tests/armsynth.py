@@ -15,7 +15,7 @@ elbow axis; a human elbow has no such offset).
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
+from helpers.robots import frames_at
 
 
 def _axis_world(model, data, jid):
@@ -85,10 +85,7 @@ def robot_markers(robot, q_by_joint: dict, *, arms=("left", "right"), shoulder_o
     up, back = R_tr[:, 2], R_tr[:, 1]
     out = {}
     for t in range(T):
-        q = pin.neutral(m)
-        for n, v in q_by_joint.items():
-            q[m.joints[m.getJointId(n)].idx_q] = v[t]
-        pin.framesForwardKinematics(m, d, q)
+        frames_at(m, d, q_by_joint, t)
         S = {}
         for side in ("left", "right"):
             pts = arm_points(robot, m, d, side)

@@ -42,12 +42,12 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
     sh_sing = c1 < s_sh
     if sh_sing.any():
         q[:, 0] = fill(q[:, 0], sh_sing | ~np.isfinite(q[:, 0]), mid[0])
-        arm4.shoulder_given_q0_all(w, L, lim, U, q, sh_sing)
+        arm4.given_first_all(w, L, lim, U, q, sh_sing, False)
     c3, FB = arm4.elbow_all(w, L, lim, q, F)
     el_sing = c3 < s_el
     if el_sing.any():
         q[:, 2] = fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2])
-        arm4.elbow_given_q2_all(w, L, lim, FB, q, el_sing)
+        arm4.given_first_all(w, L, lim, FB, q, el_sing, True)
     bad = ~(np.isfinite(U).all(1) & np.isfinite(F).all(1))
     q[bad] = np.nan
     return q, (sh_sing | el_sing) & ~bad

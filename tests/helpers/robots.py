@@ -13,3 +13,14 @@ def erd(path: str) -> Path:
         if str(f).endswith(path):
             return Path(dist.locate_file(f))
     raise FileNotFoundError(path)
+
+
+def frames_at(model, data, q_by_joint: dict, t: int) -> None:
+    """Pinocchio's frame placements in ``data`` with the joints of ``q_by_joint`` (name ->
+    (T,) angles) at frame ``t`` and every other joint at its neutral."""
+    import pinocchio as pin
+
+    q = pin.neutral(model)
+    for n, v in q_by_joint.items():
+        q[model.joints[model.getJointId(n)].idx_q] = v[t]
+    pin.framesForwardKinematics(model, data, q)

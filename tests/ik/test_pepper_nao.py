@@ -10,6 +10,7 @@ import pandas as pd
 import pinocchio as pin
 import pytest
 from conftest import C3D, MP, SAMPLES
+from helpers.robots import frames_at
 
 from mocaptk.errors import DataError
 from mocaptk.ik.nao import nao_angles
@@ -45,10 +46,7 @@ def world_landmarks(robot, q_by_joint, points):
     labels = landmark_labels()
     pos = np.full((T, len(labels), 3), np.nan)
     for t in range(T):
-        q = pin.neutral(m)
-        for n, v in q_by_joint.items():
-            q[m.joints[m.getJointId(n)].idx_q] = v[t]
-        pin.framesForwardKinematics(m, d, q)
+        frames_at(m, d, q_by_joint, t)
         body = {}
         for name, (frame, off) in points.items():
             M = d.oMf[m.getFrameId(frame, pin.FrameType.BODY)]

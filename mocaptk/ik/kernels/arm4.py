@@ -18,7 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .vec import NAN, finite, rotate, row, sub1, sub2, violation, wrap
+from .vec import NAN, all_finite, finite, rotate, row, sub1, sub2, violation, wrap
 
 
 def consts(axes, upper, fore, lower, upper_limit) -> tuple:
@@ -112,11 +112,15 @@ def shoulder_all(w, L, lim, U):
 
 
 @njit(cache=True)
-def shoulder_given_q0_all(w, L, lim, U, q, sel):
-    """q1 from a given q0 at the frames ``sel`` (``q`` (T, 4) in place)."""
+def given_first_all(w, L, lim, V, q, sel, at_elbow):
+    """The second angle of a pair from its given first at the frames ``sel`` (``q``
+    (T, 4) in place): shoulder roll from the upper arms ``V``, or, ``at_elbow``, elbow
+    roll from the forearms ``V`` in the upper arm's frame (:func:`elbow_all`'s)."""
     for t in range(q.shape[0]):
-        if sel[t]:
-            q[t, 1] = shoulder_given_q0(w, L, lim, row(U, t), q[t, 0])
+        if sel[t] and at_elbow:
+            q[t, 3] = elbow_given_q2(w, L, lim, row(V, t), q[t, 2])
+        elif sel[t]:
+            q[t, 1] = shoulder_given_q0(w, L, lim, row(V, t), q[t, 0])
 
 
 @njit(cache=True)
@@ -132,13 +136,6 @@ def elbow_all(w, L, lim, q, F):
 
 
 @njit(cache=True)
-def elbow_given_q2_all(w, L, lim, FB, q, sel):
-    for t in range(q.shape[0]):
-        if sel[t]:
-            q[t, 3] = elbow_given_q2(w, L, lim, row(FB, t), q[t, 2])
-
-
-@njit(cache=True)
 def solve_causal(w, L, lim, U, F, prev, has_prev, s_sh, s_el):
     """:func:`solve_frame` over frames, the angles of every frame with all four finite
     carried to the next: (q (T, 4), singular (T,))."""
@@ -149,10 +146,7 @@ def solve_causal(w, L, lim, U, F, prev, has_prev, s_sh, s_el):
     have = has_prev
     for t in range(T):
         sing[t] = solve_frame(w, L, lim, row(U, t), row(F, t), last, have, s_sh, s_el, q[t])
-        ok = True
-        for k in range(4):
-            ok = ok and math.isfinite(q[t, k])
-        if ok:
+        if all_finite(q[t]):
             last[:] = q[t]
             have = True
     return q, sing

@@ -37,6 +37,7 @@ from numba import njit
 from .markers import arm, thorax_axes
 from .vec import (
     NAN,
+    all_finite,
     angle_between,
     chain_back,
     chain_link,
@@ -252,10 +253,7 @@ def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
     for t in range(T):
         bits[t], code[t] = solve_frame(w, L, lim, R, row(U, t), row(F, t), row(B, t),
                                        row(H, t), last, have, s_thr, q[t])
-        ok = True
-        for k in range(7):
-            ok = ok and math.isfinite(q[t, k])
-        if ok:
+        if all_finite(q[t]):
             last[:] = q[t]
             have = True
     return q, bits, code
@@ -400,9 +398,7 @@ def markers_frame(X, cols, lateral, shoulder_offset, elbow_width, W, Ls, lims, R
         q = out[7 * a:7 * a + 7]
         solve_frame(W[a], Ls[a], lims[a], Rs[a], d[0], d[1], d[2], d[3], prev[a],
                     has_prev[a], s_thr, q)
-        ok = True
-        for k in range(7):
-            ok = ok and math.isfinite(q[k])
+        ok = all_finite(q)
         if ok:
             prev[a, :] = q
             has_prev[a] = True
