@@ -6,12 +6,17 @@ The library is a set of pure functions over two data types, :class:`Markers` and
 
 import logging
 
+__version__ = "0.1.0"
+
+# before any kernel is defined: where the compiled kernels are cached
+from .kernel_cache import configure as _configure_kernel_cache  # noqa: E402
+
+_configure_kernel_cache(__version__)
+
 from .errors import (ConfigError, DataError, FormatError, MocaptkError, MocaptkWarning,
                      OutputExistsError, SameFileError, UnsupportedFormatError)
 from .markers import Analog, Event, Markers, PointChannels
 from .trajectory import JointTrajectory
-
-__version__ = "0.1.0"
 
 logging.getLogger(__name__).addHandler(logging.NullHandler())
 

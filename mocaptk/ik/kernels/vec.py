@@ -75,6 +75,15 @@ def finite(v):
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def all_finite(a):
+    """Whether every entry of the 1-D array ``a`` is finite."""
+    for k in range(a.shape[0]):
+        if not math.isfinite(a[k]):
+            return False
+    return True
+
+
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def row(a, i):
     """Row ``i`` of an (n, 3) array as a tuple."""
     return (a[i, 0], a[i, 1], a[i, 2])
@@ -116,7 +125,12 @@ def rotate(w, a, v):
 def wrap(a, centre):
     """``a`` shifted by a multiple of 2 pi to within pi of ``centre``."""
     x = a - centre + math.pi
-    return centre + (x - TWO_PI * math.floor(x / TWO_PI)) - math.pi
+    r = x - TWO_PI * math.floor(x / TWO_PI)
+    if r >= TWO_PI:  # the floor's quotient rounded down at a multiple of 2 pi
+        r -= TWO_PI
+    elif r < 0.0:
+        r += TWO_PI
+    return centre + r - math.pi
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
