@@ -135,3 +135,47 @@ def test_parquet_frames_before_first_frame_are_refused_not_wrapped(tmp_path):
     rewrite(path, t.set_column(t.column_names.index("frame"), "frame", pa.array(frame)))
     with pytest.raises(FormatError, match="m.parquet: frame .* comes before first_frame"):
         read_markers(path)
+
+
+# what the fuzzer found once the readers no longer turned every TypeError, KeyError and
+# IndexError (bugs included) into "malformed file": each is now refused by a named check
+@pytest.mark.parametrize("landmark, why", [
+    ({"x": {"a": 1}, "y": 0.2}, "a landmark coordinate is a JSON dict"),
+    (7, "a landmark is a JSON int"),
+    ([0.1, [0.2], 0.3], "a landmark coordinate is a JSON list"),
+])
+def test_landmarks_of_the_wrong_json_type_are_refused(tmp_path, landmark, why):
+    doc = frames_json()
+    doc["frames"][2] = [list(p) for p in doc["frames"][2]]
+    doc["frames"][2][5] = landmark
+    with pytest.raises(FormatError, match=f"mp.json: {why}"):
+        read_markers(write(tmp_path, "mp.json", doc))
+
+
+@pytest.mark.parametrize("key, value, why", [
+    ("provenance", 3.5, "'provenance' is a JSON float"),
+    ("labels", ["LASI", 4], "'labels' must be a list of names"),
+    ("events", [["Foot Strike", "Left"]], "events must be"),
+])
+def test_parquet_metadata_of_the_wrong_type_is_refused(tmp_path, key, value, why):
+    import pyarrow.parquet as pq
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", MocaptkWarning)
+        m = read_markers(C3D / "btk_shd01.c3d")
+    path = write_markers(m, tmp_path / "m.parquet")
+    table = pq.read_table(path)
+    meta = json.loads(table.schema.metadata[b"mocaptk"])
+    meta[key] = value
+    bad = tmp_path / "bad.parquet"
+    pq.write_table(table.replace_schema_metadata({b"mocaptk": json.dumps(meta)}), bad)
+    with pytest.raises(FormatError, match=f"bad.parquet: the mocaptk metadata.*{why}"):
+        read_markers(bad)
+
+
+def test_a_parameter_cut_at_its_header_is_refused(tmp_path):
+    data = (C3D / "c3dorg_Eb015pi_intel_int.c3d").read_bytes()
+    path = tmp_path / "cut.c3d"
+    path.write_bytes(data[:3294])
+    with pytest.raises(FormatError, match="cut.c3d: "):
+        read_markers(path)

@@ -178,7 +178,7 @@ def _read(path: Path, fmt: str, *, space, fps, image_size, mirror, units):
     except OverflowError as exc:
         raise FormatError(f"malformed {fmt} file: a number out of range ({exc})",
                           path=path) from None
-    except (ValueError, KeyError, IndexError, TypeError) as exc:
+    except ValueError as exc:  # a number or a field that does not parse
         raise FormatError(f"malformed {fmt} file: {exc}", path=path) from None
 
 

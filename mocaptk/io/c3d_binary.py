@@ -106,6 +106,8 @@ def _parse_parameters(data: bytes, start: int, dec: _Decoder, path) -> dict:
         offset = int(dec.ints(data[p : p + 2], "i2")[0])
         next_pos = p + offset
         p += 2
+        if p + (1 if gid < 0 else 2) > end:
+            raise FormatError("parameter section is truncated", path=path)
         if gid < 0:
             dlen = data[p]
             groups[-gid] = name

@@ -49,12 +49,25 @@ class _Frames:
     unit_note: str = ""
 
 
+def _coord(v, path) -> float:
+    """A landmark coordinate: a JSON number (None or absent: missing)."""
+    if v is None:
+        return np.nan
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise FormatError(f"a landmark coordinate is a JSON {type(v).__name__}, not a number",
+                          path=path)
+    return float(v)
+
+
 def _lm_array(items, path) -> np.ndarray | None:
     """33 landmarks (dicts or [x, y, z(, v)] lists) -> (33, 4) array; None for no detection."""
     if items is None:
         return None
     if isinstance(items, dict) and "landmark" in items:
         items = items["landmark"]
+    if not isinstance(items, (list, tuple)):
+        raise FormatError(f"a frame's landmarks are a JSON {type(items).__name__}, not a list",
+                          path=path)
     if len(items) == 0:
         return None
     if len(items) != N_LANDMARKS:
@@ -62,13 +75,13 @@ def _lm_array(items, path) -> np.ndarray | None:
     out = np.full((N_LANDMARKS, 4), np.nan)
     for i, lm in enumerate(items):
         if isinstance(lm, dict):
-            out[i, 0] = lm.get("x", np.nan)
-            out[i, 1] = lm.get("y", np.nan)
-            out[i, 2] = lm.get("z", np.nan)
-            out[i, 3] = lm.get("visibility", np.nan)
+            vals = [lm.get(k) for k in ("x", "y", "z", "visibility")]
+        elif isinstance(lm, (list, tuple)):
+            vals = list(lm[:4]) + [None] * (4 - len(lm[:4]))
         else:
-            vals = list(lm) + [np.nan] * (4 - len(lm))
-            out[i] = [np.nan if v is None else v for v in vals[:4]]
+            raise FormatError(f"a landmark is a JSON {type(lm).__name__}, not an object or a "
+                              "list", path=path)
+        out[i] = [_coord(v, path) for v in vals]
     return out
 
 
@@ -82,8 +95,11 @@ def _is_lm_list(x) -> bool:
 
 
 def _first_person(v):
-    """Tasks results nest persons: [[33 dicts]]; take the first person, or None."""
-    if v is None or len(v) == 0:
+    """Tasks results nest persons: [[33 dicts]]; take the first person, or None (anything
+    but a list is left to :func:`_lm_array` to refuse)."""
+    if not isinstance(v, list):
+        return v
+    if len(v) == 0:
         return None
     if _is_lm_dict(v[0]) or (isinstance(v[0], list) and len(v) == N_LANDMARKS
                              and not isinstance(v[0][0], (list, dict))):
@@ -298,6 +314,8 @@ def _parse_openpose_dir(folder: Path) -> _Frames:
 def _guess_space(frames: list) -> str:
     """World landmarks are hip-centred (hip midpoint at the origin); image ones are not."""
     present = [f for f in frames if f is not None]
+    if not present:  # no detection at all: nothing to tell them apart by
+        return "world"
     hips = np.array([(f[23, :3] + f[24, :3]) / 2 for f in present[:200]])
     centred = np.nanmedian(np.linalg.norm(hips[:, :2], axis=1)) < 0.05
     return "world" if centred else "image"

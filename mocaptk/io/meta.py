@@ -6,6 +6,7 @@ import json
 
 import numpy as np
 
+from ..errors import FormatError
 from ..markers import Event, Markers
 
 KEY = "mocaptk"
@@ -30,9 +31,43 @@ def markers_meta(m: Markers) -> dict:
     }
 
 
+#: the type each key of mocaptk's metadata must have
+SCHEMA = {"kind": str, "labels": list, "joint_names": list, "rate": (int, float),
+          "first_frame": int, "units": str, "subject": str, "space": str, "events": list,
+          "fill_methods": dict, "source": str, "layout": str, "format": str,
+          "provenance": dict, "robot": str}
+
+
+def loads(text, path) -> dict:
+    """mocaptk's metadata from its JSON text, every known key checked against
+    :data:`SCHEMA` (names lists of strings, events lists of [label, context, time]):
+    a FormatError naming the file and the key otherwise."""
+    try:
+        meta = json.loads(text)
+    except (ValueError, RecursionError):
+        raise FormatError("the mocaptk metadata is not valid JSON", path=path) from None
+    if not isinstance(meta, dict):
+        raise FormatError(f"the mocaptk metadata is a JSON {type(meta).__name__}, not an "
+                          "object", path=path)
+    for key, kind in SCHEMA.items():
+        v = meta.get(key)
+        if v is not None and (not isinstance(v, kind) or isinstance(v, bool)):
+            raise FormatError(f"the mocaptk metadata's {key!r} is a JSON "
+                              f"{type(v).__name__}", path=path)
+    for key in ("labels", "joint_names"):
+        if not all(isinstance(x, str) for x in meta.get(key) or []):
+            raise FormatError(f"the mocaptk metadata's {key!r} must be a list of names",
+                              path=path)
+    for e in meta.get("events") or []:
+        if not (isinstance(e, list) and len(e) == 3 and isinstance(e[2], (int, float))):
+            raise FormatError("the mocaptk metadata's events must be [label, context, time]",
+                              path=path)
+    return meta
+
+
 def events_from(meta: dict) -> tuple[Event, ...]:
     """Events back from ``markers_meta``'s list form."""
-    return tuple(Event(str(a), str(b), float(c)) for a, b, c in meta.get("events", []))
+    return tuple(Event(str(a), str(b), float(c)) for a, b, c in meta.get("events") or [])
 
 
 def dumps(meta: dict) -> str:

@@ -13,7 +13,6 @@ in CSV (``pandas.read_csv(path, comment="#")`` skips it).
 
 from __future__ import annotations
 
-import json
 import re
 from pathlib import Path
 
@@ -68,14 +67,7 @@ def _parquet_meta(path: Path) -> dict:
     raw = md.get(metamod.KEY.encode())
     if not raw:
         return {}
-    try:
-        meta = json.loads(raw)
-    except (ValueError, RecursionError):
-        raise FormatError("the mocaptk metadata is not valid JSON", path=path) from None
-    if not isinstance(meta, dict):
-        raise FormatError(f"the mocaptk metadata is a JSON {type(meta).__name__}, not an "
-                          "object", path=path)
-    return meta
+    return metamod.loads(raw, path)
 
 
 def _table(path: Path):
@@ -110,6 +102,9 @@ def _read_markers_parquet(path: Path, meta: dict) -> Markers:
     if not isinstance(labels, list) or not all(isinstance(x, str) for x in labels):
         raise FormatError("the mocaptk metadata has no list of marker labels", path=path)
     M = len(labels)
+    missing = [c for c in ("frame", "marker", "x", "y", "z", "time") if c not in t.column_names]
+    if missing:
+        raise FormatError(f"marker table lacks columns: {', '.join(missing)}", path=path)
     frame = t.column("frame").to_numpy()
     if frame.dtype.kind == "f" and not np.isfinite(frame).all():
         raise FormatError("the frame column holds non-finite numbers", path=path)
@@ -122,12 +117,16 @@ def _read_markers_parquet(path: Path, meta: dict) -> Markers:
     T = frame_span(first, int(frame.max()), -(-frame.size // max(M, 1)), "frame numbers",
                    path) if frame.size else 0
     marker = t.column("marker").combine_chunks()
+    pos_of = {s: i for i, s in enumerate(labels)}
+    names = marker.dictionary.to_pylist() if hasattr(marker, "dictionary") else marker.to_pylist()
+    unknown = sorted({str(n) for n in names if n not in pos_of})
+    if unknown:
+        raise FormatError(f"marker column names {', '.join(unknown[:5])}, not among the "
+                          "metadata's labels", path=path)
     if hasattr(marker, "dictionary"):
-        lookup = np.array([labels.index(s) for s in marker.dictionary.to_pylist()])
-        mi = lookup[marker.indices.to_numpy()]
+        mi = np.array([pos_of[n] for n in names], dtype=np.int64)[marker.indices.to_numpy()]
     else:
-        pos_of = {s: i for i, s in enumerate(labels)}
-        mi = np.array([pos_of[s] for s in marker.to_pylist()])
+        mi = np.array([pos_of[n] for n in names], dtype=np.int64)
     fi = frame - first
     pos = np.full((T, M, 3), np.nan)
     for k, c in enumerate("xyz"):
@@ -197,10 +196,7 @@ def read_csv_table(path: str | Path, *, units: str | None = None, rate: float | 
         first = f.readline()
     meta = {}
     if first.startswith(CSV_PREFIX):
-        try:
-            meta = json.loads(first[len(CSV_PREFIX):])
-        except json.JSONDecodeError:
-            raise FormatError("corrupted mocaptk metadata line", path=path) from None
+        meta = metamod.loads(first[len(CSV_PREFIX):], path)
     try:
         df = pd.read_csv(path, comment="#" if meta else None, skiprows=1 if meta else 0)
     except Exception as exc:
@@ -219,7 +215,7 @@ def _markers_from_wide(df, meta: dict, path: Path, *, units, rate) -> Markers:
             groups.setdefault(m.group(1), {})[m.group(2).lower()] = c
     labels = [g for g, d in groups.items() if set(d) == {"x", "y", "z"}]
     if meta.get("labels"):
-        labels = [s for s in meta["labels"] if s in groups]
+        labels = [s for s in meta["labels"] if set(groups.get(s, ())) >= {"x", "y", "z"}]
     if not labels:
         raise FormatError("CSV of no known layout: no {name}_x/_y/_z marker columns, not a "
                           "Vicon, TRC or MediaPipe file", path=path)
@@ -309,7 +305,9 @@ def write_trajectory_csv(traj: JointTrajectory, path: str | Path) -> None:
 
 
 def _trajectory_from_columns(df, meta: dict, path: Path) -> JointTrajectory:
-    names = meta["joint_names"]
+    names = meta.get("joint_names")
+    if not names:
+        raise FormatError("the mocaptk metadata names no joints", path=path)
     missing = [n for n in ["time", *names] if n not in df.columns]
     if missing:
         raise FormatError(f"trajectory table lacks columns: {', '.join(missing)}", path=path)
@@ -324,5 +322,5 @@ def _trajectory_from_columns(df, meta: dict, path: Path) -> JointTrajectory:
         time=df["time"].to_numpy(dtype=np.float64), robot=meta.get("robot", ""),
         velocities=block("vel"), accelerations=block("acc"),
         source_time=df["source_time"].to_numpy(dtype=np.float64) if "source_time" in df else None,
-        flags=flags, provenance={**meta.get("provenance", {}), "read_from": str(path)},
+        flags=flags, provenance={**(meta.get("provenance") or {}), "read_from": str(path)},
     )

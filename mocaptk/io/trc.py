@@ -8,12 +8,12 @@ first line, which OpenSim ignores.
 
 from __future__ import annotations
 
-import json
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..errors import FormatError
+from ..errors import FormatError, MocaptkWarning
 from ..markers import Markers
 from . import meta as metamod
 from .checks import integer
@@ -53,10 +53,10 @@ def read_trc(path: str | Path) -> Markers:
     meta = {}
     if f" {metamod.KEY}=" in lines[0]:
         try:
-            meta = json.loads(lines[0].split(f" {metamod.KEY}=", 1)[1])
-        except (json.JSONDecodeError, RecursionError):
-            meta = {}
-        if not isinstance(meta, dict):
+            meta = metamod.loads(lines[0].split(f" {metamod.KEY}=", 1)[1], path)
+        except FormatError as exc:  # the extra is optional in a TRC: read without it
+            warnings.warn(f"{path}: {exc.message}; read without it", MocaptkWarning,
+                          stacklevel=3)
             meta = {}
     keys = lines[1].split("\t")
     vals = lines[2].split("\t")
@@ -73,9 +73,6 @@ def read_trc(path: str | Path) -> Markers:
     if n_markers <= 0 or len(names) > n_markers:
         if n_markers <= 0 and not names:
             raise FormatError("TRC file without markers (NumMarkers 0, no names)", path=path)
-        import warnings
-
-        from ..errors import MocaptkWarning
 
         note = (f"the header's NumMarkers {n_markers} disagrees with the {len(names)} "
                 f"marker names; read {len(names)}")
