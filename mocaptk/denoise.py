@@ -32,9 +32,8 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
     the others as they were."""
     rate = float(markers.rate)
     if not 0 < cutoff < rate / 2:
-        raise MocaptkError(f"{(markers.source or 'the markers')}: marker "
-                           f"cut-off {cutoff} Hz must lie between 0 and half the rate "
-                           f"({rate / 2:.1f} Hz)")
+        raise MocaptkError(f"marker cut-off {cutoff} Hz must lie between 0 and half the "
+                           f"rate ({rate / 2:.1f} Hz)", path=markers.source or None)
     sos = signal.butter(order, cutoff, fs=rate, output="sos")
     pad = 3 * (2 * len(sos) + 1)
     cols = np.arange(markers.n_markers) if columns is None else np.asarray(sorted(columns),

@@ -53,10 +53,10 @@ def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     finite differences, and the cubic Hermite between samples). Returns the margins."""
     lim = limits.select(traj.joint_names)
     q, t = traj.positions, traj.time
-    src = traj.source or "the trajectory"
+    src = traj.source or None
     if not np.isfinite(q).all():
         i = int(np.argwhere(~np.isfinite(q))[0, 0])
-        raise LimitsError(f"{src}: the final trajectory has NaN at t = {t[i]:.3f} s")
+        raise LimitsError(f"the final trajectory has NaN at t = {t[i]:.3f} s", path=src)
     v = traj.velocities if traj.velocities is not None else np.gradient(q, t, axis=0)
     qd, vd, td = q, v, t
     if dense > 1 and len(t) > 1:
@@ -68,15 +68,15 @@ def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:
     below, above = qd < lim.lower - POSITION_TOL, qd > lim.upper + POSITION_TOL
     if below.any() or above.any():
         i, j = np.argwhere(below | above)[0]
-        raise LimitsError(f"{src}: {traj.joint_names[j]} at {np.degrees(qd[i, j]):.3f} deg "
+        raise LimitsError(f"{traj.joint_names[j]} at {np.degrees(qd[i, j]):.3f} deg "
                           f"leaves its range [{np.degrees(lim.lower[j]):.2f}, "
-                          f"{np.degrees(lim.upper[j]):.2f}] at t = {td[i]:.3f} s")
+                          f"{np.degrees(lim.upper[j]):.2f}] at t = {td[i]:.3f} s", path=src)
     ratio = np.abs(vd) / lim.velocity
     if ratio.max() > 1 + VELOCITY_TOL:
         i, j = np.unravel_index(np.argmax(ratio), ratio.shape)
-        raise LimitsError(f"{src}: {traj.joint_names[j]} moves at {np.degrees(abs(vd[i, j])):.1f} "
+        raise LimitsError(f"{traj.joint_names[j]} moves at {np.degrees(abs(vd[i, j])):.1f} "
                           f"deg/s, over its limit {np.degrees(lim.velocity[j]):.1f} deg/s, at "
-                          f"t = {td[i]:.3f} s")
+                          f"t = {td[i]:.3f} s", path=src)
     return {"peak_velocity_share": float(ratio.max()),
             "closest_to_range_deg": float(np.degrees(np.min(np.minimum(qd - lim.lower,
                                                                          lim.upper - qd))))}

@@ -84,8 +84,8 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
     column = {s.upper(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n.upper() not in column]
     if missing:
-        raise DataError(f"{markers.source or 'the markers'}: NAO's angles need "
-                        f"{', '.join(missing)}")
+        raise DataError(f"NAO's angles need {', '.join(missing)}",
+                        path=markers.source or None)
     raw = {n: markers.positions[:, column[n.upper()]] for n in names}
     return skeleton(raw, markers.space), ("world" if markers.space == "world" else "markers")
 

@@ -62,8 +62,8 @@ def _landmarks(markers: Markers, names):
     column = {s.lower(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n not in column]
     if missing:
-        src = markers.source or "the landmarks"
-        raise DataError(f"{src}: Pepper's angles need landmarks {', '.join(missing)}")
+        raise DataError(f"Pepper's angles need landmarks {', '.join(missing)}",
+                        path=markers.source or None)
     return {n: markers.positions[:, column[n]] for n in names}
 
 
@@ -160,9 +160,9 @@ def body_points(p: dict, space: str, image_size=None, source: str = "") -> dict:
     scale = np.array([1.0, 1.0, 0.0])
     if space == "image":
         if image_size is None:
-            raise DataError(f"{source or 'the landmarks'}: image landmarks are normalised "
-                            "by the image's width and height; give image_size "
-                            "(--image-size W H) to make them pixels")
+            raise DataError("image landmarks are normalised by the image's width and "
+                            "height; give image_size (--image-size W H) to make them pixels",
+                            path=source or None)
         scale[:2] = image_size[:2]
     return {k: (v * scale) @ WORLD_TO_BODY.T for k, v in p.items()}
 

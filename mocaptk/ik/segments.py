@@ -33,9 +33,8 @@ def pick(markers: Markers, names, *, markerset: str = "plugin_gait_upper") -> di
     aliases). Raises a DataError naming the source and the missing labels."""
     cols, missing = marker_columns(markers.labels, names, markerset=markerset)
     if missing:
-        src = markers.source or "the markers"
-        raise DataError(f"{src}: joint angles need markers {', '.join(missing)}, which are "
-                        f"not among {', '.join(markers.labels)}")
+        raise DataError(f"joint angles need markers {', '.join(missing)}, which are not "
+                        f"among {', '.join(markers.labels)}", path=markers.source or None)
     return {n: markers.positions[:, i, :] for n, i in cols.items()}
 
 

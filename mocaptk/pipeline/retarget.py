@@ -60,8 +60,8 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
     (with a warning saying how many frames)."""
     ok = np.isfinite(traj.positions).all(1)
     if not ok.any():
-        raise MocaptkError(f"{(traj.source or 'the recording')}: no frame has "
-                           "every marker the IK needs")
+        raise MocaptkError("no frame has every marker the IK needs",
+                           path=traj.source or None)
     a, b = np.flatnonzero(ok)[[0, -1]]
     traj = traj.slice(slice(a, b + 1))
     ok = ok[a:b + 1]

@@ -26,8 +26,8 @@ def urdf_arm(robot: Robot, *, base: str, tip: str, side: str = "left",
     frames = {f.name for f in m.frames if f.type == pin.FrameType.BODY}
     for link in (base, tip):
         if link not in frames:
-            raise MocaptkError(f"{robot.urdf}: no link {link!r}; links are: "
-                               f"{', '.join(sorted(frames))}")
+            raise MocaptkError(f"no link {link!r}; links are: "
+                               f"{', '.join(sorted(frames))}", path=robot.urdf)
     body = pin.FrameType.BODY
     jid = m.frames[m.getFrameId(tip, body)].parentJoint
     stop = m.frames[m.getFrameId(base, body)].parentJoint
@@ -36,11 +36,11 @@ def urdf_arm(robot: Robot, *, base: str, tip: str, side: str = "left",
         chain.append(m.names[jid])
         jid = m.parents[jid]
     if jid != stop:
-        raise MocaptkError(f"{robot.urdf}: link {tip!r} does not hang below {base!r}")
+        raise MocaptkError(f"link {tip!r} does not hang below {base!r}", path=robot.urdf)
     chain = [j for j in chain[::-1] if j in robot.joint_names]
     if len(chain) != 7:
-        raise MocaptkError(f"{robot.urdf}: {len(chain)} joints between {base!r} and {tip!r} "
-                           f"({', '.join(chain)}); the arm solvers need 7")
+        raise MocaptkError(f"{len(chain)} joints between {base!r} and {tip!r} "
+                           f"({', '.join(chain)}); the arm solvers need 7", path=robot.urdf)
     retarget = {"thorax": {"axes": dict(thorax_axes or REP103)},
                 "arms": {side: {"joints": chain, "hand": tip,
                                 "bar": {"axis": chain[5], "sign": 1}}}}
@@ -52,7 +52,7 @@ def one_arm(robot: Robot, base: str | None, tip: str | None, arm: str = "both"):
     its 7 joints from ``base`` to ``tip``, driven by the ``arm`` side's markers (``both``:
     the left). Returns (the robot, the side)."""
     if not (base and tip):
-        raise MocaptkError(f"{robot.urdf}: a URDF arm needs its base and tip links "
-                           "(--base LINK --tip LINK)")
+        raise MocaptkError("a URDF arm needs its base and tip links "
+                           "(--base LINK --tip LINK)", path=robot.urdf)
     side = "left" if arm == "both" else arm
     return urdf_arm(robot, base=base, tip=tip, side=side), side

@@ -83,7 +83,7 @@ class Robot:
         try:
             return pin.buildModelFromUrdf(str(self.urdf))
         except Exception as exc:  # noqa: BLE001 - Pinocchio raises many C++ error types
-            raise MocaptkError(f"{self.urdf}: Pinocchio cannot read it: {exc}") from None
+            raise MocaptkError(f"Pinocchio cannot read it: {exc}", path=self.urdf) from None
 
     def reduced_model(self, joints, q_locked: dict | None = None):
         """Pinocchio model with only ``joints`` free (in that order); every other joint is
@@ -133,7 +133,7 @@ def _urdf_limits(urdf_path: Path):
         u = yourdfpy.URDF.load(str(urdf_path), load_meshes=False, build_scene_graph=False,
                                build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as exc:  # noqa: BLE001 - lxml, yourdfpy and OS errors alike
-        raise MocaptkError(f"{urdf_path}: not a readable URDF: {exc}") from None
+        raise MocaptkError(f"not a readable URDF: {exc}", path=urdf_path) from None
     names, pos, vel = [], {}, {}
     for j in u.robot.joints:
         if j.type not in ("revolute", "continuous", "prismatic") or j.mimic is not None:
@@ -169,7 +169,7 @@ def load_robot(name_or_path: str) -> Robot:
     path = Path(key)
     if path.suffix.lower() == ".urdf":
         if not path.is_file():
-            raise MocaptkError(f"{path}: no such URDF file")
+            raise MocaptkError("no such URDF file", path=path)
         robot_name, names, table = _urdf_limits(path)
         return Robot(robot_name or path.stem, path.resolve(), names, {}, table)
     folder = path if path.is_dir() else data_dir("robots") / key.lower()
@@ -179,7 +179,7 @@ def load_robot(name_or_path: str) -> Robot:
     desc = _toml(folder / "model.toml")
     urdf = folder / f"{desc['name']}.urdf"
     if not urdf.is_file():
-        raise MocaptkError(f"{urdf}: missing (write it with mocaptk.robot.describe)")
+        raise MocaptkError("missing (write it with mocaptk.robot.describe)", path=urdf)
     _, names, _ = _urdf_limits(urdf)
     table = _toml(folder / "limits.toml")
     retarget = _toml(folder / "retarget.toml") if (folder / "retarget.toml").is_file() else {}

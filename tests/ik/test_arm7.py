@@ -257,3 +257,17 @@ def test_any_urdf_arm_numerical_round_trip():
     # an arm whose wrist bar lies along the forearm axis does not
     bad = dataclasses.replace(chain, bar=chain.axes[4])
     assert "wrist bar and forearm axis" in pattern_problems(bad)[0]
+
+
+def test_errors_about_a_file_carry_it_in_path(tmp_path):
+    from mocaptk.robot import load_robot as load
+
+    m = Markers(np.zeros((3, 1, 3)), ("LSHO",), 100.0,
+                provenance={"source": str(tmp_path / "trial.c3d")})
+    with pytest.raises(DataError) as err:
+        arm_angles(m, ICUB)
+    assert err.value.path == str(tmp_path / "trial.c3d")
+    assert str(err.value).startswith(f"{tmp_path / 'trial.c3d'}: joint angles need markers")
+    with pytest.raises(MocaptkError) as err:
+        load(tmp_path / "nowhere.urdf")
+    assert err.value.path == str(tmp_path / "nowhere.urdf")
