@@ -10,6 +10,7 @@ from pathlib import Path
 from ..io import output_format, write_markers
 from ..io.atomic import atomic_path
 from ..rebuild import METHODS, rebuild
+from .options import add_rerun_options, read_recording
 
 HELP = "fill marker gaps (spline, rigid, low-rank, combined) and write the cleaned file"
 
@@ -40,14 +41,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="output format instead of the extension's: c3d, trc, csv, parquet")
     p.add_argument("--units", help="length unit written to C3D/TRC (default: the source's)")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
-    from .main import add_rerun_options
-
     add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
-    from .main import read_recording
-
     output_format(args.output, args.to_fmt)  # fail before the work
     data, rrd, spawn = read_recording(args, "clean", outputs=[args.output, args.report])
     none = ("none", "None", "")

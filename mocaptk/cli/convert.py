@@ -7,6 +7,7 @@ import sys
 
 from ..io import output_format, read, write_markers, write_trajectory
 from ..markers import Markers
+from .options import reader_kwargs
 
 HELP = "convert between C3D, TRC, CSV, Parquet (and read MediaPipe, Vicon CSV)"
 
@@ -21,8 +22,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .main import reader_kwargs
-
     output_format(args.output, args.to_fmt)  # fail before reading a large input
     data = read(args.input, **reader_kwargs(args))
     if isinstance(data, Markers):

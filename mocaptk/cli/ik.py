@@ -8,16 +8,9 @@ import sys
 import numpy as np
 
 from ..io import output_format, write_trajectory
+from .options import add_input_robot_output, add_rerun_options, read_recording
 
 HELP = "joint angles of a robot (icub, pepper, nao or a URDF arm) from markers or landmarks"
-
-
-def add_input_robot_output(p: argparse.ArgumentParser, output_help: str) -> None:
-    """The arguments every robot command starts with: input, --robot, -o."""
-    p.add_argument("input", help="marker or landmark file (C3D, TRC, CSV, Parquet, MediaPipe)")
-    p.add_argument("--robot", default="icub", metavar="icub|pepper|nao|PATH",
-                   help="a built-in robot, a robot folder or a URDF file (default icub)")
-    p.add_argument("-o", "--output", required=True, help=output_help)
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
@@ -42,15 +35,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="position-limit profile for the out-of-range flags (mocaptk robots "
                         "NAME lists them)")
     p.add_argument("--force", action="store_true", help="overwrite an existing output")
-    from .main import add_rerun_options
-
     add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..ik import joint_angles
-    from .main import read_recording
-
     output_format(args.output, None)
     data, rrd, spawn = read_recording(args, "ik", outputs=[args.output])
     traj = joint_angles(data, args.robot, arm=args.arm, solver=args.solver,

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 
-
 from ..gaps import longest_gaps
 from ..io import read
 from ..markers import Markers
+from .options import reader_kwargs
 
 HELP = "show format, rate, markers, gaps and events of a file"
 
@@ -59,8 +59,6 @@ def _trajectory_summary(t, path) -> dict:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .main import reader_kwargs
-
     data = read(args.file, **reader_kwargs(args))
     if not isinstance(data, Markers):
         s = _trajectory_summary(data, args.file)

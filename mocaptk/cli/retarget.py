@@ -9,14 +9,13 @@ import sys
 from pathlib import Path
 
 from ..io.atomic import atomic_path
+from .options import add_input_robot_output, add_rerun_options, read_recording
 
 HELP = ("recording -> robot trajectory: rebuild, denoise, IK, saturation into the range, "
         "timing")
 
 
 def add_arguments(p: argparse.ArgumentParser) -> None:
-    from .ik import add_input_robot_output
-
     add_input_robot_output(p, "output: .csv, .parquet, or .naoqi.json "
                               "(ALMotion.angleInterpolation)")
     p.add_argument("--format", dest="out_fmt", choices=("csv", "parquet", "naoqi"),
@@ -35,8 +34,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
     p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
-    from .main import add_rerun_options
-
     add_rerun_options(p)
 
 
@@ -55,8 +52,6 @@ def run(args: argparse.Namespace) -> int:
     from ..export import export
     from ..pipeline import fidelity_table, load_config, retarget
     from ..robot import load_robot
-    from .main import read_recording
-
     cfg = load_config(args.config, preserve=args.preserve, preset=args.preset)
     if args.arm:
         cfg["ik"]["arm"] = args.arm

@@ -8,6 +8,7 @@ import sys
 from ..errors import MocaptkError
 from ..io import read
 from ..markers import Markers
+from .options import add_rerun_options, reader_kwargs, rerun_target
 
 HELP = "show a recording, landmarks or an exported trajectory (with its robot) in Rerun"
 
@@ -18,15 +19,11 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="robot of a trajectory (default: the one named in the file)")
     p.add_argument("--markerset", default="auto", help="marker set for the skeleton")
     p.add_argument("--force", action="store_true", help="overwrite an existing --rrd")
-    from .main import add_rerun_options
-
     add_rerun_options(p)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..viz import log_markers, log_trajectory
-    from .main import reader_kwargs, rerun_target
-
     rrd, spawn = rerun_target(args, inputs=[args.input])
     if not rrd and not spawn:
         spawn = True  # nothing asked: show it
