@@ -1,4 +1,5 @@
-"""Every Rerun call of mocaptk lives here; the rest of the library knows nothing of Rerun.
+"""What mocaptk logs to Rerun, and how it is laid out. With :mod:`.arrow` (the column
+encoding) and :mod:`.robot_view` (the robot), the only modules that know Rerun.
 
 Entity tree (stable; tests and the default blueprint rely on it):
 
@@ -20,9 +21,7 @@ Entity tree (stable; tests and the default blueprint rely on it):
 Timelines: ``frame`` (capture frame index) and ``time`` (capture seconds) for everything
 on the capture clock; the retimed trajectory and the robot carry ``robot_time`` (the
 robot's own clock) and, where they play a capture instant, ``time`` too. Bulk data goes
-in as Arrow record batches (``send_record_batch``: one batch holds every entity of a stage,
-one chunk per entity, the same chunks ``send_columns`` makes at a fraction of its
-per-call cost); styling is logged once as static; log time is disabled, so two runs on
+in as Arrow record batches (:mod:`.arrow`); styling is logged once as static; log time is disabled, so two runs on
 the same input give the same recording.
 """
 
@@ -30,12 +29,13 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 
 from ..markers import Markers
 from ..trajectory import JointTrajectory
+from .arrow import point_columns, scalar_columns, send, static_columns, transform_columns
+from .robot_view import ROBOT_RATE, eye, link_styling, poses, robot_links
 
 STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
 STAGE_COLOURS = {"ik": (150, 150, 150), "smoothed": (90, 160, 230), "scaled": (80, 200, 120),
@@ -45,9 +45,6 @@ STAGE_COLOURS = {"ik": (150, 150, 150), "smoothed": (90, 160, 230), "scaled": (8
 METHOD_COLOURS = {1: (255, 210, 0), 2: (0, 200, 255), 3: (255, 90, 200), 4: (160, 110, 255),
                   5: (120, 255, 120), 6: (255, 130, 40), 7: (255, 255, 255)}
 RAW_COLOUR = (200, 200, 200)
-ROBOT_JOINT_COLOUR = (230, 230, 230)
-ROBOT_LINK_COLOUR = (255, 160, 40)
-ROBOT_RATE = 30.0  # [Hz] robot poses per second of capture (the viewer needs no more)
 
 
 def viewer_executable() -> str:
@@ -63,15 +60,6 @@ def viewer_executable() -> str:
                            "PATH nor beside this Python; install rerun-sdk, or save the "
                            "recording with --rrd FILE and open it with 'rerun FILE'")
     return found
-
-
-def _vectors(v: np.ndarray):
-    """(n, k) floats as Rerun's Arrow layout of k-vectors (fixed-size lists of float32)."""
-    import pyarrow as pa
-
-    return pa.FixedSizeListArray.from_arrays(
-        pa.array(np.ascontiguousarray(v, dtype=np.float32).ravel()),
-        type=pa.list_(pa.field("item", pa.float32(), nullable=False), v.shape[1]))
 
 
 class ClosesOnExit:
@@ -165,44 +153,8 @@ class Recording(ClosesOnExit):
         self._points(idx, points)
 
     def _points(self, idx, points: dict) -> None:
-        """Points3D rows, one per frame, of several entities in one Arrow batch. Per
-        entity: ``pos`` (T, M, 3), ``keep`` (T, M) the samples to show (their marker index
-        is the keypoint id), optional ``colors`` (T, M) packed RGBA, ``radii``, ``class_ids``."""
-        import pyarrow as pa
-
-        rr = self.rr
-        descr = {b.component_descriptor().component.split(":")[1]: b.component_descriptor()
-                 for b in rr.Points3D(np.zeros((1, 3)), colors=[0], radii=[0], class_ids=[0],
-                                      keypoint_ids=[0]).as_component_batches()}
-        fields, arrays = _index_columns(idx)
-        done = {}  # identical positions and masks are sent once, shared between entities
-        for ent, p in points.items():
-            pos, keep = p["pos"], p["keep"]
-            key = (id(pos), id(keep))
-            if key not in done:
-                if keep.all():
-                    flat = pos.reshape(-1, 3)
-                    ids = np.tile(np.arange(pos.shape[1], dtype=np.uint16), pos.shape[0])
-                else:
-                    flat, ids = pos[keep], np.nonzero(keep)[1].astype(np.uint16)
-                offsets = np.zeros(len(keep) + 1, dtype=np.int32)
-                np.cumsum(keep.sum(axis=1), out=offsets[1:])
-                offsets = pa.array(offsets)
-                done[key] = offsets, {"positions": _vectors(flat), "keypoint_ids": pa.array(ids)}
-            offsets, cols = done[key]
-            cols = dict(cols)
-            n = len(cols["keypoint_ids"])
-            if "colors" in p:
-                cols["colors"] = pa.array(p["colors"][keep])
-            if "radii" in p:
-                cols["radii"] = pa.array(np.full(n, p["radii"], dtype=np.float32))
-            if p.get("class_ids"):
-                cols["class_ids"] = pa.array(np.zeros(n, dtype=np.uint16))
-            for name, values in cols.items():
-                column = pa.ListArray.from_arrays(offsets, values)
-                fields.append(_data_field(ent, descr[name], column.type))
-                arrays.append(column)
-        self._send(fields, arrays)
+        """Points3D rows of several entities in one Arrow batch (:func:`.arrow.point_columns`)."""
+        send(self.rec, *point_columns(self.rr, idx, points))
 
     # ------------------------------------------------------------ joints
     def joints_stage(self, traj: JointTrajectory, stage: str) -> None:
@@ -253,35 +205,9 @@ class Recording(ClosesOnExit):
 
     # ------------------------------------------------------------ Arrow batches
     def _scalars(self, idx, ents: list[str], values: np.ndarray) -> None:
-        """``values[:, j]`` (one scalar per row, or a row of several series) as the
-        ``Scalars`` of ``ents[j]``: one Arrow batch for all the entities."""
-        import pyarrow as pa
-
-        descr = self.rr.Scalars(np.zeros(1)).as_component_batches()[0].component_descriptor()
-        fields, arrays = _index_columns(idx)
-        n = values.shape[0]
-        for j, ent in enumerate(ents):
-            v = np.ascontiguousarray(values[:, j], dtype=np.float64)
-            if v.ndim == 2:  # several series per row
-                v = pa.ListArray.from_arrays(np.arange(0, v.size + 1, v.shape[1], dtype=np.int32),
-                                             v.ravel())
-            else:
-                v = pa.array(v)
-            fields.append(_data_field(ent, descr, v.type))
-            arrays.append(v)
-        if n:
-            self._send(fields, arrays)
-
-    def _send(self, fields: list, arrays: list, *, static: bool = False) -> None:
-        """One Arrow batch of columns (``fields``, ``arrays``): Rerun makes a chunk per
-        entity; ``static`` for a batch without index columns."""
-        import pyarrow as pa
-
-        batch = pa.RecordBatch.from_arrays(arrays, schema=pa.schema(fields))
-        if static:
-            self.rec.send_record_batch(batch, index=None)
-        else:
-            self.rec.send_record_batch(batch)
+        """``values[:, j]`` as the ``Scalars`` of ``ents[j]``: one Arrow batch."""
+        if values.shape[0]:
+            send(self.rec, *scalar_columns(self.rr, idx, ents, values))
 
     def _static(self, ents: list[str], archetype) -> None:
         """The same static ``archetype`` (styling) on every entity of ``ents``, in one batch."""
@@ -289,90 +215,35 @@ class Recording(ClosesOnExit):
 
     def _static_each(self, items: dict) -> None:
         """Static archetypes, ``{entity: [archetype, ...]}``, in one batch."""
-        import pyarrow as pa
-
-        fields, arrays = [], []
-        for ent, archetypes in items.items():
-            for archetype in archetypes:
-                for batch in archetype.as_component_batches():
-                    values = batch.as_arrow_array()
-                    one_row = pa.ListArray.from_arrays(pa.array([0, len(values)], pa.int32()),
-                                                       values)
-                    fields.append(_data_field(ent, batch.component_descriptor(), one_row.type))
-                    arrays.append(one_row)
+        fields, arrays = static_columns(items)
         if arrays:
-            self._send(fields, arrays, static=True)
-
+            send(self.rec, fields, arrays, static=True)
 
     # ------------------------------------------------------------ robot
     def robot(self, robot, traj: JointTrajectory) -> None:
-        """The robot animated as a tree of link frames, ``/robot/<joint>/<child joint>/...``:
-        each joint entity carries its transform from the parent (the model's placement times
-        the joint's motion at the commanded angle), so the viewer composes the forward
-        kinematics; a point at each joint and a segment to each child draw the links.
-        ROBOT_RATE poses per second of capture. A re-timed trajectory is sampled at capture
-        instants (through its ``source_time``) and logged on both ``time`` and
-        ``robot_time``. Calling it again with a later part of a trajectory appends its
-        poses (a stream); the links are drawn once."""
+        """The robot animated as a tree of link frames (:mod:`.robot_view`), ROBOT_RATE
+        poses per second of capture. A re-timed trajectory is logged on both ``time``
+        and ``robot_time``. Calling it again with a later part of a trajectory appends
+        its poses (a stream); the links are drawn once."""
         rr = self.rr
-        src = traj.source_time
-        body = np.isfinite(src) if src is not None else np.ones(traj.n_frames, bool)
-        if src is not None and body.sum() > 1:
-            s_b, t_b = src[body], traj.time[body]
-            capture = np.arange(s_b[0], s_b[-1], 1.0 / ROBOT_RATE)
-            played = np.interp(capture, s_b, t_b)
-        else:
-            capture = np.arange(traj.time[0], traj.time[-1], 1.0 / ROBOT_RATE)
-            played = None
         first = self._links is None  # the links are drawn with the first poses
         links = robot_links(robot.pin_model) if first else self._links
-        driven = [(j, links[n]) for j, n in enumerate(traj.joint_names) if n in links]
-        when = played if played is not None else capture
-        if len(when) == 0 or not driven:
+        capture, played, driven, Q = poses(traj, links)
+        if len(capture) == 0:
             return
-        Q = np.stack([np.interp(when, traj.time, traj.positions[:, j]) for j, _ in driven], 1)
-        pose = np.isfinite(Q).all(axis=1)  # frames without angles show no robot
-        Q, capture = Q[pose], capture[pose]
-        if played is not None:
-            played = played[pose]
-        moving = {link.name for _, link in driven}
-        static = {}
-        for link in links.values() if first else ():
-            static[link.path] = [rr.Points3D([[0.0, 0.0, 0.0]], labels=[link.name], radii=[0.012],
-                                             colors=[ROBOT_JOINT_COLOUR], show_labels=False)]
-            if link.children:
-                static[link.path].append(rr.LineStrips3D(
-                    [[[0.0, 0.0, 0.0], c] for c in link.children], radii=[0.006],
-                    colors=[ROBOT_LINK_COLOUR]))
-            if link.name not in moving:  # held at the model's neutral pose
-                static[link.path].append(rr.Transform3D(translation=link.translation,
-                                                        quaternion=link.quaternion))
-        self._static_each(static)
         if first:
+            self._static_each(link_styling(rr, links, {link.name for _, link in driven}))
             self._links = links
-            self.robot_eye = _eye(robot.pin_model)
+            self.robot_eye = eye(robot.pin_model)
         if self.rate is None:
             self.rate, self.t0 = ROBOT_RATE, float(capture[0])
         idx = self._capture_index(capture, extra=[rr.TimeColumn("robot_time", duration=played)]
                                   if played is not None else ())
-        self._transforms(idx, {link.path: link.at(Q[:, k]) for k, (_, link) in enumerate(driven)})
+        fields, arrays = transform_columns(rr, idx, {link.path: link.at(Q[:, k])
+                                                     for k, (_, link) in enumerate(driven)})
+        if len(arrays[0]):
+            send(self.rec, fields, arrays)
         self.has_robot = True
-
-    def _transforms(self, idx, poses: dict) -> None:
-        """Per entity, rows of (translation (n, 3), quaternion xyzw (n, 4)): one batch."""
-
-        rr = self.rr
-        descr = {b.component_descriptor().component: b.component_descriptor()
-                 for b in rr.Transform3D(translation=[0, 0, 0], quaternion=rr.Quaternion(
-                     xyzw=[0, 0, 0, 1])).as_component_batches()}
-        fields, arrays = _index_columns(idx)
-        for ent, (t, quat) in poses.items():
-            for name, v in (("Transform3D:translation", t), ("Transform3D:quaternion", quat)):
-                values = _vectors(v)
-                fields.append(_data_field(ent, descr[name], values.type))
-                arrays.append(values)
-        if poses and len(arrays[0]):
-            self._send(fields, arrays)
 
     # ------------------------------------------------------------ reports, layout
     def report(self, title: str, text: str) -> None:
@@ -425,97 +296,6 @@ class Recording(ClosesOnExit):
         self.rec.disconnect()
         if self.tmp and self.tmp.exists():
             self.tmp.unlink()
-
-
-def _index_columns(idx) -> tuple[list, list]:
-    """Arrow fields and arrays of Rerun time columns, marked as indexes."""
-    import pyarrow as pa
-
-    fields, arrays = [], []
-    for col in idx:
-        arr = col.as_arrow_array()
-        name = col.timeline_name()
-        fields.append(pa.field(name, arr.type, nullable=False,
-                               metadata={"rerun:kind": "index", "rerun:index_name": name}))
-        arrays.append(arr)
-    return fields, arrays
-
-
-def _data_field(entity: str, descr, arrow_type):
-    """An Arrow field holding component ``descr`` of ``entity``."""
-    import pyarrow as pa
-
-    return pa.field(f"{entity}:{descr.component}", arrow_type, metadata={
-        "rerun:kind": "data", "rerun:entity_path": entity, "rerun:archetype": descr.archetype,
-        "rerun:component": descr.component, "rerun:component_type": descr.component_type})
-
-
-class Link(NamedTuple):
-    """One joint of a robot model as an entity of ``/robot``: its transform from the parent
-    joint at the neutral pose, its motion axis and the origins of its children."""
-
-    name: str
-    path: str
-    translation: np.ndarray  # (3,) parent-from-joint at the neutral pose
-    quaternion: np.ndarray  # (4,) xyzw
-    rotation: np.ndarray  # (3, 3) the same rotation as a matrix
-    angular: np.ndarray  # (3,) rotation axis in the joint frame (revolute), else 0
-    linear: np.ndarray  # (3,) sliding axis in the joint frame (prismatic), else 0
-    children: list
-
-    def at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Translations (n, 3) and quaternions (n, 4) of the joint at angles ``q`` (n,):
-        the neutral placement times the joint's motion (exp of its axis times ``q``)."""
-        t = self.translation + (q[:, None] * self.linear) @ self.rotation.T
-        half = 0.5 * q[:, None]
-        motion = np.concatenate([np.sin(half) * self.angular, np.cos(half)], axis=1)
-        return t, _quat_mul(self.quaternion, motion)
-
-
-def robot_links(model) -> dict[str, Link]:
-    """The joints of a Pinocchio model as ``/robot`` entities (by joint name). Joints of one
-    degree of freedom (revolute, prismatic; unaligned axes included) move; any other joint
-    keeps its neutral pose."""
-    import pinocchio as pin
-
-    d = model.createData()
-    pin.forwardKinematics(model, d, pin.neutral(model))
-    paths = {0: "/robot"}
-    links = {}
-    for i in range(1, model.njoints):
-        name = model.names[i]
-        paths[i] = f"{paths[int(model.parents[i])]}/{name}"
-        M = d.liMi[i]
-        S = np.array(d.joints[i].S).reshape(6, -1) if model.joints[i].nv == 1 else np.zeros((6, 1))
-        children = [np.array(d.liMi[c].translation) for c in range(1, model.njoints)
-                    if int(model.parents[c]) == i]
-        links[name] = Link(name, paths[i], np.array(M.translation),
-                           np.array(pin.Quaternion(M.rotation).coeffs()), np.array(M.rotation),
-                           S[3:, 0], S[:3, 0], children)
-    return links
-
-
-def _eye(model) -> tuple[list, list]:
-    """A camera in front of the robot (+x, REP 103) and a little above, framing its joints
-    at the neutral pose (Pinocchio FK)."""
-    import pinocchio as pin
-
-    d = model.createData()
-    pin.forwardKinematics(model, d, pin.neutral(model))
-    pts = np.array([M.translation for M in d.oMi.tolist()])
-    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-    size = max(float(np.ptp(pts, axis=0).max()), 0.3)
-    return (centre + size * np.array([1.6, 0.9, 0.5])).tolist(), centre.tolist()
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of xyzw quaternions (broadcast)."""
-    ax, ay, az, aw = np.moveaxis(np.broadcast_to(a, np.broadcast_shapes(a.shape, b.shape)), -1, 0)
-    bx, by, bz, bw = np.moveaxis(np.broadcast_to(b, np.broadcast_shapes(a.shape, b.shape)), -1, 0)
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
 
 
 def _edges(markerset, names) -> list[tuple[int, int]]:

@@ -22,7 +22,7 @@ from pipeline import recording  # noqa: E402
 from mocaptk.pipeline import retarget  # noqa: E402
 from mocaptk.robot import load_robot  # noqa: E402
 from mocaptk.viz import log_retarget  # noqa: E402
-from mocaptk.viz.rerun_log import ROBOT_RATE  # noqa: E402
+from mocaptk.viz.robot_view import ROBOT_RATE  # noqa: E402
 
 
 def payload(raw, result, robot) -> int:
