@@ -228,3 +228,28 @@ def test_a_template_written_by_config_init_does_not_pin_the_mode(tmp_path):
     pinned = tmp_path / "pinned.toml"
     pinned.write_text(path.read_text().replace('#~ method = "toppra"', 'method = "toppra"'))
     assert load_config([pinned], preserve="timing")["timing"]["method"] == "toppra"
+
+
+def test_typed_settings_have_the_template_keys_and_check_values():
+    import dataclasses
+
+    from mocaptk.errors import ConfigError
+    from mocaptk.pipeline.config import defaults
+    from mocaptk.pipeline.settings import Settings, settings
+
+    d = defaults()
+    sections = {f.name: f.type for f in dataclasses.fields(Settings)}
+    assert set(sections) == set(d)
+    c = settings()
+    for name in d:
+        assert {f.name for f in dataclasses.fields(getattr(c, name))} == set(d[name]), name
+        for key, value in d[name].items():
+            assert getattr(getattr(c, name), key) == value, (name, key)
+    assert settings({"saturate": {"knee_deg": 3}}).saturate.knee_deg == 3.0  # int for float
+    assert settings({"retarget": {"preserve": "timing"}}).pollard.enabled is True
+    with pytest.raises(ConfigError, match=r"\[saturate\] knee_deg must be a number"):
+        settings({"saturate": {"knee_deg": "wide"}})
+    with pytest.raises(ConfigError, match=r"\[ik\] arm must be one of left, right, both"):
+        settings({"ik": {"arm": "third"}})
+    with pytest.raises(ConfigError, match=r"\[smooth\] taps must be a whole number"):
+        settings({"smooth": {"taps": True}})

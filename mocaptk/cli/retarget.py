@@ -51,12 +51,15 @@ def _json_safe(x):
 def run(args: argparse.Namespace) -> int:
     from ..export import export
     from ..pipeline import fidelity_table, load_config, retarget
+    from ..pipeline.settings import typed
     from ..robot import load_robot
+
     cfg = load_config(args.config, preserve=args.preserve, preset=args.preset)
     if args.arm:
         cfg["ik"]["arm"] = args.arm
     if args.timing:
         cfg["timing"]["timing"] = args.timing
+    c = typed(cfg)  # every value checked before the recording is read
     data, rrd, spawn = read_recording(args, "retarget", outputs=[args.output, args.report])
     robot = load_robot(args.robot)
     stages = []
@@ -65,12 +68,12 @@ def run(args: argparse.Namespace) -> int:
         stages.append(name)
         print(f"  [{len(stages)}] {name} ...", file=sys.stderr, flush=True)
 
-    mode = cfg["retarget"]["preserve"] + (f", preset {cfg['retarget']['preset']}"
-                                          if cfg["retarget"]["preset"] else "")
+    mode = c.retarget.preserve + (f", preset {c.retarget.preset}" if c.retarget.preset
+                                  else "")
     print(f"retarget {args.input} -> {robot.name} (preserve {mode})", file=sys.stderr)
     result = retarget(data, robot, config=cfg, progress=progress)
     out = export(result.final, args.output, result.limits, fmt=args.out_fmt,
-                 rates=cfg["export"]["rates"], force=args.force)
+                 rates=c.export.rates, force=args.force)
     if rrd or spawn:
         from ..viz import log_retarget
 
@@ -79,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps(_json_safe({
                 "input": str(args.input), "output": str(out), "robot": robot.name,
-                "preserve": cfg["retarget"]["preserve"], "preset": cfg["retarget"]["preset"],
+                "preserve": c.retarget.preserve, "preset": c.retarget.preset,
                 "seconds": result.seconds, **result.fidelity}), indent=1, allow_nan=False))
     print(fidelity_table(result.fidelity), file=sys.stderr)
     total = sum(result.seconds.values())

@@ -1,7 +1,7 @@
 """The whole job, composed: ``retarget`` (read, rebuild, IK, adaptation, timing), its
 configuration and its fidelity report."""
 
-from .config import PRESETS, PRESERVE, TEMPLATE, defaults, load_config, merge, resolve
+from .config import PRESERVE, PRESETS, TEMPLATE, defaults, load_config, merge, resolve
 from .fidelity import fidelity, fidelity_table
 from .retarget import RetargetResult, retarget
 

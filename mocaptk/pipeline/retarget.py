@@ -13,7 +13,6 @@ only composes them, times them and reports.
 
 from __future__ import annotations
 
-import math
 import time
 import warnings
 from dataclasses import dataclass, field
@@ -23,9 +22,9 @@ import numpy as np
 from ..errors import MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .config import resolve
 from .fidelity import fidelity
 from .pose_error import segment_errors
+from .settings import settings
 
 
 @dataclass
@@ -89,13 +88,6 @@ def _ik_columns(markers: Markers, robot):
     return sorted(cols.values()) or None
 
 
-# choices checked before any work is done
-CHOICES = {("retarget", "preserve"): ("pose", "timing"),
-           ("smooth", "filter"): ("butterworth", "moving_average", "none"),
-           ("scale", "method"): ("cosine", "none"),
-           ("timing", "method"): ("toppra", "decimate", "none")}
-
-
 def retarget(markers: Markers, robot, *, config: dict | None = None,
              progress=None) -> RetargetResult:
     """Run the whole pipeline on ``markers`` for ``robot`` (a name, a path or a Robot).
@@ -112,14 +104,10 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     from ..timing import decimate, retime, with_home_moves
     from ..timing.retime import HERMITE_MAX, capture_clock, hermite_ratio
 
-    cfg = resolve(config or {})
-    for (section, key), allowed in CHOICES.items():
-        if cfg[section][key] not in allowed:
-            raise MocaptkError(f"[{section}] {key} must be {', '.join(allowed)}, not "
-                               f"{cfg[section][key]!r}")
+    c = settings(config or {})
     rob = load_robot(robot) if isinstance(robot, str) else robot
-    lc = cfg["limits"]
-    limits = rob.limits(position=lc["position"] or None, velocity=lc["velocity"] or None)
+    limits = rob.limits(position=c.limits.position or None,
+                        velocity=c.limits.velocity or None)
     seconds = {}
 
     def stage(name, fn, *args, **kw):
@@ -131,52 +119,48 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         return out
 
     m, gaps = markers, None
-    if cfg["rebuild"]["enabled"] and m.missing.any():
-        gap = cfg["rebuild"]["max_gap"]
-        m, gaps = stage("rebuild", rebuild, m, method=cfg["rebuild"]["method"],
-                        max_gap=None if str(gap).lower() in ("none", "") else gap)
+    if c.rebuild.enabled and m.missing.any():
+        m, gaps = stage("rebuild", rebuild, m, method=c.rebuild.method,
+                        max_gap=c.rebuild.gap_limit)
     rebuilt = m
-    if cfg["denoise"]["cutoff_hz"]:
+    if c.denoise.cutoff_hz:
         from ..denoise import lowpass
 
-        m = stage("denoise", lowpass, m, cutoff=float(cfg["denoise"]["cutoff_hz"]),
+        m = stage("denoise", lowpass, m, cutoff=c.denoise.cutoff_hz,
                   columns=_ik_columns(m, rob))
-    ik_cfg = cfg["ik"]
-    ik = stage("ik", joint_angles, m, rob, arm=ik_cfg["arm"], solver=ik_cfg["solver"],
-               method=ik_cfg["method"], base=ik_cfg["base"] or None, tip=ik_cfg["tip"] or None,
-               shoulder_offset=ik_cfg["shoulder_offset"], elbow_width=ik_cfg["elbow_width"],
-               position_limits=lc["position"] or None)
+    ik = stage("ik", joint_angles, m, rob, arm=c.ik.arm, solver=c.ik.solver,
+               method=c.ik.method, base=c.ik.base or None, tip=c.ik.tip or None,
+               shoulder_offset=c.ik.shoulder_offset, elbow_width=c.ik.elbow_width,
+               position_limits=c.limits.position or None)
     traj = _holes(ik)
     ik = traj
     kept = {"ik": ik}
-    s = cfg["smooth"]
-    if s["filter"] == "butterworth":
-        traj = kept["smoothed"] = stage("smooth", butterworth, traj, cutoff=s["cutoff_hz"],
-                                        order=s["order"])
-    elif s["filter"] == "moving_average":
-        traj = kept["smoothed"] = stage("smooth", moving_average, traj, taps=s["taps"],
-                                        zero_phase=bool(s["zero_phase"]))
-    if cfg["scale"]["method"] == "cosine":
+    s = c.smooth
+    if s.filter == "butterworth":
+        traj = kept["smoothed"] = stage("smooth", butterworth, traj, cutoff=s.cutoff_hz,
+                                        order=s.order)
+    elif s.filter == "moving_average":
+        traj = kept["smoothed"] = stage("smooth", moving_average, traj, taps=s.taps,
+                                        zero_phase=s.zero_phase)
+    if c.scale.method == "cosine":
         traj = kept["scaled"] = stage("scale", cosine_scale, traj, rob, limits,
-                                      human=cfg["scale"]["human"])
-    margin = math.radians(cfg["guard"]["margin_deg"])
-    if cfg["saturate"]["enabled"]:
+                                      human=c.scale.human)
+    margin = c.guard.margin
+    if c.saturate.enabled:
         traj = kept["saturated"] = stage("saturate", saturate, traj, limits,
-                                         knee=math.radians(cfg["saturate"]["knee_deg"]),
-                                         margin=margin)
-    p = cfg["pollard"]
-    tm = cfg["timing"]
-    on_clock = tm["method"] not in ("toppra", "decimate")
+                                         knee=c.saturate.knee, margin=margin)
+    p, tm = c.pollard, c.timing
+    on_clock = tm.method not in ("toppra", "decimate")
     adapted, filter_limits = traj, limits
     for _ in range(CLOCK_TRIES):
         traj = adapted
-        if p["enabled"]:
-            traj = stage("pollard", pollard, traj, filter_limits, direction=p["direction"],
-                         ks=p["ks"], acceleration=p["acceleration"],
+        if p.enabled:
+            traj = stage("pollard", pollard, traj, filter_limits, direction=p.direction,
+                         ks=p.ks, acceleration=p.acceleration,
                          bounds=guard_bounds(limits.select(traj.joint_names), margin))
             kept["filtered"] = traj
         traj = stage("guard", guard, traj, limits, margin=margin)
-        if not (on_clock and p["enabled"]):
+        if not (on_clock and p.enabled):
             break
         # played on the capture's clock, the samples are what the robot gets: the cubic a
         # controller draws through them must stay inside the velocity limits too, which
@@ -186,19 +170,19 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         if over <= 1.0:
             break
         filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
-    rate = tm["rate_hz"] or None
-    if tm["method"] == "toppra":
-        traj = stage("timing", retime, traj, limits, timing=tm["timing"], rate=rate)
-    elif tm["method"] == "decimate":
-        traj = stage("timing", decimate, traj, int(tm["decimate"]))
+    rate = tm.rate_hz or None
+    if tm.method == "toppra":
+        traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate)
+    elif tm.method == "decimate":
+        traj = stage("timing", decimate, traj, tm.decimate)
     else:
         traj = capture_clock(traj)
-    if cfg["moves"]["home"] and tm["method"] != "decimate":
+    if c.moves.home and tm.method != "decimate":
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
     if traj.velocities is None:
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
     kept["retimed"] = traj
-    segs = segment_errors(rebuilt, rob, ik, limits, shoulder_offset=ik_cfg["shoulder_offset"],
-                          elbow_width=ik_cfg["elbow_width"])
+    segs = segment_errors(rebuilt, rob, ik, limits, shoulder_offset=c.ik.shoulder_offset,
+                          elbow_width=c.ik.elbow_width)
     report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
     return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)

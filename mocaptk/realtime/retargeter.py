@@ -181,33 +181,29 @@ class RealtimeRetargeter:
         average for either smoother (Butterworth's is zero-phase; a warning says so), the
         forward Pollard filter, ruckig instead of toppra. ``options`` (``rate_out``,
         ``space``, ...) are passed on."""
-        from ..pipeline.config import resolve
+        from ..pipeline.settings import settings
         from ..robot import load_robot
 
         # real time cannot look ahead to slow down: it keeps the capture's timing
-        cfg = resolve(config or {}, {"retarget": {"preserve": "timing"}})
+        c = settings(config or {}, {"retarget": {"preserve": "timing"}})
         rob = load_robot(robot) if isinstance(robot, str) else robot
-        if cfg["smooth"]["filter"] == "butterworth":
+        if c.smooth.filter == "butterworth":
             warnings.warn("real time smooths with the causal moving average ([smooth] taps); "
                           "the Butterworth filter is zero-phase, off-line only",
                           MocaptkWarning, stacklevel=2)
-        if cfg["scale"]["method"] == "cosine" and cfg["scale"]["human"] != "table":
+        if c.scale.method == "cosine" and c.scale.human != "table":
             raise MocaptkError("real time scales from the human-range table: [scale] human "
-                               f"= {cfg['scale']['human']!r} needs the whole recording")
-        lc = cfg["limits"]
-        return cls(rob, labels, rate, arm=cfg["ik"]["arm"],
-                   taps=1 if cfg["smooth"]["filter"] == "none" else int(cfg["smooth"]["taps"]),
-                   ks=float(cfg["pollard"]["ks"]), scale=cfg["scale"]["method"] == "cosine",
-                   saturate=bool(cfg["saturate"]["enabled"]),
-                   knee=math.radians(cfg["saturate"]["knee_deg"]),
-                   shoulder_offset=float(cfg["ik"]["shoulder_offset"]),
-                   elbow_width=float(cfg["ik"]["elbow_width"]),
-                   limits=rob.limits(position=lc["position"] or None,
-                                     velocity=lc["velocity"] or None),
-                   pollard=bool(cfg["pollard"]["enabled"]),
-                   acceleration=bool(cfg["pollard"]["acceleration"]),
-                   guard_margin=math.radians(cfg["guard"]["margin_deg"]),
-                   base=cfg["ik"]["base"] or None, tip=cfg["ik"]["tip"] or None, **options)
+                               f"= {c.scale.human!r} needs the whole recording")
+        return cls(rob, labels, rate, arm=c.ik.arm,
+                   taps=1 if c.smooth.filter == "none" else c.smooth.taps,
+                   ks=c.pollard.ks, scale=c.scale.method == "cosine",
+                   saturate=c.saturate.enabled, knee=c.saturate.knee,
+                   shoulder_offset=c.ik.shoulder_offset, elbow_width=c.ik.elbow_width,
+                   limits=rob.limits(position=c.limits.position or None,
+                                     velocity=c.limits.velocity or None),
+                   pollard=c.pollard.enabled, acceleration=c.pollard.acceleration,
+                   guard_margin=c.guard.margin,
+                   base=c.ik.base or None, tip=c.ik.tip or None, **options)
 
     # ------------------------------------------------------------ the step
     def accepts(self, t: float) -> bool:
