@@ -72,7 +72,8 @@ class Markers:
         time: Shape (T,), seconds. For C3D, ``(first_frame - 1 + i) / rate``, the clock
             that C3D event times use.
         first_frame: The source's number of the first frame (C3D counts from 1).
-        units: Length unit of the source file (``"mm"``, ``"cm"``, ``"m"``, ...).
+        units: Length unit of the source file (``"mm"``, ``"cm"``, ``"m"``, ...); ""
+            for image-space landmarks, which have none (``space`` says what they are).
         subject: Subject name (from the label prefix or the file), or ``""``.
         residuals: Optional (T, M) residuals in metres (NaN where missing).
         visibility: Optional (T, M) detector confidence in [0, 1] (MediaPipe).

@@ -75,7 +75,8 @@ def run(args: argparse.Namespace) -> int:
         f"subject    {s['subject'] or '-'}",
         f"rate       {s['rate_hz']:g} Hz, {s['n_frames']} frames from frame {s['first_frame']}, "
         f"{s['duration_s']:.3f} s",
-        f"markers    {s['n_markers']} ({s['space']}, source units {s['units']}), "
+        f"markers    {s['n_markers']} ({s['space']}"
+        f"{', source units ' + s['units'] if s['units'] else ', no length unit'}), "
         f"{100 * s['missing_fraction']:.1f} % of samples missing",
     ]
     if s["events"]:

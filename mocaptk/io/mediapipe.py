@@ -431,7 +431,7 @@ def read_mediapipe(path: str | Path, *, space: str | None = None, fps: float | N
         rate=rate,
         time=time,
         first_frame=(min(fr.index) if fr.index else 0),
-        units="m" if space == "world" else space_name,
+        units="m" if space == "world" else "",  # image coordinates: see space
         visibility=main[..., 3].copy(),
         space=space_name,
         other_spaces=other,
