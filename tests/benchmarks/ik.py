@@ -14,12 +14,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
-sys.path.insert(0, str(ROOT / "tests" / "ik"))
 sys.path.insert(0, str(Path(__file__).parent))
 
-from run import best  # noqa: E402
-
 from helpers.rotations import chain_directions  # noqa: E402
+from run import best  # noqa: E402
 
 from mocaptk.ik import arm_angles, arm_chain, solve_arm  # noqa: E402
 from mocaptk.io import read_markers  # noqa: E402
@@ -40,7 +38,12 @@ def main() -> None:
     dt = best(lambda: solve_arm(chain, *d))
     print("Arm IK (iCub left arm, smooth motion through 90 % of every range)")
     print(f"  analytic, directions -> angles: {T / dt / 1e3:8.0f} k arm-frames/s "
-          f"({T} frames in {1e3 * dt:.0f} ms)")
+          f"({T} frames in {1e3 * dt:.0f} ms; off-line: branch choice over the recording, "
+          "blending)")
+    dt = best(lambda: solve_arm(chain, *d, causal=True))
+    print(f"  analytic, the per-frame kernel:  {T / dt / 1e3:8.0f} k arm-frames/s "
+          f"({T} frames in {1e3 * dt:.0f} ms; causal, the real-time step looped; "
+          "goal 1,000 k)")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         mk = read_markers(DATA / "pycgm_Movement_trial.c3d")
@@ -57,7 +60,7 @@ def main() -> None:
 
 
 def pepper_table() -> None:
-    from test_pepper_nao import PAPER_TABLE_II, sample_errors
+    from helpers.pepper_sample import PAPER_TABLE_II, sample_errors
 
     cols = {(s, m): sample_errors(s, m) for s in ("world", "image") for m in ("paper", "model")}
     print("\nPepper on sample_data/arm_head_exercise (mean absolute error, rad)")

@@ -23,9 +23,9 @@ NUMBER = re.compile(rb"-?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 
 def seeds(work: Path) -> list:
     """(name, format, bytes) of the real files and of what mocaptk writes from them."""
+    from mocaptk.export import export
     from mocaptk.io import read_markers, write_markers
     from mocaptk.pipeline import retarget
-    from mocaptk.export import export
 
     out = []
     for name in ("btk_shd01.c3d", "c3dorg_Eb015pi_intel_int.c3d", "c3dorg_Eb015vr_dec_real.c3d"):

@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-
 from helpers.robots import erd
 
 from mocaptk.errors import MocaptkError

@@ -12,7 +12,6 @@ import numpy as np
 from conftest import ROOT
 
 
-
 def pose(t: float) -> dict:
     """Plug-in Gait upper-body markers of a person with hanging arms [m]."""
     p = {"LSHO": [0, 0.18, 1.42], "RSHO": [0, -0.18, 1.42], "T10": [-0.1, 0, 1.22],

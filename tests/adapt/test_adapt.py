@@ -6,11 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from helpers.trajectories import limits, make
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import signal
-
-from helpers.trajectories import limits, make
 
 from mocaptk.adapt import (
     MovingAverage,
@@ -25,7 +24,6 @@ from mocaptk.adapt import (
 )
 from mocaptk.errors import DataError
 from mocaptk.robot import load_robot
-
 
 trajectories = st.builds(
     lambda seed, n, amp, freq: np.cumsum(

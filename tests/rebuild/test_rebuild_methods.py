@@ -4,12 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from helpers.rigid import head_parallelogram, rigid_motion
 from scipy.spatial.transform import Rotation
 
-from helpers.rigid import head_parallelogram, rigid_motion
-
-from mocaptk.rebuild import (constrain_distance, fill_parallelogram, fill_rigid,
-                             fill_spline, kabsch)
+from mocaptk.rebuild import constrain_distance, fill_parallelogram, fill_rigid, fill_spline, kabsch
 from mocaptk.rebuild.continuity import fill_cubic_global, fill_linear
 
 

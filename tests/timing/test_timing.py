@@ -6,9 +6,9 @@ import json
 
 import numpy as np
 import pytest
+from helpers.trajectories import limits, make
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from helpers.trajectories import limits, make
 
 from mocaptk.adapt import guard, pollard
 from mocaptk.export import LimitsError, check_limits, export

@@ -11,7 +11,6 @@ from mocaptk.rebuild import FILL_CODES, rebuild, rigidity_flags
 from mocaptk.rebuild.markerset import load_markerset
 
 
-
 def test_rigid_rebuild_of_a_head_marker_is_exact():
     truth = head()
     pos = truth.positions.copy()

@@ -9,9 +9,9 @@ import warnings
 import numpy as np
 import pytest
 from conftest import C3D, MP, SAMPLES
+from helpers.trajectories import limits, make
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from helpers.trajectories import limits, make
 
 from mocaptk.adapt import butterworth, cosine_scale, guard, pollard
 from mocaptk.cli import main

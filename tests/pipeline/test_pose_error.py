@@ -13,8 +13,8 @@ import pytest
 from armsynth import arm_points, robot_markers
 from conftest import C3D
 
-from mocaptk.io import read_markers
 from mocaptk.ik import joint_angles
+from mocaptk.io import read_markers
 from mocaptk.markers import Markers
 from mocaptk.pipeline import retarget
 from mocaptk.pipeline.fidelity import fidelity, on_capture_clock, velocity_bound
