@@ -132,7 +132,7 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
         K.shoulder_given_q1_all(w, L, lim, U, F, q, weak_e, weak_s)
 
     # forearm rotation from the wrist bar
-    q5, c5 = K.forearm_all(w, L, lim, q, B)
+    q5, c5, H4 = K.forearm_all(w, L, lim, q, B, H)
     bar_sing = c5 < s_thr
     weak_b = bar_sing | ~np.isfinite(q5)
     if weak_b.any() or (c5 < s_hi).any():
@@ -140,7 +140,7 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
     q[:, 4] = q5
 
     # wrist from the hand vector
-    c67, c6, HR = K.wrist_all(w, L, lim, q, H)
+    c67, c6, HR = K.wrist_all(w, L, lim, q, H4)
     q[:, 5:7], b_wrist = _select(c67, lim, 5, K.wrist_reach_all(w, L, lim, HR, c67))
     wr_sing = c6 < s_thr
     weak_w = wr_sing

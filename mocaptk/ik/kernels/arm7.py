@@ -39,7 +39,7 @@ from .vec import (
     NAN,
     all_finite,
     angle_between,
-    chain_back,
+    chain_back2,
     chain_link,
     clip,
     cross,
@@ -152,18 +152,21 @@ def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def forearm(w, L, lim, q, b):
-    """(forearm rotation q5, wrapped; its conditioning) from the wrist bar ``b`` with
-    ``q[0:4]`` known."""
-    q5, c5 = sub1(row(w, 4), row(L, 2), chain_back(w, q, 4, b))
-    return wrap(q5, _mid(lim, 4)), c5
+def forearm(w, L, lim, q, b, h):
+    """(forearm rotation q5, wrapped; its conditioning; the hand ``h`` in the zero-pose
+    frame of link 4, for :func:`wrist`) from the wrist bar ``b`` with ``q[0:4]``
+    known."""
+    b4, h4 = chain_back2(w, q, 4, b, h)
+    q5, c5 = sub1(row(w, 4), row(L, 2), b4)
+    return wrap(q5, _mid(lim, 4)), c5, h4
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def wrist(w, L, lim, q, h):
+def wrist(w, L, lim, q5, h4):
     """(both (q6, q7) solutions (rows), wrapped; conditioning of q6; the hand in the
-    zero-pose frame of link 5) from the hand ``h`` with ``q[0:5]`` known."""
-    hr = chain_back(w, q, 5, h)
+    zero-pose frame of link 5) from the hand ``h4`` in link 4's (:func:`forearm`) and
+    the forearm rotation ``q5``."""
+    hr = rotate(row(w, 4), -q5, h4)
     q6s, q7s, c6 = sub2(row(w, 5), row(w, 6), row(L, 3), hr)
     m5, m6 = _mid(lim, 5), _mid(lim, 6)
     return ((wrap(q6s[0], m5), wrap(q7s[0], m6)), (wrap(q6s[1], m5), wrap(q7s[1], m6))), c6, hr
@@ -225,12 +228,12 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
         bits |= SHOULDER
         q[0] = _held(prev, has_prev, 0, lim, lim[2, 0])
         q[1], q[2] = shoulder_given_q1(w, L, lim, u, f, q[0], q[2], q[3], straight)
-    q5, c5 = forearm(w, L, lim, q, b)
+    q5, c5, h4 = forearm(w, L, lim, q, b, h)
     if c5 < s_thr:
         bits |= BAR
     q[4] = _held(prev, has_prev, 4, lim, lim[2, 4]) if (
         c5 < s_thr or not math.isfinite(q5)) else q5
-    c67, c6, hr = wrist(w, L, lim, q, h)
+    c67, c6, hr = wrist(w, L, lim, q[4], h4)
     bw = _pick2(c67, lim, 5)
     q[5], q[6] = c67[bw]
     if c6 < s_thr:
@@ -333,22 +336,24 @@ def shoulder_given_q1_all(w, L, lim, U, F, q, straight, sel):
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def forearm_all(w, L, lim, q, B):
+def forearm_all(w, L, lim, q, B, H):
+    """:func:`forearm` of every frame: (q5 (T,), conditioning (T,), hands (T, 3))."""
     T = q.shape[0]
-    out, cond = np.empty(T), np.empty(T)
+    out, cond, H4 = np.empty(T), np.empty(T), np.empty((T, 3))
     for t in range(T):
-        out[t], cond[t] = forearm(w, L, lim, q[t], row(B, t))
-    return out, cond
+        out[t], cond[t], h4 = forearm(w, L, lim, q[t], row(B, t), row(H, t))
+        H4[t, 0], H4[t, 1], H4[t, 2] = h4
+    return out, cond, H4
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def wrist_all(w, L, lim, q, H):
-    """:func:`wrist` of every frame: (candidates (T, 2, 2), conditioning (T,), the hand
-    in link 5's frame (T, 3))."""
+def wrist_all(w, L, lim, q, H4):
+    """:func:`wrist` of every frame (``H4``: :func:`forearm_all`'s hands): (candidates
+    (T, 2, 2), conditioning (T,), the hand in link 5's frame (T, 3))."""
     T = q.shape[0]
     out, cond, HR = np.empty((T, 2, 2)), np.empty(T), np.empty((T, 3))
     for t in range(T):
-        c, cond[t], hr = wrist(w, L, lim, q[t], row(H, t))
+        c, cond[t], hr = wrist(w, L, lim, q[t, 4], row(H4, t))
         for j in range(2):
             out[t, j, 0], out[t, j, 1] = c[j]
         HR[t, 0], HR[t, 1], HR[t, 2] = hr

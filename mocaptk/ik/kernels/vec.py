@@ -113,8 +113,13 @@ def plane(w, v):
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
 def rotate(w, a, v):
     """``R(w, a) v``."""
+    return rotate_cs(w, math.cos(a), math.sin(a), v)
+
+
+@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+def rotate_cs(w, c, s, v):
+    """``R(w, a) v`` given ``c = cos a``, ``s = sin a``."""
     d = dot(w, v)
-    c, s = math.cos(a), math.sin(a)
     k = cross(w, v)
     return ((v[0] - d * w[0]) * c + d * w[0] + s * k[0],
             (v[1] - d * w[1]) * c + d * w[1] + s * k[1],
@@ -225,12 +230,15 @@ def chain_link(w, k0, q, n, v):
 
 
 @njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
-def chain_back(w, q, n, v):
-    """``(R_0(q[0]) ... R_{n-1}(q[n-1]))^T v``: a root-axes direction in the zero-pose
-    frame of link ``n``."""
+def chain_back2(w, q, n, a, b):
+    """``(R_0(q[0]) ... R_{n-1}(q[n-1]))^T`` applied to two root-axes directions ``a``,
+    ``b``: both in the zero-pose frame of link ``n`` (each joint's cosine and sine
+    computed once)."""
     for k in range(n):
-        v = rotate(row(w, k), -q[k], v)
-    return v
+        c, s = math.cos(-q[k]), math.sin(-q[k])
+        a = rotate_cs(row(w, k), c, s, a)
+        b = rotate_cs(row(w, k), c, s, b)
+    return a, b
 
 
 def tuple3(v) -> tuple:
