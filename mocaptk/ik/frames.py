@@ -30,10 +30,18 @@ def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def unit(v: np.ndarray) -> np.ndarray:
-    """Row-wise unit vectors (NaN rows stay NaN; zero rows become NaN)."""
+    """Row-wise unit vectors (NaN rows stay NaN; zero rows become NaN: a division by NaN
+    is quiet, so no floating-point state needs changing)."""
     n = np.sqrt(dot(v, v))[..., None]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return v / np.where(n > _EPS, n, np.nan)
+    return v / np.where(n > _EPS, n, np.nan)
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of (..., 3) arrays (``np.cross`` costs tens of microseconds
+    in argument handling, which a single frame in real time would spend its time on)."""
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def to_frame(F: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -52,7 +60,7 @@ def body_frame(left_sh, right_sh, up) -> np.ndarray:
     upward torso direction."""
     y = unit(left_sh - right_sh)
     z = unit(up - dot(up, y)[:, None] * y)
-    return np.stack([np.cross(y, z), y, z], axis=-1)
+    return np.stack([cross(y, z), y, z], axis=-1)
 
 
 def template_frames(rate: float) -> int:

@@ -143,6 +143,7 @@ class RealtimeRetargeter:
         frame (a cold compile takes seconds; loading, a few hundred milliseconds). No
         state changes."""
         self.angles.warm()
+        self.filler.warm()
         n = len(self.names)
         mode, a, qlo, qhi = self.mode
         pollard_step(np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), self.c1, self.c2,

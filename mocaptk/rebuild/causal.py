@@ -85,6 +85,14 @@ class CausalFiller:
         self.state = new_state(len(self.labels), self._members.shape[0])
         self.filled = self._measured
 
+    def warm(self) -> None:
+        """Compile (or load from the cache) the step's kernel on a missing frame; the
+        filler's state is left as it was."""
+        state, filled = self.state, self.filled
+        self.state = new_state(len(self.labels), self._members.shape[0])
+        self.step(np.full((len(self.labels), 3), np.nan))
+        self.state, self.filled = state, filled
+
     def step(self, frame: np.ndarray) -> np.ndarray:
         """Take one frame, shape (M, 3) in metres with NaN where missing; return it filled.
 

@@ -40,11 +40,12 @@ def _steps(robot, m, name) -> None:
     print(f"  {name:34s} {m.n_markers:3d} points ({100 * gaps:2.0f} % of frames with a "
           f"used one missing): p50 {np.percentile(us, 50):5.0f} us, p99 "
           f"{np.percentile(us, 99):5.0f} us, max {us.max():6.0f} us; budget "
-          f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz (goal p99 250 us)")
+          f"{1e6 / m.rate:6.0f} us at {m.rate:.0f} Hz")
 
 
 def main() -> None:
-    print("Real-time step (iCub from C3D markers, in-process)")
+    print("Real-time step (iCub from C3D markers, in-process; goals: full frames p50 60 us "
+          "and p99 150 us, with gaps p99 250 us)")
     for path in (DATA / "pycgm_Movement_trial.c3d", ROOT / "sample_data" / "wave_figure8.c3d"):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
