@@ -111,13 +111,19 @@ def bench_rebuild() -> None:
     rng = np.random.default_rng(0)
     frames = sample.positions.copy()
     frames[rng.random(frames.shape[:2]) < 0.05] = np.nan
-    filler = CausalFiller(sample.labels, sample.rate)
-    t0 = time.perf_counter()
-    for f in frames:
-        filler.step(f)
-    per = (time.perf_counter() - t0) / len(frames)
-    print(f"  causal filler: {1e6 * per:6.1f} us per frame ({M} markers, 5 % missing "
-          f"at random, plug-in gait clusters)")
+    for what, data in (("the sample's own gaps", sample.positions),
+                       ("5 % missing at random", frames)):
+        filler = CausalFiller(sample.labels, sample.rate)
+        filler.warm()  # compiled, or loaded from the cache, before the clock starts
+
+        def run(filler=filler, data=data):
+            filler.reset()
+            for f in data:
+                filler.step(f)
+
+        per = best(run) / len(data)
+        print(f"  causal filler: {1e6 * per:6.1f} us per frame ({M} markers, {what}, "
+              f"plug-in gait clusters)")
     rebuild_accuracy.main(sys.argv[1:])
 
 
