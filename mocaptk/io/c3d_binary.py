@@ -60,7 +60,7 @@ class C3DLayout:
     @property
     def point_scale(self) -> float:
         """POINT:SCALE (the header's copy when absent); negative means float storage."""
-        return _as_float(self.get("POINT", "SCALE"), self.header_scale)
+        return as_float(self.get("POINT", "SCALE"), self.header_scale)
 
     def get(self, group: str, name: str, default=None):
         """Value of GROUP:NAME, or ``default`` when absent."""
@@ -262,7 +262,7 @@ def validate(layout: C3DLayout, data_len: int, path) -> None:
     scale = layout.point_scale
     if not np.isfinite(scale) or scale == 0:
         raise FormatError(f"POINT:SCALE is {scale}: no coordinate can be decoded", path=path)
-    rate = _as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
+    rate = as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
     if not np.isfinite(rate) or not 1e-3 <= rate <= 1e6:
         raise FormatError(f"frame rate {rate:g} Hz is not a capture rate (a swapped "
                           "processor byte, or a corrupt header)", path=path)
@@ -270,28 +270,28 @@ def validate(layout: C3DLayout, data_len: int, path) -> None:
     frames = max(layout.header_last_frame - layout.header_first_frame + 1, 1)
     pf = layout.get("POINT", "FRAMES")
     if pf is not None:
-        n_pf = _as_int(pf) & 0xFFFF
+        n_pf = as_int(pf) & 0xFFFF
         if layout.header_last_frame < 65535 and n_pf and n_pf != frames:
             _warn(layout, f"the header's frames {layout.header_first_frame}-"
                           f"{layout.header_last_frame} ({frames}) disagree with POINT:FRAMES "
                           f"= {n_pf}")
             frames = min(frames, n_pf) if min(frames, n_pf) > 0 else max(frames, n_pf)
     used = layout.get("POINT", "USED")
-    if used is not None and _as_int(used) != layout.n_points:
-        n_used = _as_int(used)
+    if used is not None and as_int(used) != layout.n_points:
+        n_used = as_int(used)
         if _pick(layout, data_len, width, frames, path, "point count", layout.n_points,
                  "POINT:USED", n_used, n_points=n_used):
             layout.n_points = n_used
     ds = layout.get("POINT", "DATA_START")
-    if ds is not None and (_as_int(ds) & 0xFFFF) != layout.data_start:
-        n_ds = _as_int(ds) & 0xFFFF
+    if ds is not None and (as_int(ds) & 0xFFFF) != layout.data_start:
+        n_ds = as_int(ds) & 0xFFFF
         if _pick(layout, data_len, width, frames, path, "data start block", layout.data_start,
                  "POINT:DATA_START", n_ds, data_start=n_ds):
             layout.data_start = n_ds
     an_used = layout.get("ANALOG", "USED")
-    an_rate = _as_float(layout.get("ANALOG", "RATE"), 0.0)
+    an_rate = as_float(layout.get("ANALOG", "RATE"), 0.0)
     if an_used is not None and an_rate > 0 and layout.n_analog_per_frame:
-        expect = _as_int(an_used) * int(round(an_rate / rate))
+        expect = as_int(an_used) * int(round(an_rate / rate))
         if expect and expect != layout.n_analog_per_frame:
             _warn(layout, f"the header's {layout.n_analog_per_frame} analog samples per frame "
                           f"disagree with ANALOG:USED x ANALOG:RATE / POINT:RATE = {expect}")
@@ -303,14 +303,18 @@ def validate(layout: C3DLayout, data_len: int, path) -> None:
                       "(a broken chain); markers are named by number")
 
 
-def _as_int(v, default: int = 0) -> int:
+def as_int(v, default: int = 0) -> int:
+    """A parameter's value (a scalar or its first element) as an int; ``default`` when
+    absent or empty."""
     if v is None:
         return default
     a = np.atleast_1d(v)
     return int(a[0]) if a.size else default
 
 
-def _as_float(v, default: float = 0.0) -> float:
+def as_float(v, default: float = 0.0) -> float:
+    """A parameter's value (a scalar or its first element) as a float; ``default`` when
+    absent or empty."""
     if v is None:
         return default
     a = np.atleast_1d(v)
@@ -337,12 +341,12 @@ def frame_count(layout: C3DLayout, available: int) -> tuple[int, int]:
                 first, n = first_t, last_t - first_t + 1
     long_frames = layout.get("POINT", "LONG_FRAMES")
     if long_frames is not None:
-        lf = _as_float(long_frames)
+        lf = as_float(long_frames)
         if np.isfinite(lf) and lf > n:
             n = int(min(round(lf), 2 ** 40))
     pf = layout.get("POINT", "FRAMES")
     if pf is not None:
-        pf = _as_int(pf) & 0xFFFF
+        pf = as_int(pf) & 0xFFFF
         if pf > n:
             n = pf
     if n > available:

@@ -88,7 +88,7 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
     else:
         raise MocaptkError(f"engine must be 'numpy' or 'ezc3d', not {engine!r}")
 
-    rate = cb._as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
+    rate = cb.as_float(layout.get("POINT", "RATE"), layout.header_rate) or layout.header_rate
     if not rate or rate <= 0:
         raise FormatError("C3D file has no valid frame rate (POINT:RATE)", path=path)
     units_raw = _strings(layout.get("POINT", "UNITS")) or ["mm"]
@@ -167,7 +167,7 @@ def _events(layout: cb.C3DLayout) -> list[Event]:
     ev = layout.parameters.get("EVENT")
     if not ev or "TIMES" not in ev:
         return []
-    n = cb._as_int(ev["USED"].value if "USED" in ev else None, 0)
+    n = cb.as_int(ev["USED"].value if "USED" in ev else None, 0)
     times = np.asarray(ev["TIMES"].value, dtype=np.float64).reshape(-1, 2)
     labels = _numbered(ev, "LABELS")
     contexts = _numbered(ev, "CONTEXTS")
@@ -183,7 +183,7 @@ def _analog(layout: cb.C3DLayout, raw: np.ndarray, n_frames: int, rate: float, *
     n_total = layout.n_analog_per_frame
     if not group or n_total == 0 or raw.size == 0:
         return None
-    used = cb._as_int(group["USED"].value if "USED" in group else None, 0)
+    used = cb.as_int(group["USED"].value if "USED" in group else None, 0)
     if used <= 0:
         return None
     per_frame = n_total // used
@@ -195,12 +195,12 @@ def _analog(layout: cb.C3DLayout, raw: np.ndarray, n_frames: int, rate: float, *
         raw = np.mod(raw, 65536)
         offset = np.mod(offset, 65536)
     scale = _floats(group, "SCALE", used, 1.0)
-    gen = cb._as_float(group["GEN_SCALE"].value if "GEN_SCALE" in group else None, 1.0)
+    gen = cb.as_float(group["GEN_SCALE"].value if "GEN_SCALE" in group else None, 1.0)
     values = raw if scaled else (raw - offset) * gen * scale
     labels = _numbered(group, "LABELS")[:used]
     labels += [f"A{i + 1:03d}" for i in range(len(labels), used)]
     units = _numbered(group, "UNITS")[:used]
-    arate = cb._as_float(group["RATE"].value if "RATE" in group else None, rate * per_frame)
+    arate = cb.as_float(group["RATE"].value if "RATE" in group else None, rate * per_frame)
     labels, _ = make_unique(labels, path=layout.source, what="analog channel")
     return Analog(values=values, labels=tuple(labels),
                   rate=arate, units=tuple(units))

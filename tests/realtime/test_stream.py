@@ -243,7 +243,11 @@ def test_ctrl_c_ends_a_live_stream_and_completes_its_recording(tmp_path):
     assert all(g.startswith("{") for g in got)
     time.sleep(0.2)
     proc.send_signal(signal.SIGINT)  # ... and the input still open: the user stops it
-    _, err = proc.communicate(timeout=60)
+    try:  # not communicate(): it closes the input, and an end of input also ends a stream
+        proc.wait(timeout=60)
+    finally:
+        proc.stdin.close()
+    err = proc.stderr.read()
     assert proc.returncode == 0, err
     assert "interrupted" in err and rrd.exists()
     rows = sum(c.to_record_batch().num_rows for c in RrdReader(str(rrd)).stream()
