@@ -44,16 +44,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_rerun_options(p)
 
 
-def run(args: argparse.Namespace) -> int:
-    output_format(args.output, args.to_fmt)  # fail before the work
-    data, rrd, spawn = read_recording(args, "clean", outputs=[args.output, args.report])
+def compute(data, args: argparse.Namespace):
+    """(the cleaned markers, the rebuild report) of ``data`` with the command's options
+    (also each trial of ``mocaptk batch clean``)."""
     none = ("none", "None", "")
-    cleaned, report = rebuild(
+    return rebuild(
         data, markerset=args.markerset, method=args.method,
         max_gap=None if args.max_gap in none else args.max_gap,
         max_donor_gap=None if args.max_donor_gap in none else args.max_donor_gap,
         degree=args.degree, extrapolate=args.extrapolate,
         constraints=not args.no_constraints)
+
+
+def run(args: argparse.Namespace) -> int:
+    output_format(args.output, args.to_fmt)  # fail before the work
+    data, rrd, spawn = read_recording(args, "clean", outputs=[args.output, args.report])
+    cleaned, report = compute(data, args)
     out = write_markers(cleaned, args.output, fmt=args.to_fmt, units=args.units,
                         force=args.force)
     if args.report:

@@ -38,15 +38,22 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_rerun_options(p)
 
 
-def run(args: argparse.Namespace) -> int:
+def compute(data, args: argparse.Namespace):
+    """The joint trajectory of ``data`` with the command's options (also each trial of
+    ``mocaptk batch ik``)."""
     from ..ik import joint_angles
-    output_format(args.output, None)
-    data, rrd, spawn = read_recording(args, "ik", outputs=[args.output])
-    traj = joint_angles(data, args.robot, arm=args.arm, solver=args.solver,
+
+    return joint_angles(data, args.robot, arm=args.arm, solver=args.solver,
                         method=args.method, base=args.base, tip=args.tip,
                         image_size=tuple(args.image_size) if args.image_size else None,
                         shoulder_offset=args.shoulder_offset, elbow_width=args.elbow_width,
                         position_limits=args.limits)
+
+
+def run(args: argparse.Namespace) -> int:
+    output_format(args.output, None)
+    data, rrd, spawn = read_recording(args, "ik", outputs=[args.output])
+    traj = compute(data, args)
     out = write_trajectory(traj, args.output, force=args.force)
     if rrd or spawn:
         from ..robot import load_robot

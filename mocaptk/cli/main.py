@@ -12,11 +12,12 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import clean, config, convert, ik, info, retarget, robots, stream, view
+from . import batch, clean, config, convert, ik, info, retarget, robots, stream, summary, view
 from .options import add_reader_options
 
 COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
-            "retarget": retarget, "config": config, "view": view, "stream": stream}
+            "retarget": retarget, "config": config, "view": view, "stream": stream,
+            "batch": batch, "summary": summary}
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -37,7 +38,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Run the CLI; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["batch"]:  # its own parser: the command's options follow its inputs
+        args = batch.parse(argv[1:])
+    else:
+        args = build_parser().parse_args(argv)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", MocaptkWarning)
         try:

@@ -48,18 +48,26 @@ def _json_safe(x):
     return x
 
 
-def run(args: argparse.Namespace) -> int:
-    from ..export import export
-    from ..pipeline import fidelity_table, load_config, retarget
+def configuration(args: argparse.Namespace):
+    """(the configuration dict, its typed settings) from ``--config`` files and the
+    command line's overrides (also each trial of ``mocaptk batch retarget``)."""
+    from ..pipeline import load_config
     from ..pipeline.settings import typed
-    from ..robot import load_robot
 
     cfg = load_config(args.config, preserve=args.preserve, preset=args.preset)
     if args.arm:
         cfg["ik"]["arm"] = args.arm
     if args.timing:
         cfg["timing"]["timing"] = args.timing
-    c = typed(cfg)  # every value checked before the recording is read
+    return cfg, typed(cfg)
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..export import export
+    from ..pipeline import fidelity_table, retarget
+    from ..robot import load_robot
+
+    cfg, c = configuration(args)  # every value checked before the recording is read
     data, rrd, spawn = read_recording(args, "retarget", outputs=[args.output, args.report])
     robot = load_robot(args.robot)
     stages = []
