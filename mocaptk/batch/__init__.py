@@ -66,14 +66,24 @@ def options_key(command: str, args: argparse.Namespace) -> str:
     return hashlib.sha256(json.dumps([command, d], default=str).encode()).hexdigest()[:16]
 
 
+# Dask's defaults that cost a CPU-bound trial time (measured: a retarget took 102 ms in a
+# default worker against 78 ms in-process, 78 ms with these): the statistical profiler
+# samples the worker's threads every 10 ms, and MALLOC_TRIM_THRESHOLD_ turns off glibc's
+# dynamic mmap threshold, so every array over 128 kB is mapped and unmapped afresh
+WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
+                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+
+
 def _cluster(workers: int | None):
+    import dask
     from distributed import Client, LocalCluster
 
     for k in THREAD_LIMITS:  # one thread per worker process, inherited by the workers
         os.environ.setdefault(k, "1")
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=40)
+    with dask.config.set(WORKER_CONFIG):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
     return Client(cluster), cluster
 
 
@@ -111,7 +121,7 @@ def run(command: str, inputs, out_dir, *, client=None, scheduler: str | None = N
     for p, name in zip(paths, names):
         prev = done.get(str(p))
         if prev is not None and prev.get("sha256") == sha256(p):
-            skipped.append(prev)
+            skipped.append({**prev, "status": "skipped"})  # its row file stays ok
         else:
             todo.append((p, name))
     bar = _bar(len(paths), progress, initial=len(skipped))
@@ -135,6 +145,13 @@ def run(command: str, inputs, out_dir, *, client=None, scheduler: str | None = N
     return df
 
 
+def preload() -> None:
+    """What every trial imports, loaded once on a worker before its first trial (runs on
+    each worker through ``client.run``)."""
+    from .. import io, pipeline, rebuild  # noqa: F401
+    from ..cli import clean, ik, retarget  # noqa: F401
+
+
 def _distributed(command, todo, out, args, key, client, scheduler, workers, fail_fast,
                  bar) -> list[dict]:
     from distributed import Client, as_completed
@@ -149,6 +166,7 @@ def _distributed(command, todo, out, args, key, client, scheduler, workers, fail
             own = (client, cluster)
     rows = []
     run_id = uuid.uuid4().hex[:8]  # keys unique to this run, on a shared scheduler too
+    client.run(preload)
     try:
         futures = {client.submit(run_trial, command, str(p), name, str(out), args, key,
                                  key=f"mocaptk-{run_id}-{name}", pure=False,

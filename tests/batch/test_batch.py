@@ -169,11 +169,13 @@ def test_resume_redoes_only_the_unfinished_trials(tmp_path):
             assert a.loc[t, "seconds"] != f.loc[t, "seconds"]  # run again
         else:
             assert a.loc[t, "seconds"] == f.loc[t, "seconds"]  # kept as it was
-    assert (a["status"] == "ok").sum() == (f["status"] == "ok").sum()
+    assert list(a.loc[gone, "status"]) == ["ok", "ok"]
+    assert (a["status"] == "skipped").sum() == (f["status"] == "ok").sum() - 2
     # other options are another result: nothing is skipped
     third = batch.run("ik", [root], out, workers=0, progress=False, robot="icub",
                       resume=True, arm="left")
     assert not (third.set_index("trial")["seconds"] == a["seconds"]).any()
+    assert not (third["status"] == "skipped").any()
 
 
 def test_the_command_line_batch_and_summary(tmp_path):
@@ -187,3 +189,39 @@ def test_the_command_line_batch_and_summary(tmp_path):
     s = subprocess.run([sys.executable, "-m", "mocaptk", "summary", str(out)],
                        capture_output=True, text=True, check=True).stdout
     assert "6 trials, 4 ok, 2 failed" in s and "icub" in s
+
+
+def test_resume_after_killing_a_batch_runs_only_the_rest(tmp_path):
+    root, _ = _inputs(tmp_path, copies=2)
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "mocaptk", "batch", "retarget", str(root), "-o", str(out),
+           "--robot", "icub", "--workers", "0", "--no-progress"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    deadline = time.time() + 120
+    while len(dataset.read_rows(out)) < 4 and time.time() < deadline:
+        time.sleep(0.02)
+    os.killpg(proc.pid, signal.SIGKILL)  # no manifest, a trial maybe half-written
+    proc.wait()
+    before = {r["trial"]: r for r in dataset.read_rows(out)}
+    assert 4 <= len(before) < 11 and not (out / dataset.MANIFEST).exists()
+    for part in out.rglob("part-0.parquet"):  # what the kill left is whole, or hidden
+        assert len(pd.read_parquet(part)) > 0
+    assert len(pd.read_parquet(out)) > 0  # temporaries (.name.part-PID-*) are not read
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True)
+    assert r.returncode == 1  # the corrupt files
+    df = pd.read_parquet(out / dataset.MANIFEST).set_index("trial")
+    assert len(df) == 11
+    for t, row in before.items():
+        want = "skipped" if row["status"] == "ok" else "failed"
+        assert df.loc[t, "status"] == want, t
+    redone = df[df["status"] != "skipped"]
+    assert len(redone) == 11 - sum(r["status"] == "ok" for r in before.values())
+    assert (df["status"] == "failed").sum() == 3
+
+
+def test_fail_fast_stops_at_the_first_failure(tmp_path):
+    root, _ = _inputs(tmp_path, copies=1)
+    df = batch.run("ik", [root / "bad", root / "S00"], tmp_path / "out", workers=0,
+                   progress=False, fail_fast=True, robot="icub")
+    assert list(df["status"]) == ["failed"]

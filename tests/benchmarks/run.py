@@ -9,7 +9,7 @@ the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); 
 the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
 then the retarget pipeline per stage (pipeline.py); then the retarget fidelity per mode on real
 recordings (fidelity.py); then what Rerun logging adds (viz.py); then the real-time step
-(stream.py).
+(stream.py); and mocaptk batch's scaling on 1 and 2 workers (batch.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -143,6 +143,10 @@ if __name__ == "__main__":
     fidelity.main()
     print()
     viz.main()
+    print(flush=True)
+    import batch
+
+    batch.main([])
     print(flush=True)
     # the real-time step in a process of its own, as `mocaptk stream` runs: the heap the
     # benchmarks above leave behind would time the garbage collector, not the step

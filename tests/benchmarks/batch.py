@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""`make bench`: mocaptk batch's scaling. 200 retarget trials (copies of real recordings
+and the sample) run in a plain loop of the library (in this process), then on a Dask
+LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the engine's
+per-trial overhead against the loop. ``--trials N`` for another count."""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+from mocaptk import batch  # noqa: E402
+
+DATA = ROOT.parent / "shared" / "data" / "c3d"
+FILES = (DATA / "pycgm_Movement_trial.c3d", DATA / "btk_shd01.c3d",
+         DATA / "ktk_tennis_serve.c3d", ROOT / "sample_data" / "wave_figure8.c3d")
+
+
+def main(argv=()) -> None:
+    p = argparse.ArgumentParser()
+    p.add_argument("--trials", type=int, default=200)
+    a = p.parse_args(argv)
+    warnings.simplefilter("ignore")
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        for k in range(a.trials):
+            src = FILES[k % len(FILES)]
+            sub = d / "in" / f"S{k // len(FILES):03d}"
+            sub.mkdir(parents=True, exist_ok=True)
+            shutil.copy(src, sub / src.name)
+        print(f"mocaptk batch retarget, {a.trials} trials (copies of {len(FILES)} recordings), "
+              "iCub")
+        runs, starts = {}, {}
+        for label, workers in (("loop (in-process)", 0), ("Dask, 1 worker", 1),
+                               ("Dask, 2 workers", 2)):
+            out = d / "out" / str(workers)
+            client = cluster = None
+            if workers:
+                t0 = time.perf_counter()
+                client, cluster = batch._cluster(workers)
+                starts[workers] = time.perf_counter() - t0
+            t0 = time.perf_counter()
+            df = batch.run("retarget", [d / "in"], out, progress=False, robot="icub",
+                           workers=workers, client=client)
+            wall = time.perf_counter() - t0
+            if client is not None:
+                client.close()
+                cluster.close()
+            ok = int((df["status"] == "ok").sum())
+            runs[workers] = wall
+            start = f", cluster start {starts[workers]:.1f} s" if workers else ""
+            print(f"  {label:20s} {wall:7.1f} s  {60 * len(df) / wall:7.1f} trials/min  "
+                  f"({ok} ok; the trials' own time {df['seconds'].sum():.1f} s{start})")
+        print(f"  speed-up 2 workers / 1 worker: {runs[1] / runs[2]:.2f}x (goal 1.8x); the "
+              f"engine's overhead per trial against the loop: "
+              f"{1e3 * (runs[1] - runs[0]) / a.trials:+.1f} ms = "
+              f"{100 * (runs[1] / runs[0] - 1):+.1f} % (goal under 5 %), plus starting the "
+              f"cluster once ({starts[1]:.1f} s)")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
