@@ -231,9 +231,12 @@ def test_ctrl_c_ends_a_live_stream_and_completes_its_recording(tmp_path):
 
     m = quiet(C3D / "btk_shd01.c3d")
     rrd = tmp_path / "live.rrd"
+    # a shell's background job inherits SIGINT ignored, and Python then keeps ignoring
+    # it: the stream gets the default disposition, as a terminal's foreground job has
     proc = subprocess.Popen([sys.executable, str(ROOT / "cli.py"), "stream", "--rate", "250",
                              "--rrd", str(rrd)], stdin=subprocess.PIPE,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     for i in range(100):
         frame = {s: (None if np.isnan(p).any() else [float(a) for a in p])
                  for s, p in zip(m.labels, m.positions[i])}
