@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
+from . import kernels
 
 TIMINGS = ("human", "optimal")
 SAFETY = 0.97          # limits given to toppra, as a share of the robot's
@@ -48,8 +49,8 @@ HERMITE_MAX = 0.999     # the cubic Hermite through the output samples stays bel
 
 class _Timed:
     """The path played with toppra's parameterisation, evaluated for many instants at once
-    (toppra's own parametriser loops in Python): constant path acceleration between grid
-    points, as ``ParametrizeConstAccel`` defines it."""
+    (toppra's own parametriser loops in Python; :mod:`.kernels`): constant path
+    acceleration between grid points, as ``ParametrizeConstAccel`` defines it."""
 
     def __init__(self, path, grid, sd):
         self.path, self.grid = path, grid
@@ -66,21 +67,30 @@ class _Timed:
         self.t = np.r_[0.0, np.cumsum(dt)]
         self.duration = float(self.t[-1])
 
+    def _timing(self) -> tuple:
+        return self.t, self.grid, self.sd0, self.acc
+
+    def _spline(self) -> tuple:
+        spl = self.path.cspl
+        return (np.ascontiguousarray(spl.x, dtype=np.float64),
+                np.ascontiguousarray(spl.c, dtype=np.float64))
+
     def _state(self, t):
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
-        i = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.acc) - 1)
-        tau = t - self.t[i]
-        a = self.acc[i]
-        sd = self.sd0[i] + a * tau
-        s = np.minimum(self.grid[i] + self.sd0[i] * tau + 0.5 * a * tau * tau, self.grid[-1])
-        return s, sd, a
+        """(path coordinate, path speed, path acceleration) at times ``t``."""
+        return kernels.states(*self._timing(), np.ascontiguousarray(t, dtype=np.float64))
 
     def evaluate(self, t, *, positions: bool = True):
         """(positions or None, velocities, accelerations) at times ``t``, each (N, dof)."""
-        s, sd, a = self._state(t)
-        d1 = self.path(s, 1)
-        return (self.path(s) if positions else None, d1 * sd[:, None],
-                d1 * a[:, None] + self.path(s, 2) * (sd * sd)[:, None])
+        q, v, a = kernels.evaluate(*self._timing(), *self._spline(),
+                                   np.ascontiguousarray(t, dtype=np.float64))
+        return (q if positions else None), v, a
+
+    def ratios(self, t, vl, al):
+        """|velocity| / ``vl`` and |acceleration| / ``al`` at times ``t`` (the joints)."""
+        return kernels.limit_ratios(*self._timing(), *self._spline(),
+                                    np.ascontiguousarray(t, dtype=np.float64),
+                                    np.ascontiguousarray(vl, dtype=np.float64),
+                                    np.ascontiguousarray(al, dtype=np.float64))
 
 
 def _split(grid: np.ndarray, i: np.ndarray, parts: int) -> np.ndarray:
@@ -109,8 +119,7 @@ def _overshoot(out: _Timed, rate: float, vl: np.ndarray, al: np.ndarray):
     sampled at ``DENSE`` times ``rate`` (the path coordinate left out)."""
     dur = float(out.duration)
     td = np.linspace(0.0, dur, max(2, int(np.ceil(dur * rate * DENSE)) + 1))
-    _, vd, ad = out.evaluate(td, positions=False)
-    return td, np.abs(vd[:, :-1]) / vl, np.abs(ad[:, :-1]) / al
+    return (td, *out.ratios(td, vl, al))
 
 
 def _shave_samples(out: _Timed, rate: float, lim, vl, al):
