@@ -38,7 +38,9 @@ from .arrow import point_columns, scalar_columns, send, static_columns, transfor
 from .robot_view import ROBOT_RATE, eye, link_styling, poses, robot_links
 
 STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
-STAGE_COLOURS = {"ik": (150, 150, 150), "smoothed": (90, 160, 230), "scaled": (80, 200, 120),
+LIMIT_COLOUR, LIMIT_DOTS = (120, 120, 120), 120  # the limits: grey dots along the span
+GRID_COLUMNS = 4  # joint plots a row: room for the full joint names
+STAGE_COLOURS = {"ik": (235, 235, 235), "smoothed": (90, 160, 230), "scaled": (80, 200, 120),
                  "saturated": (170, 110, 230), "filtered": (240, 160, 40),
                  "retimed": (220, 60, 60),
                  "streamed": (255, 255, 255)}
@@ -197,11 +199,15 @@ class Recording(ClosesOnExit):
         rr = self.rr
         lim = limits.select(names)
         ents = [f"/joints/limits/{name}" for name in names]
-        self._static(ents, rr.SeriesLines(colors=[(255, 60, 60), (255, 60, 60)],
-                                          names=["lower", "upper"], widths=[1.0, 1.0]))
-        pairs = np.stack([lim.lower, lim.upper], axis=-1)  # (J, 2), the same at both ends
-        values = np.stack([pairs, pairs])  # (2 rows, J, 2)
-        self._scalars(self._capture_index(np.array([time[0], time[-1]])), ents, values)
+        # grey dots, not a line: no stage's colour or style
+        self._static(ents, rr.SeriesPoints(colors=[LIMIT_COLOUR, LIMIT_COLOUR],
+                                           names=["lower limit", "upper limit"],
+                                           markers=["circle", "circle"],
+                                           marker_sizes=[1.0, 1.0]))
+        pairs = np.stack([lim.lower, lim.upper], axis=-1)  # (J, 2), the same all along
+        when = np.linspace(time[0], time[-1], LIMIT_DOTS)
+        self._scalars(self._capture_index(when), ents,
+                      np.broadcast_to(pairs, (LIMIT_DOTS,) + pairs.shape))
 
     # ------------------------------------------------------------ Arrow batches
     def _scalars(self, idx, ents: list[str], values: np.ndarray) -> None:
@@ -270,7 +276,8 @@ class Recording(ClosesOnExit):
                   for j in self.joints]
         top = (rrb.Horizontal(*spatial) if len(spatial) > 1 else spatial[0]) if spatial \
             else None
-        parts = [x for x in (top, rrb.Grid(*series) if series else None) if x is not None]
+        parts = [x for x in (top, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
+                                   if series else None) if x is not None]
         body = rrb.Vertical(*parts) if len(parts) > 1 else parts[0]
         timeline, fps = self.panel
         return rrb.Blueprint(body, rrb.TimePanel(timeline=timeline,
@@ -279,6 +286,10 @@ class Recording(ClosesOnExit):
 
     def close(self) -> Path | None:
         """Send the blueprint, write the footer and move the file into place."""
+        if self.stages:
+            self.report("colours", "joint panels, one colour per stage:\n" + "\n".join(
+                f"  {stage:10s} rgb{STAGE_COLOURS.get(stage, (255, 255, 255))}"
+                for stage in self.stages) + f"\n  {'limits':10s} rgb{LIMIT_COLOUR}, dots")
         self.rec.send_blueprint(self.blueprint(), make_active=True, make_default=True)
         self.rec.flush()
         self.rec.disconnect()
