@@ -303,22 +303,23 @@ def validate(layout: C3DLayout, data_len: int, path) -> None:
                       "(a broken chain); markers are named by number")
 
 
-def as_int(v, default: int = 0) -> int:
-    """A parameter's value (a scalar or its first element) as an int; ``default`` when
+def _first(v, default, kind):
+    """A parameter's value (a scalar or its first element) as ``kind``; ``default`` when
     absent or empty."""
     if v is None:
         return default
     a = np.atleast_1d(v)
-    return int(a[0]) if a.size else default
+    return kind(a[0]) if a.size else default
+
+
+def as_int(v, default: int = 0) -> int:
+    """A parameter's value as an int (:func:`_first`)."""
+    return _first(v, default, int)
 
 
 def as_float(v, default: float = 0.0) -> float:
-    """A parameter's value (a scalar or its first element) as a float; ``default`` when
-    absent or empty."""
-    if v is None:
-        return default
-    a = np.atleast_1d(v)
-    return float(a[0]) if a.size else default
+    """A parameter's value as a float (:func:`_first`)."""
+    return _first(v, default, float)
 
 
 def frame_count(layout: C3DLayout, available: int) -> tuple[int, int]:
