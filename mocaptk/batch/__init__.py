@@ -74,7 +74,10 @@ WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
                  "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
 
 
-def _cluster(workers: int | None):
+def local_cluster(workers: int | None = None):
+    """(client, cluster): a Dask LocalCluster of ``workers`` single-threaded processes
+    (default: one per core) with :data:`WORKER_CONFIG`, what :func:`run` starts when
+    given no client or scheduler."""
     import dask
     from distributed import Client, LocalCluster
 
@@ -162,7 +165,7 @@ def _distributed(command, todo, out, args, key, client, scheduler, workers, fail
             client = Client(scheduler)
             own = (client, None)
         else:
-            client, cluster = _cluster(workers)
+            client, cluster = local_cluster(workers)
             own = (client, cluster)
     rows = []
     run_id = uuid.uuid4().hex[:8]  # keys unique to this run, on a shared scheduler too
@@ -212,4 +215,4 @@ def _tick(bar, rows) -> bool:
     return failed
 
 
-__all__ = ["COMMANDS", "command_args", "run"]
+__all__ = ["COMMANDS", "command_args", "local_cluster", "run"]

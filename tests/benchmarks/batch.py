@@ -45,7 +45,7 @@ def main(argv=()) -> None:
             client = cluster = None
             if workers:
                 t0 = time.perf_counter()
-                client, cluster = batch._cluster(workers)
+                client, cluster = batch.local_cluster(workers)
                 starts[workers] = time.perf_counter() - t0
             t0 = time.perf_counter()
             df = batch.run("retarget", [d / "in"], out, progress=False, robot="icub",
