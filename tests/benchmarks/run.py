@@ -144,12 +144,13 @@ if __name__ == "__main__":
     print()
     viz.main()
     print(flush=True)
-    import batch
-
-    batch.main([])
-    print(flush=True)
     # the real-time step in a process of its own, as `mocaptk stream` runs: the heap the
     # benchmarks above leave behind would time the garbage collector, not the step
     import subprocess
 
     subprocess.run([sys.executable, str(Path(__file__).with_name("stream.py"))], check=True)
+    print(flush=True)
+    # the batch's scaling in a process of its own too: the processes it starts compete for
+    # the two cores with whatever the benchmarks above leave running (measured in-process
+    # after them: 1.60x and +25 %; on its own: 1.90-2.05x and +3 %)
+    subprocess.run([sys.executable, str(Path(__file__).with_name("batch.py"))], check=True)
