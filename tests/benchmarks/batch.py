@@ -2,11 +2,13 @@
 """`make bench`: mocaptk batch's scaling. 200 retarget trials (copies of real recordings
 and the sample) run in a plain loop of the library (in this process), then on a Dask
 LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the engine's
-per-trial overhead against the loop. ``--trials N`` for another count."""
+per-trial overhead against the loop (single-threaded, as each worker is). Best of two
+interleaved runs each. ``--trials N`` for another count."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
@@ -16,10 +18,15 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
+# the loop single-threaded like each worker (one process per core), set before numpy
+# loads its BLAS: the comparison is of the engine, not of BLAS threads
+for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_k, "1")
 
 from mocaptk import batch  # noqa: E402
 
 DATA = ROOT.parent / "shared" / "data" / "c3d"
+REPEAT = 2
 FILES = (DATA / "pycgm_Movement_trial.c3d", DATA / "btk_shd01.c3d",
          DATA / "ktk_tennis_serve.c3d", ROOT / "sample_data" / "wave_figure8.c3d")
 
@@ -38,27 +45,35 @@ def main(argv=()) -> None:
             shutil.copy(src, sub / src.name)
         print(f"mocaptk batch retarget, {a.trials} trials (copies of {len(FILES)} recordings), "
               "iCub")
-        runs, starts = {}, {}
-        for label, workers in (("loop (in-process)", 0), ("Dask, 1 worker", 1),
-                               ("Dask, 2 workers", 2)):
-            out = d / "out" / str(workers)
-            client = cluster = None
-            if workers:
+        # best of REPEAT runs each, interleaved (loop, 1 worker, 2 workers, loop, ...): the
+        # machine's neighbours shift a single run by 10 % either way
+        runs, starts, info = {}, {}, {}
+        for rep in range(REPEAT):
+            for workers in (0, 1, 2):
+                out = d / "out" / f"{workers}-{rep}"
+                client = cluster = None
+                if workers:
+                    t0 = time.perf_counter()
+                    client, cluster = batch.local_cluster(workers)
+                    start = time.perf_counter() - t0
+                    starts[workers] = min(starts.get(workers, start), start)
                 t0 = time.perf_counter()
-                client, cluster = batch.local_cluster(workers)
-                starts[workers] = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            df = batch.run("retarget", [d / "in"], out, progress=False, robot="icub",
-                           workers=workers, client=client)
-            wall = time.perf_counter() - t0
-            if client is not None:
-                client.close()
-                cluster.close()
-            ok = int((df["status"] == "ok").sum())
-            runs[workers] = wall
+                df = batch.run("retarget", [d / "in"], out, progress=False, robot="icub",
+                               workers=workers, client=client)
+                wall = time.perf_counter() - t0
+                if client is not None:
+                    client.close()
+                    cluster.close()
+                if wall < runs.get(workers, float("inf")):
+                    runs[workers] = wall
+                    info[workers] = (int((df["status"] == "ok").sum()), df["seconds"].sum())
+        for workers, label in ((0, "loop (in-process)"), (1, "Dask, 1 worker"),
+                               (2, "Dask, 2 workers")):
+            ok, own = info[workers]
             start = f", cluster start {starts[workers]:.1f} s" if workers else ""
-            print(f"  {label:20s} {wall:7.1f} s  {60 * len(df) / wall:7.1f} trials/min  "
-                  f"({ok} ok; the trials' own time {df['seconds'].sum():.1f} s{start})")
+            print(f"  {label:20s} {runs[workers]:7.1f} s  "
+                  f"{60 * a.trials / runs[workers]:7.1f} trials/min  (best of {REPEAT}; {ok} ok; "
+                  f"the trials' own time {own:.1f} s{start})")
         print(f"  speed-up 2 workers / 1 worker: {runs[1] / runs[2]:.2f}x (goal 1.8x); the "
               f"engine's overhead per trial against the loop: "
               f"{1e3 * (runs[1] - runs[0]) / a.trials:+.1f} ms = "
