@@ -2,7 +2,7 @@
 """`make bench`: mocaptk batch's scaling. 200 retarget trials (copies of real recordings
 and the sample) run in a plain loop of the library (in this process), then on a Dask
 LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the engine's
-per-trial overhead against the loop (single-threaded, as each worker is). Best of two
+per-trial overhead against the loop (single-threaded, as each worker is). Best of three
 interleaved runs each. ``--trials N`` for another count."""
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_
 from mocaptk import batch  # noqa: E402
 
 DATA = ROOT.parent / "shared" / "data" / "c3d"
-REPEAT = 2
+REPEAT = 3
 FILES = (DATA / "pycgm_Movement_trial.c3d", DATA / "btk_shd01.c3d",
          DATA / "ktk_tennis_serve.c3d", ROOT / "sample_data" / "wave_figure8.c3d")
 
