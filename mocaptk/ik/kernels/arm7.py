@@ -36,6 +36,7 @@ from numba import njit
 
 from .markers import arm, thorax_axes
 from .vec import (
+    FAST,
     NAN,
     all_finite,
     angle_between,
@@ -74,12 +75,12 @@ def consts(chain) -> tuple:
     return w, L, lim, np.ascontiguousarray(chain.thorax_to_root, dtype=np.float64)
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def _mid(lim, k):
     return 0.5 * (lim[0, k] + lim[1, k])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def elbow(w, L, lim, u, f):
     """(the two elbow angles, wrapped near the range's middle; conditioning: |u x f|,
     small for a straight arm) from root-axes unit directions ``u``, ``f``."""
@@ -88,13 +89,13 @@ def elbow(w, L, lim, u, f):
     return wrap(e0, m), wrap(e1, m), norm(cross(u, f))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def _triad(a, b):
     n = unit(cross(a, b))
     return a, n, cross(a, n)
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def _apply(A, B, v):
     """``triad(A) triad(B)^T v`` for triads given by their columns."""
     c0, c1, c2 = dot(B[0], v), dot(B[1], v), dot(B[2], v)
@@ -103,7 +104,7 @@ def _apply(A, B, v):
             A[0][2] * c0 + A[1][2] * c1 + A[2][2] * c2)
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder(w, L, lim, u, f, q4):
     """Both (q1, q2, q3) solutions, wrapped near their ranges' middles, given the elbow
     ``q4``: the upper-arm frame taking the robot's upper arm and forearm onto ``u`` and
@@ -121,7 +122,7 @@ def shoulder(w, L, lim, u, f, q4):
             (wrap(q1s[1], m0), wrap(q2s[1], m1), wrap(q3b, m2)))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_given_q3(w, L, lim, u, q3):
     """Both (q1, q2) solutions (rows), wrapped, that put the upper arm along ``u`` with
     the humeral rotation ``q3`` given."""
@@ -131,14 +132,14 @@ def shoulder_given_q3(w, L, lim, u, q3):
     return ((wrap(q1s[0], m0), wrap(q2s[0], m1)), (wrap(q1s[1], m0), wrap(q2s[1], m1)))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_cond(w, q1, q2):
     """How far the upper-arm axis is from the first shoulder axis (small: q1 undefined)."""
     a3 = rotate(row(w, 0), q1, rotate(row(w, 1), q2, row(w, 2)))
     return norm(cross(row(w, 0), a3))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
     """(q2, q3) with the first shoulder angle ``q1`` given: q2 from the upper arm (with
     q3 as it is), then, unless the arm is ``straight``, q3 from the forearm."""
@@ -151,7 +152,7 @@ def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
     return q2, q3
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def forearm(w, L, lim, q, b, h):
     """(forearm rotation q5, wrapped; its conditioning; the hand ``h`` in the zero-pose
     frame of link 4, for :func:`wrist`) from the wrist bar ``b`` with ``q[0:4]``
@@ -161,7 +162,7 @@ def forearm(w, L, lim, q, b, h):
     return wrap(q5, _mid(lim, 4)), c5, h4
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrist(w, L, lim, q5, h4):
     """(both (q6, q7) solutions (rows), wrapped; conditioning of q6; the hand in the
     zero-pose frame of link 5) from the hand ``h4`` in link 4's (:func:`forearm`) and
@@ -172,20 +173,20 @@ def wrist(w, L, lim, q5, h4):
     return ((wrap(q6s[0], m5), wrap(q7s[0], m6)), (wrap(q6s[1], m5), wrap(q7s[1], m6))), c6, hr
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrist_given_q6(w, L, lim, hr, q6):
     """q7, wrapped, with q6 given (``hr``: the hand in link 5's zero-pose frame)."""
     return wrap(sub1(row(w, 6), row(L, 3), rotate(row(w, 5), -q6, hr))[0], _mid(lim, 6))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def _held(prev, has_prev, k, lim, default):
     """An undefined angle in real time: the last frame's, else ``default``."""
     p = prev[k] if has_prev else NAN
     return wrap(p if math.isfinite(p) else default, _mid(lim, k))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def _pick2(c, lim, k0):
     """Which of the two solutions ``c`` (each a tuple of n angles) lies inside (or least
     outside) the ranges from joint ``k0``."""
@@ -194,7 +195,7 @@ def _pick2(c, lim, k0):
         c[0], lim[0], lim[1], k0, n) else 0
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     """One frame, causally: the 7 angles into ``q`` from the thorax-frame directions
     (3-tuples), each subproblem's solution the one inside (or least outside) the
@@ -243,7 +244,7 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     return bits, be + 2 * bs + 8 * bw
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
     """:func:`solve_frame` over frames (T, 3) each, the angles of every frame with all
     seven finite carried to the next: (q (T, 7), flag bits (T,), branch codes (T,))."""
@@ -263,7 +264,7 @@ def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
 
 
 # ------------------------------------------------------------ off-line: each step over frames
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def elbow_all(w, L, lim, U, F):
     """:func:`elbow` of every frame: (candidates (T, 2), conditioning (T,))."""
     T = U.shape[0]
@@ -273,7 +274,7 @@ def elbow_all(w, L, lim, U, F):
     return out, cond
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_all(w, L, lim, U, F, q4):
     """:func:`shoulder` of every frame: (T, 2, 3)."""
     T = U.shape[0]
@@ -285,7 +286,7 @@ def shoulder_all(w, L, lim, U, F, q4):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_reach_all(w, L, lim, U, F, q4, cands):
     """How far [rad] the upper arm and forearm the robot can take are from ``U``, ``F``,
     for each shoulder candidate (T, 2, 3) and the elbow ``q4``, clamped into their
@@ -305,7 +306,7 @@ def shoulder_reach_all(w, L, lim, U, F, q4, cands):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_given_q3_all(w, L, lim, U, q3):
     """:func:`shoulder_given_q3` of every frame: (T, 2, 2)."""
     T = U.shape[0]
@@ -317,7 +318,7 @@ def shoulder_given_q3_all(w, L, lim, U, q3):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_cond_all(w, q):
     T = q.shape[0]
     out = np.empty(T)
@@ -326,7 +327,7 @@ def shoulder_cond_all(w, q):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def shoulder_given_q1_all(w, L, lim, U, F, q, straight, sel):
     """:func:`shoulder_given_q1` at the frames ``sel``: ``q`` (T, 7) updated in place."""
     for t in range(q.shape[0]):
@@ -335,7 +336,7 @@ def shoulder_given_q1_all(w, L, lim, U, F, q, straight, sel):
                                                  q[t, 2], q[t, 3], straight[t])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def forearm_all(w, L, lim, q, B, H):
     """:func:`forearm` of every frame: (q5 (T,), conditioning (T,), hands (T, 3))."""
     T = q.shape[0]
@@ -346,7 +347,7 @@ def forearm_all(w, L, lim, q, B, H):
     return out, cond, H4
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrist_all(w, L, lim, q, H4):
     """:func:`wrist` of every frame (``H4``: :func:`forearm_all`'s hands): (candidates
     (T, 2, 2), conditioning (T,), the hand in link 5's frame (T, 3))."""
@@ -360,7 +361,7 @@ def wrist_all(w, L, lim, q, H4):
     return out, cond, HR
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrist_reach_all(w, L, lim, HR, cands):
     """How far [rad] the hand the robot can take is from ``HR``, for each wrist
     candidate (T, 2, 2) clamped into its range: (T, 2), a NaN angle counting 0."""
@@ -375,7 +376,7 @@ def wrist_reach_all(w, L, lim, HR, cands):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrist_given_q6_all(w, L, lim, HR, q6):
     T = HR.shape[0]
     out = np.empty(T)
@@ -385,7 +386,7 @@ def wrist_given_q6_all(w, L, lim, HR, q6):
 
 
 # ------------------------------------------------------------ real time: markers in, angles out
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def markers_frame(X, cols, lateral, shoulder_offset, elbow_width, W, Ls, lims, Rs, prev,
                   has_prev, s_thr, out):
     """One frame of markers ``X`` (M, 3) to the angles of ``n`` arms, into ``out``

@@ -23,44 +23,47 @@ from numba import njit
 EPS = 1e-12
 NAN = math.nan
 TWO_PI = 2.0 * math.pi
+#: the arithmetic the IK kernels let the compiler reorder and contract; NaN and inf keep
+#: their meaning (no "nnan", "ninf"): a missing direction must still give NaN
+FAST = {"nsz", "arcp", "contract", "afn", "reassoc"}
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def cross(a, b):
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def sub(a, b):
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def add(a, b):
     return (a[0] + b[0], a[1] + b[1], a[2] + b[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def scale(s, v):
     return (s * v[0], s * v[1], s * v[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def mean2(a, b):
     return (0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def norm(v):
     return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def unit(v):
     """``v / |v|``; NaN for a zero or NaN vector."""
     n = norm(v)
@@ -69,12 +72,12 @@ def unit(v):
     return (v[0] / n, v[1] / n, v[2] / n)
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def finite(v):
     return math.isfinite(v[0]) and math.isfinite(v[1]) and math.isfinite(v[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def all_finite(a):
     """Whether every entry of the 1-D array ``a`` is finite."""
     for k in range(a.shape[0]):
@@ -83,13 +86,13 @@ def all_finite(a):
     return True
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def row(a, i):
     """Row ``i`` of an (n, 3) array as a tuple."""
     return (a[i, 0], a[i, 1], a[i, 2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def mat_vec(R, v):
     """``R v`` for a 3x3 array."""
     return (R[0, 0] * v[0] + R[0, 1] * v[1] + R[0, 2] * v[2],
@@ -97,26 +100,26 @@ def mat_vec(R, v):
             R[2, 0] * v[0] + R[2, 1] * v[1] + R[2, 2] * v[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def in_axes(x, y, z, v):
     """``v`` in the frame whose axes (lab) are ``x``, ``y``, ``z``."""
     return (dot(x, v), dot(y, v), dot(z, v))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def plane(w, v):
     """``v`` minus its component along the unit axis ``w``."""
     d = dot(w, v)
     return (v[0] - d * w[0], v[1] - d * w[1], v[2] - d * w[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def rotate(w, a, v):
     """``R(w, a) v``."""
     return rotate_cs(w, math.cos(a), math.sin(a), v)
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def rotate_cs(w, c, s, v):
     """``R(w, a) v`` given ``c = cos a``, ``s = sin a``."""
     d = dot(w, v)
@@ -126,7 +129,7 @@ def rotate_cs(w, c, s, v):
             (v[2] - d * w[2]) * c + d * w[2] + s * k[2])
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def wrap(a, centre):
     """``a`` shifted by a multiple of 2 pi to within pi of ``centre``."""
     x = a - centre + math.pi
@@ -138,7 +141,7 @@ def wrap(a, centre):
     return centre + r - math.pi
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def clip(x, lo, hi):
     """``x`` clipped into [lo, hi]; NaN stays NaN."""
     if x < lo:
@@ -148,14 +151,14 @@ def clip(x, lo, hi):
     return x
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def angle_between(a, b):
     """The angle [rad] between two directions of any length (NaN if either is)."""
     c = cross(a, b)
     return math.atan2(norm(c), dot(a, b))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def sub1(w, p, q):
     """(angle of ``R(w, a) p = q`` on the plane normal to ``w``, conditioning: the
     shorter projection's length, near 0 where the angle is undefined)."""
@@ -165,7 +168,7 @@ def sub1(w, p, q):
     return math.atan2(dot(cross(w, a), b), dot(a, b)), cond
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def sub2(w1, w2, p, q):
     """Both solutions of ``R(w1, a1) R(w2, a2) p = q`` (``|p| = |q|``, ``w1 != +-w2``):
     ((a1, a1'), (a2, a2'), conditioning of a1: near 0 where ``q`` lies along ``w1``).
@@ -188,7 +191,7 @@ def sub2(w1, w2, p, q):
     return (a1p, a1m), (a2p, a2m), norm(cross(w1, q))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def sub_angle(w, p, v, target):
     """Both angles ``a`` with ``p . R(w, a) v = target`` (the nearest where out of
     reach), NaN where ``p`` and ``v`` leave the angle undefined."""
@@ -204,7 +207,7 @@ def sub_angle(w, p, v, target):
     return phi + delta, phi - delta
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def violation(q, lo, hi, k0, n):
     """How far angles ``q[0:n]`` lie outside the ranges ``lo[k0:k0+n]``,
     ``hi[k0:k0+n]`` [rad], plus a small pull to each range's middle so that ties go to
@@ -220,7 +223,7 @@ def violation(q, lo, hi, k0, n):
     return out + 1e-3 * mid
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def chain_link(w, k0, q, n, v):
     """``R_k0(q[0]) ... R_{k0+n-1}(q[n-1]) v``: a link-fixed direction carried through
     ``n`` joints (axes ``w[k0:k0+n]``, zero-pose root axes)."""
@@ -229,7 +232,7 @@ def chain_link(w, k0, q, n, v):
     return v
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def chain_back2(w, q, n, a, b):
     """``(R_0(q[0]) ... R_{n-1}(q[n-1]))^T`` applied to two root-axes directions ``a``,
     ``b``: both in the zero-pose frame of link ``n`` (each joint's cosine and sine
@@ -247,7 +250,7 @@ def tuple3(v) -> tuple:
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def root_units(R, V):
     """``unit(R v)`` of every row of ``V`` (T, 3): directions in another frame's axes."""
     T = V.shape[0]
@@ -257,7 +260,7 @@ def root_units(R, V):
     return out
 
 
-@njit(cache=True, fastmath={"nsz", "arcp", "contract", "afn", "reassoc"})
+@njit(cache=True, fastmath=FAST)
 def turned(V, cos_max, out):
     """``out[t] |= `` the direction ``V[t]`` turned by more than ``acos(cos_max)`` since
     ``V[t - 1]`` (both finite; any length)."""
