@@ -13,12 +13,10 @@ the one inside (or least outside) the ranges.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
-from .vec import NAN, all_finite, finite, rotate, row, sub1, sub2, violation, wrap
+from .vec import NAN, all_finite, finite, held, mid, rotate, row, sub1, sub2, violation, wrap
 
 
 def consts(axes, upper, fore, lower, upper_limit) -> tuple:
@@ -33,8 +31,7 @@ def consts(axes, upper, fore, lower, upper_limit) -> tuple:
 def _pair(a1s, a2s, lim, k0):
     """The solution pair of a subproblem 2 inside (or least outside) the ranges of
     joints k0, k0 + 1, each wrapped near its range's middle."""
-    m0 = 0.5 * (lim[0, k0] + lim[1, k0])
-    m1 = 0.5 * (lim[0, k0 + 1] + lim[1, k0 + 1])
+    m0, m1 = mid(lim, k0), mid(lim, k0 + 1)
     c0 = (wrap(a1s[0], m0), wrap(a2s[0], m1))
     c1 = (wrap(a1s[1], m0), wrap(a2s[1], m1))
     if violation(c1, lim[0], lim[1], k0, 2) < violation(c0, lim[0], lim[1], k0, 2):
@@ -52,8 +49,7 @@ def shoulder(w, L, lim, u):
 
 @njit(cache=True)
 def shoulder_given_q0(w, L, lim, u, q0):
-    m = 0.5 * (lim[0, 1] + lim[1, 1])
-    return wrap(sub1(row(w, 1), row(L, 0), rotate(row(w, 0), -q0, u))[0], m)
+    return wrap(sub1(row(w, 1), row(L, 0), rotate(row(w, 0), -q0, u))[0], mid(lim, 1))
 
 
 @njit(cache=True)
@@ -67,15 +63,7 @@ def elbow(w, L, lim, q0, q1, f):
 
 @njit(cache=True)
 def elbow_given_q2(w, L, lim, fb, q2):
-    m = 0.5 * (lim[0, 3] + lim[1, 3])
-    return wrap(sub1(row(w, 3), row(L, 1), rotate(row(w, 2), -q2, fb))[0], m)
-
-
-@njit(cache=True)
-def _held(prev, has_prev, k, lim):
-    m = 0.5 * (lim[0, k] + lim[1, k])
-    p = prev[k] if has_prev else NAN
-    return wrap(p if math.isfinite(p) else m, m)
+    return wrap(sub1(row(w, 3), row(L, 1), rotate(row(w, 2), -q2, fb))[0], mid(lim, 3))
 
 
 @njit(cache=True)
@@ -91,12 +79,12 @@ def solve_frame(w, L, lim, u, f, prev, has_prev, s_sh, s_el, q):
     q[0], q[1], c1 = shoulder(w, L, lim, u)
     sing = c1 < s_sh
     if sing:
-        q[0] = _held(prev, has_prev, 0, lim)
+        q[0] = held(prev, has_prev, 0, lim, mid(lim, 0))
         q[1] = shoulder_given_q0(w, L, lim, u, q[0])
     q[2], q[3], c3, fb = elbow(w, L, lim, q[0], q[1], f)
     if c3 < s_el:
         sing = True
-        q[2] = _held(prev, has_prev, 2, lim)
+        q[2] = held(prev, has_prev, 2, lim, mid(lim, 2))
         q[3] = elbow_given_q2(w, L, lim, fb, q[2])
     return sing
 

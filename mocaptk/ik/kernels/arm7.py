@@ -46,7 +46,9 @@ from .vec import (
     cross,
     dot,
     finite,
+    held,
     mat_vec,
+    mid,
     norm,
     rotate,
     row,
@@ -76,15 +78,10 @@ def consts(chain) -> tuple:
 
 
 @njit(cache=True, fastmath=FAST)
-def _mid(lim, k):
-    return 0.5 * (lim[0, k] + lim[1, k])
-
-
-@njit(cache=True, fastmath=FAST)
 def elbow(w, L, lim, u, f):
     """(the two elbow angles, wrapped near the range's middle; conditioning: |u x f|,
     small for a straight arm) from root-axes unit directions ``u``, ``f``."""
-    m = _mid(lim, 3)
+    m = mid(lim, 3)
     e0, e1 = sub_angle(row(w, 3), row(L, 0), row(L, 1), dot(u, f))
     return wrap(e0, m), wrap(e1, m), norm(cross(u, f))
 
@@ -115,7 +112,7 @@ def shoulder(w, L, lim, u, f, q4):
     B = _triad(row(L, 0), rotate(row(w, 3), q4, row(L, 1)))
     q1s, q2s, _ = sub2(w0, w1, w2, _apply(A, B, w2))
     target = _apply(A, B, perp)
-    m0, m1, m2 = _mid(lim, 0), _mid(lim, 1), _mid(lim, 2)
+    m0, m1, m2 = mid(lim, 0), mid(lim, 1), mid(lim, 2)
     q3a = sub1(w2, perp, rotate(w1, -q2s[0], rotate(w0, -q1s[0], target)))[0]
     q3b = sub1(w2, perp, rotate(w1, -q2s[1], rotate(w0, -q1s[1], target)))[0]
     return ((wrap(q1s[0], m0), wrap(q2s[0], m1), wrap(q3a, m2)),
@@ -128,7 +125,7 @@ def shoulder_given_q3(w, L, lim, u, q3):
     the humeral rotation ``q3`` given."""
     p = rotate(row(w, 2), q3, row(L, 0))
     q1s, q2s, _ = sub2(row(w, 0), row(w, 1), p, u)
-    m0, m1 = _mid(lim, 0), _mid(lim, 1)
+    m0, m1 = mid(lim, 0), mid(lim, 1)
     return ((wrap(q1s[0], m0), wrap(q2s[0], m1)), (wrap(q1s[1], m0), wrap(q2s[1], m1)))
 
 
@@ -145,10 +142,10 @@ def shoulder_given_q1(w, L, lim, u, f, q1, q3, q4, straight):
     q3 as it is), then, unless the arm is ``straight``, q3 from the forearm."""
     w0, w1, w2 = row(w, 0), row(w, 1), row(w, 2)
     ub = rotate(w0, -q1, u)
-    q2 = wrap(sub1(w1, rotate(w2, q3, row(L, 0)), ub)[0], _mid(lim, 1))
+    q2 = wrap(sub1(w1, rotate(w2, q3, row(L, 0)), ub)[0], mid(lim, 1))
     if not straight:
         fb = rotate(w1, -q2, rotate(w0, -q1, f))
-        q3 = wrap(sub1(w2, rotate(row(w, 3), q4, row(L, 1)), fb)[0], _mid(lim, 2))
+        q3 = wrap(sub1(w2, rotate(row(w, 3), q4, row(L, 1)), fb)[0], mid(lim, 2))
     return q2, q3
 
 
@@ -159,7 +156,7 @@ def forearm(w, L, lim, q, b, h):
     known."""
     b4, h4 = chain_back2(w, q, 4, b, h)
     q5, c5 = sub1(row(w, 4), row(L, 2), b4)
-    return wrap(q5, _mid(lim, 4)), c5, h4
+    return wrap(q5, mid(lim, 4)), c5, h4
 
 
 @njit(cache=True, fastmath=FAST)
@@ -169,21 +166,14 @@ def wrist(w, L, lim, q5, h4):
     the forearm rotation ``q5``."""
     hr = rotate(row(w, 4), -q5, h4)
     q6s, q7s, c6 = sub2(row(w, 5), row(w, 6), row(L, 3), hr)
-    m5, m6 = _mid(lim, 5), _mid(lim, 6)
+    m5, m6 = mid(lim, 5), mid(lim, 6)
     return ((wrap(q6s[0], m5), wrap(q7s[0], m6)), (wrap(q6s[1], m5), wrap(q7s[1], m6))), c6, hr
 
 
 @njit(cache=True, fastmath=FAST)
 def wrist_given_q6(w, L, lim, hr, q6):
     """q7, wrapped, with q6 given (``hr``: the hand in link 5's zero-pose frame)."""
-    return wrap(sub1(row(w, 6), row(L, 3), rotate(row(w, 5), -q6, hr))[0], _mid(lim, 6))
-
-
-@njit(cache=True, fastmath=FAST)
-def _held(prev, has_prev, k, lim, default):
-    """An undefined angle in real time: the last frame's, else ``default``."""
-    p = prev[k] if has_prev else NAN
-    return wrap(p if math.isfinite(p) else default, _mid(lim, k))
+    return wrap(sub1(row(w, 6), row(L, 3), rotate(row(w, 5), -q6, hr))[0], mid(lim, 6))
 
 
 @njit(cache=True, fastmath=FAST)
@@ -220,26 +210,26 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
     q[0], q[1], q[2] = cands[bs]
     if straight:
         bits |= STRAIGHT
-        q[2] = _held(prev, has_prev, 2, lim, lim[2, 2])
+        q[2] = held(prev, has_prev, 2, lim, lim[2, 2])
         c12 = shoulder_given_q3(w, L, lim, u, q[2])
         b12 = _pick2(c12, lim, 0)
         q[0], q[1] = c12[b12]
         bs = 2 + b12
     if shoulder_cond(w, q[0], q[1]) < s_thr:
         bits |= SHOULDER
-        q[0] = _held(prev, has_prev, 0, lim, lim[2, 0])
+        q[0] = held(prev, has_prev, 0, lim, lim[2, 0])
         q[1], q[2] = shoulder_given_q1(w, L, lim, u, f, q[0], q[2], q[3], straight)
     q5, c5, h4 = forearm(w, L, lim, q, b, h)
     if c5 < s_thr:
         bits |= BAR
-    q[4] = _held(prev, has_prev, 4, lim, lim[2, 4]) if (
+    q[4] = held(prev, has_prev, 4, lim, lim[2, 4]) if (
         c5 < s_thr or not math.isfinite(q5)) else q5
     c67, c6, hr = wrist(w, L, lim, q[4], h4)
     bw = _pick2(c67, lim, 5)
     q[5], q[6] = c67[bw]
     if c6 < s_thr:
         bits |= WRIST
-        q[5] = _held(prev, has_prev, 5, lim, lim[2, 5])
+        q[5] = held(prev, has_prev, 5, lim, lim[2, 5])
         q[6] = wrist_given_q6(w, L, lim, hr, q[5])
     return bits, be + 2 * bs + 8 * bw
 

@@ -142,6 +142,21 @@ def wrap(a, centre):
 
 
 @njit(cache=True, fastmath=FAST)
+def mid(lim, k):
+    """The middle of joint ``k``'s range (``lim`` rows: lower, upper)."""
+    return 0.5 * (lim[0, k] + lim[1, k])
+
+
+@njit(cache=True, fastmath=FAST)
+def held(prev, has_prev, k, lim, default):
+    """An angle a pose leaves undefined, in real time: joint ``k``'s angle in the last
+    frame (``prev``, if ``has_prev`` and finite), else ``default``; wrapped near the
+    middle of its range."""
+    p = prev[k] if has_prev else NAN
+    return wrap(p if math.isfinite(p) else default, mid(lim, k))
+
+
+@njit(cache=True, fastmath=FAST)
 def clip(x, lo, hi):
     """``x`` clipped into [lo, hi]; NaN stays NaN."""
     if x < lo:
