@@ -49,20 +49,33 @@ def states(tgrid, grid, sd0, acc, t):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _spline_at(x, s):  # pragma: no cover - compiled
+    """(the spline's interval, the offset into it) at path coordinate ``s`` (extrapolated
+    past the ends, as scipy's ``PPoly`` does)."""
+    j = min(max(_right(x, s) - 1, 0), x.shape[0] - 2)
+    return j, s - x[j]
+
+
+@njit(cache=True)
+def _derivatives(c, j, k, u):  # pragma: no cover - compiled
+    """(q', q'') of coordinate ``k`` at offset ``u`` into interval ``j``."""
+    c0, c1, c2 = c[0, j, k], c[1, j, k], c[2, j, k]
+    return (3.0 * c0 * u + 2.0 * c1) * u + c2, 6.0 * c0 * u + 2.0 * c1
+
+
+@njit(cache=True)
 def evaluate(tgrid, grid, sd0, acc, x, c, t):  # pragma: no cover - compiled
     """(positions, velocities, accelerations), each (N, D), at the instants ``t``."""
-    N, D, m = t.shape[0], c.shape[2], x.shape[0] - 1
+    N, D = t.shape[0], c.shape[2]
     q, v, w = np.empty((N, D)), np.empty((N, D)), np.empty((N, D))
     for n in range(N):
         s, sd, a = _state(tgrid, grid, sd0, acc, t[n])
-        j = min(max(_right(x, s) - 1, 0), m - 1)
-        u = s - x[j]
+        j, u = _spline_at(x, s)
         for k in range(D):
-            c0, c1, c2, c3 = c[0, j, k], c[1, j, k], c[2, j, k], c[3, j, k]
-            d1 = (3.0 * c0 * u + 2.0 * c1) * u + c2
-            q[n, k] = ((c0 * u + c1) * u + c2) * u + c3
+            d1, d2 = _derivatives(c, j, k, u)
+            q[n, k] = ((c[0, j, k] * u + c[1, j, k]) * u + c[2, j, k]) * u + c[3, j, k]
             v[n, k] = d1 * sd
-            w[n, k] = d1 * a + (6.0 * c0 * u + 2.0 * c1) * (sd * sd)
+            w[n, k] = d1 * a + d2 * (sd * sd)
     return q, v, w
 
 
@@ -70,15 +83,13 @@ def evaluate(tgrid, grid, sd0, acc, x, c, t):  # pragma: no cover - compiled
 def limit_ratios(tgrid, grid, sd0, acc, x, c, t, vl, al):  # pragma: no cover - compiled
     """(|velocity| / vl, |acceleration| / al), each (N, J), at the instants ``t``, of the
     first J = len(vl) path coordinates."""
-    N, J, m = t.shape[0], vl.shape[0], x.shape[0] - 1
+    N, J = t.shape[0], vl.shape[0]
     over_v, over_a = np.empty((N, J)), np.empty((N, J))
     for n in range(N):
         s, sd, a = _state(tgrid, grid, sd0, acc, t[n])
-        j = min(max(_right(x, s) - 1, 0), m - 1)
-        u = s - x[j]
+        j, u = _spline_at(x, s)
         for k in range(J):
-            c0, c1, c2 = c[0, j, k], c[1, j, k], c[2, j, k]
-            d1 = (3.0 * c0 * u + 2.0 * c1) * u + c2
+            d1, d2 = _derivatives(c, j, k, u)
             over_v[n, k] = abs(d1 * sd) / vl[k]
-            over_a[n, k] = abs(d1 * a + (6.0 * c0 * u + 2.0 * c1) * (sd * sd)) / al[k]
+            over_a[n, k] = abs(d1 * a + d2 * (sd * sd)) / al[k]
     return over_v, over_a
