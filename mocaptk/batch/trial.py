@@ -26,19 +26,16 @@ def _headline(report: dict) -> dict:
 
 
 def compute(command: str, path: Path, args):
-    """(Arrow table, partition values before ``trial``, frames, duration [s], manifest
-    extras) of one input."""
+    """(the result: Markers or a JointTrajectory; partition values before ``trial``;
+    manifest extras) of one input."""
+    from ..cli.options import reader_kwargs
     from ..io import read
     from ..markers import Markers
 
-    data = read(path, **_reader(args))
-    subject = safe(getattr(data, "subject", "") or path.parent.name)
+    data = read(path, **reader_kwargs(args))
+    parts = {"subject": safe(getattr(data, "subject", "") or path.parent.name)}
     if command == "convert":
-        if isinstance(data, Markers):
-            return (dataset.markers_table(data), {"subject": subject}, data.n_frames,
-                    _span(data.time), {})
-        return (dataset.joints_table(data), {"robot": safe(data.robot), "subject": subject},
-                data.n_frames, _span(data.time), {})
+        return data, parts, {}
     if not isinstance(data, Markers):
         from ..errors import DataError
 
@@ -48,38 +45,30 @@ def compute(command: str, path: Path, args):
         from ..cli.clean import compute as clean
 
         cleaned, report = clean(data, args)
-        rm = sorted(f.expected_rmse for f in report.fills
-                    if f.method and f.expected_rmse is not None)
-        extras = {"gaps_filled": sum(1 for f in report.fills if f.method),
-                  "expected_error_mm": 1e3 * rm[len(rm) // 2] if rm else math.nan}
-        return (dataset.markers_table(cleaned), {"subject": subject}, cleaned.n_frames,
-                _span(cleaned.time), extras)
+        rm = report.expected_errors()
+        return cleaned, parts, {
+            "gaps_filled": sum(1 for f in report.fills if f.method),
+            "expected_error_mm": 1e3 * rm[len(rm) // 2] if rm else math.nan}
     if command == "ik":
         from ..cli.ik import compute as ik
 
-        traj = ik(data, args)
-        return (dataset.joints_table(traj), {"robot": safe(traj.robot), "subject": subject},
-                traj.n_frames, _span(traj.time), {})
+        return ik(data, args), parts, {}
     from ..cli.retarget import configuration
     from ..pipeline import retarget
     from ..robot import load_robot
 
     cfg, _ = configuration(args)
-    robot = load_robot(args.robot)
-    result = retarget(data, robot, config=cfg)
-    final = result.final
-    return (dataset.joints_table(final), {"robot": safe(robot.name), "subject": subject},
-            final.n_frames, _span(final.time), _headline(result.fidelity))
+    result = retarget(data, load_robot(args.robot), config=cfg)
+    return result.final, parts, _headline(result.fidelity)
 
 
-def _span(t) -> float:
-    return float(t[-1] - t[0]) if len(t) > 1 else 0.0
+def _table(result):
+    """(the dataset's table of ``result``, its partition values)."""
+    from ..markers import Markers
 
-
-def _reader(args) -> dict:
-    from ..cli.options import reader_kwargs
-
-    return reader_kwargs(args)
+    if isinstance(result, Markers):
+        return dataset.markers_table(result), {}
+    return dataset.joints_table(result), {"robot": safe(result.robot)}
 
 
 def run_trial(command: str, path: str, trial: str, out_dir: str, args,
@@ -91,27 +80,29 @@ def run_trial(command: str, path: str, trial: str, out_dir: str, args,
     p, out = Path(path), Path(out_dir)
     row = {"path": str(path), "trial": trial, "options": options_key,
            "worker": dataset.worker_name(), "status": "failed", "error": ""}
-    caught = warnings.catch_warnings(record=True)
-    seen = caught.__enter__()
-    warnings.simplefilter("always")
-    try:
-        row["sha256"] = sha256(p)
-        table, parts, frames, duration, extras = compute(command, p, args)
-        target = dataset.part_path(out, {**parts, "trial": trial})
-        dataset.write_part(table, target)
-        row.update(extras, status="ok", frames=int(frames), duration_s=duration,
-                   subject=parts.get("subject"), robot=parts.get("robot"),
-                   output=str(target.relative_to(out)))
-    except MocaptkError as exc:
-        row["error"] = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-    except KeyboardInterrupt:
-        raise
-    except Exception as exc:  # a bug, not a bad file: still a row, with where it was
-        where = traceback.extract_tb(exc.__traceback__)[-1]
-        row["error"] = (f"{type(exc).__name__} at {Path(where.filename).name}:{where.lineno}:"
-                        f" {str(exc).splitlines()[0] if str(exc) else ''}").strip()
-    finally:
-        caught.__exit__(None, None, None)
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        try:
+            row["sha256"] = sha256(p)
+            result, parts, extras = compute(command, p, args)
+            table, robot = _table(result)
+            parts = {**robot, **parts}
+            target = dataset.part_path(out, {**parts, "trial": trial})
+            dataset.write_part(table, target)
+            t = result.time
+            row.update(extras, status="ok", frames=int(result.n_frames),
+                       duration_s=float(t[-1] - t[0]) if len(t) > 1 else 0.0,
+                       subject=parts["subject"], robot=parts.get("robot"),
+                       output=str(target.relative_to(out)))
+        except MocaptkError as exc:
+            row["error"] = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        except KeyboardInterrupt:
+            raise
+        except Exception as exc:  # a bug, not a bad file: still a row, with where it was
+            where = traceback.extract_tb(exc.__traceback__)[-1]
+            row["error"] = (f"{type(exc).__name__} at {Path(where.filename).name}:"
+                            f"{where.lineno}: {str(exc).splitlines()[0] if str(exc) else ''}"
+                            ).strip()
     notes = [str(w.message) for w in seen if issubclass(w.category, MocaptkWarning)]
     row["warnings"] = len(notes)
     row["warning"] = notes[0].splitlines()[0] if notes else ""

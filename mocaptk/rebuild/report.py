@@ -80,6 +80,11 @@ class RebuildReport:
                 c[f.reason] += f.unfilled
         return dict(c)
 
+    def expected_errors(self) -> list[float]:
+        """The cross-validated expected errors [m] of the filled gaps, sorted."""
+        return sorted(f.expected_rmse for f in self.fills
+                      if f.method and f.expected_rmse is not None)
+
     def summary(self) -> str:
         """A short table for a terminal."""
         total = sum(f.length for f in self.fills)
@@ -93,11 +98,10 @@ class RebuildReport:
             for name, n in sorted(counts.items(), key=lambda kv: -kv[1]):
                 gaps = sum(1 for f in self.fills if getattr(f, key) == name)
                 lines.append(f"  {name:<24}{gaps:>6}{n:>9}")
-        rm = [f.expected_rmse for f in self.fills if f.method and f.expected_rmse is not None]
+        rm = self.expected_errors()
         if rm:
             lines.append(f"expected error of the fills (cross-validated RMSE): median "
-                         f"{1000 * sorted(rm)[len(rm) // 2]:.1f} mm, worst "
-                         f"{1000 * max(rm):.1f} mm")
+                         f"{1000 * rm[len(rm) // 2]:.1f} mm, worst {1000 * rm[-1]:.1f} mm")
         for marker, n in self.distance_adjusted.items():
             lines.append(f"distance constraint moved {n} filled samples of {marker}")
         if self.rigidity:
