@@ -127,20 +127,19 @@ def run(command: str, inputs, out_dir, *, client=None, scheduler: str | None = N
             skipped.append({**prev, "status": "skipped"})  # its row file stays ok
         else:
             todo.append((p, name))
-    bar = _bar(len(paths), progress, initial=len(skipped))
+    bar = _Progress(len(paths), progress, initial=len(skipped))
     rows = list(skipped)
     try:
         if workers == 0 and client is None and scheduler is None:
             for p, name in todo:
                 rows.append(run_trial(command, str(p), name, str(out), args, key))
-                if _tick(bar, rows) and fail_fast:
+                if bar.tick(rows[-1]) and fail_fast:
                     break
         else:
             rows += _distributed(command, todo, out, args, key, client, scheduler, workers,
                                  fail_fast, bar)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
         merged = {r["trial"]: r for r in dataset.read_rows(out)}
         merged.update({r["trial"]: r for r in rows})
         wanted = set(names)
@@ -169,8 +168,8 @@ def _distributed(command, todo, out, args, key, client, scheduler, workers, fail
             own = (client, cluster)
     rows = []
     run_id = uuid.uuid4().hex[:8]  # keys unique to this run, on a shared scheduler too
-    client.run(preload)
     try:
+        client.run(preload)
         futures = {client.submit(run_trial, command, str(p), name, str(out), args, key,
                                  key=f"mocaptk-{run_id}-{name}", pure=False,
                                  retries=RETRIES):
@@ -185,7 +184,7 @@ def _distributed(command, todo, out, args, key, client, scheduler, workers, fail
                        if str(exc) else type(exc).__name__}
                 dataset.write_row(out, row)
             rows.append(row)
-            if _tick(bar, rows) and fail_fast:
+            if bar.tick(row) and fail_fast:
                 for f in futures:
                     f.cancel()
                 break
@@ -197,22 +196,30 @@ def _distributed(command, todo, out, args, key, client, scheduler, workers, fail
     return rows
 
 
-def _bar(total: int, on: bool, initial: int = 0):
-    if not on:
-        return None
-    from tqdm import tqdm
+class _Progress:
+    """The bar (tqdm, when ``on``): trials done, the failures so far, rate and ETA."""
 
-    return tqdm(total=total, initial=initial, unit="trial", file=sys.stderr,
-                dynamic_ncols=True, smoothing=0.1)
+    def __init__(self, total: int, on: bool, initial: int = 0):
+        self.failed = 0
+        self.bar = None
+        if on:
+            from tqdm import tqdm
 
+            self.bar = tqdm(total=total, initial=initial, unit="trial", file=sys.stderr,
+                            dynamic_ncols=True, smoothing=0.1)
 
-def _tick(bar, rows) -> bool:
-    """Advance the bar; whether the newest row failed."""
-    failed = rows[-1]["status"] == "failed"
-    if bar is not None:
-        bar.update(1)
-        bar.set_postfix(failed=sum(r["status"] == "failed" for r in rows), refresh=False)
-    return failed
+    def tick(self, row: dict) -> bool:
+        """Count ``row``; whether it failed."""
+        failed = row["status"] == "failed"
+        self.failed += failed
+        if self.bar is not None:
+            self.bar.update(1)
+            self.bar.set_postfix(failed=self.failed, refresh=False)
+        return failed
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 __all__ = ["COMMANDS", "command_args", "local_cluster", "run"]
