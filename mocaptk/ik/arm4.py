@@ -35,7 +35,7 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
     s_el = float(np.sin(np.radians(max(singular_deg, ELBOW_YAW_DEG))))
     if causal:
         p = np.full(4, np.nan) if prev is None else np.asarray(prev, dtype=np.float64)
-        return arm4.solve_causal(w, L, lim, U, F, p.copy(), prev is not None, s_sh, s_el)
+        return arm4.solve_causal(w, L, lim, U, F, p, prev is not None, s_sh, s_el)
     mid = 0.5 * (lim[0] + lim[1])
     q = np.full((U.shape[0], 4), np.nan)
     q[:, :2], c1 = arm4.shoulder_all(w, L, lim, U)

@@ -54,7 +54,7 @@ def solve_arm(chain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_D
     s_thr = float(np.sin(np.radians(singular_deg)))
     if causal:
         p = np.full(7, np.nan) if prev is None else np.asarray(prev, dtype=np.float64)
-        q, bits, code = K.solve_causal(w, L, lim, R, *vecs, p.copy(), prev is not None,
+        q, bits, code = K.solve_causal(w, L, lim, R, *vecs, p, prev is not None,
                                        s_thr)
         ok = np.isfinite(q).all(1)
         flags = {"straight_arm": (bits & K.STRAIGHT) > 0,
