@@ -13,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
+from .butter import lowpass_sos
 from .errors import MocaptkError
 from .markers import Markers
 
@@ -34,7 +35,7 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
     if not 0 < cutoff < rate / 2:
         raise MocaptkError(f"marker cut-off {cutoff} Hz must lie between 0 and half the "
                            f"rate ({rate / 2:.1f} Hz)", path=markers.source or None)
-    sos = signal.butter(order, cutoff, fs=rate, output="sos")
+    sos = lowpass_sos(order, cutoff, rate)
     pad = 3 * (2 * len(sos) + 1)
     cols = np.arange(markers.n_markers) if columns is None else np.asarray(sorted(columns),
                                                                           dtype=int)

@@ -151,6 +151,11 @@ class Markers:
         return np.isnan(self.positions).any(axis=2)
 
     @property
+    def has_gaps(self) -> bool:
+        """Whether any marker is missing in any frame (without building the mask)."""
+        return bool(np.isnan(self.positions).any())
+
+    @property
     def duration(self) -> float:
         """Time from the first to the last frame, in [s]."""
         return float(self.time[-1] - self.time[0]) if self.n_frames else 0.0

@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 from scipy import signal
 
+from ..butter import lowpass_sos
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
 
@@ -53,7 +54,7 @@ def butterworth(traj: JointTrajectory, *, cutoff: float = 6.0, order: int = 4) -
     if not 0 < cutoff < rate / 2:
         raise MocaptkError(f"cutoff {cutoff} Hz must lie between 0 and half the rate "
                            f"({rate / 2:.1f} Hz)")
-    sos = signal.butter(order, cutoff, fs=rate, output="sos")
+    sos = lowpass_sos(order, cutoff, rate)
     q = traj.positions
     out = signal.sosfiltfilt(sos, q, axis=0, padlen=_pad(len(q), 3 * order)) if len(q) > 1 else q
     return traj.with_stage("smooth", {"filter": "butterworth", "cutoff_hz": cutoff,

@@ -28,23 +28,24 @@ def hermite_velocities(t: np.ndarray, q: np.ndarray, v: np.ndarray, dense: int =
 
 
 def hermite_peak(t: np.ndarray, q: np.ndarray, v: np.ndarray, *,
-                 per_interval: bool = False) -> np.ndarray:
+                 per_interval: bool = False, scale=None) -> np.ndarray:
     """The exact highest |velocity| (J,) of the cubic Hermite through positions ``q``
     (T, J) and velocities ``v`` at times ``t`` (T,): on each interval its derivative is
-    a quadratic, whose extreme lies at an end or at its vertex. It bounds what
-    :func:`hermite_velocities` samples. ``per_interval``: each interval's, (T - 1, J)."""
-    h = np.diff(t)[:, None]
-    d0, d1, m = v[:-1] * h, v[1:] * h, np.diff(q, axis=0)
-    # p'(u) h = A u^2 + B u + C on u in [0, 1]
-    A, B, C = 3.0 * (d0 + d1) - 6.0 * m, 6.0 * m - 4.0 * d0 - 2.0 * d1, d0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        u = np.where(A != 0.0, -B / (2.0 * A), 0.0)
-    u = np.clip(u, 0.0, 1.0)
-    peak = np.maximum(np.abs(C), np.abs(A + B + C))
-    peak = np.maximum(peak, np.abs((A * u + B) * u + C)) / h
+    a quadratic, whose extreme lies at an end or at its vertex (compiled:
+    :func:`mocaptk.timing.kernels.hermite_peaks`). It bounds what
+    :func:`hermite_velocities` samples. ``per_interval``: each interval's, (T - 1, J);
+    ``scale`` (J,): each joint's multiplied by it (1 / its limit: shares of the limit)."""
+    from ..timing.kernels import hermite_peaks
+
+    f64 = np.float64
+    J = q.shape[1]
+    peak = hermite_peaks(np.ascontiguousarray(t, f64), np.ascontiguousarray(q, f64),
+                         np.ascontiguousarray(v, f64),
+                         np.ones(J) if scale is None else
+                         np.ascontiguousarray(np.broadcast_to(scale, (J,)), f64))
     if per_interval:
         return peak
-    return np.max(peak, axis=0) if len(t) > 1 else np.zeros(q.shape[1])
+    return np.max(peak, axis=0) if len(t) > 1 else np.zeros(J)
 
 
 def check_limits(traj: JointTrajectory, limits, *, dense: int = DENSE) -> dict:

@@ -29,6 +29,7 @@ import math
 import numpy as np
 from scipy import signal
 
+from ..butter import lowpass_sos
 from ..trajectory import JointTrajectory
 
 MAX_LAG_S = 0.5
@@ -61,7 +62,7 @@ def velocity_bound(ik: JointTrajectory, limits) -> float:
     rate = 1.0 / float(np.median(np.diff(t)))
     q = ik.positions
     if BOUND_CUTOFF_HZ < rate / 2 and len(t) > 27:
-        q = signal.sosfiltfilt(signal.butter(4, BOUND_CUTOFF_HZ, fs=rate, output="sos"), q,
+        q = signal.sosfiltfilt(lowpass_sos(4, BOUND_CUTOFF_HZ, rate), q,
                                axis=0)
     need = np.max(np.abs(np.gradient(q, t, axis=0)) / lim.velocity, axis=1)
     need = np.clip(need, 1.0, BOUND_CAP)

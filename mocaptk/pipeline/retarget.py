@@ -119,7 +119,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         return out
 
     m, gaps = markers, None
-    if c.rebuild.enabled and m.missing.any():
+    if c.rebuild.enabled and m.has_gaps:
         m, gaps = stage("rebuild", rebuild, m, method=c.rebuild.method,
                         max_gap=c.rebuild.gap_limit)
     rebuilt = m

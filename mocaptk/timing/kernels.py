@@ -93,3 +93,26 @@ def limit_ratios(tgrid, grid, sd0, acc, x, c, t, vl, al):  # pragma: no cover - 
             over_v[n, k] = abs(d1 * sd) / vl[k]
             over_a[n, k] = abs(d1 * a + d2 * (sd * sd)) / al[k]
     return over_v, over_a
+
+
+@njit(cache=True, error_model="numpy")
+def hermite_peaks(t, q, v, scale):  # pragma: no cover - compiled
+    """The exact highest |velocity| times ``scale[j]``, (T - 1, J), of the cubic Hermite
+    through positions ``q`` (T, J) and velocities ``v`` at times ``t`` on each interval:
+    with ``h`` the interval and ``u`` in [0, 1], ``p'(u) h = A u^2 + B u + C``, whose
+    extreme lies at an end or at the vertex ``u = -B / 2A``. A zero interval gives inf or
+    NaN, as numpy would."""
+    T, J = q.shape
+    out = np.empty((max(T - 1, 0), J))
+    for i in range(T - 1):
+        h = t[i + 1] - t[i]
+        for k in range(J):
+            d0, d1, m = v[i, k] * h, v[i + 1, k] * h, q[i + 1, k] - q[i, k]
+            A = 3.0 * (d0 + d1) - 6.0 * m
+            B = 6.0 * m - 4.0 * d0 - 2.0 * d1
+            peak = max(abs(d0), abs(A + B + d0))
+            if A != 0.0:
+                u = min(max(-B / (2.0 * A), 0.0), 1.0)
+                peak = max(peak, abs((A * u + B) * u + d0))
+            out[i, k] = peak / h * scale[k]
+    return out

@@ -22,6 +22,8 @@ output sample.
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import numpy as np
 
 from ..errors import MocaptkError
@@ -132,8 +134,8 @@ def _shave_samples(out: _Timed, rate: float, lim, vl, al):
         tau, pos, vel, _ = _sample(out, 1.0, rate, lim)
         if len(tau) < 2:
             return out, 0.0
-        peaks = np.max(hermite_peak(tau, pos[:, :-1], vel[:, :-1], per_interval=True)
-                       / lim.velocity, axis=1) / HERMITE_MAX
+        peaks = np.max(hermite_peak(tau, pos[:, :-1], vel[:, :-1], per_interval=True,
+                                    scale=1.0 / lim.velocity), axis=1) / HERMITE_MAX
         h = float(peaks.max())
         if h <= 1.0:
             return out, h
@@ -163,16 +165,26 @@ def _shave(out: _Timed, td: np.ndarray, need: np.ndarray) -> _Timed:
     return _Timed(out.path, grid, sd * np.where(factor < 1.0, factor * SHAVE_MARGIN, 1.0))
 
 
+@lru_cache(maxsize=16)
+def _constraints(vlim: bytes, alim: bytes) -> tuple:
+    """toppra's velocity and acceleration constraints for limits (J, 2) given as bytes:
+    they hold nothing of a path, and building one formats every joint's limits into a
+    string (about 1 ms), so a batch of trials on one robot builds them once."""
+    from toppra import constraint
+
+    return (constraint.JointVelocityConstraint(np.frombuffer(vlim).reshape(-1, 2)),
+            constraint.JointAccelerationConstraint(np.frombuffer(alim).reshape(-1, 2)))
+
+
 def _solve(path, grid, lim, vcap, scale_v, scale_a):
     import toppra.algorithm as algo
-    from toppra import constraint
 
     vlim = np.vstack([np.column_stack([-lim.velocity, lim.velocity]) * scale_v, [-vcap, vcap]])
     alim = np.vstack([np.column_stack([-lim.acceleration, lim.acceleration]) * scale_a,
                       [-1e9, 1e9]])
-    instance = algo.TOPPRA([constraint.JointVelocityConstraint(vlim),
-                            constraint.JointAccelerationConstraint(alim)], path,
-                           gridpoints=grid, solver_wrapper="seidel")
+    instance = algo.TOPPRA(list(_constraints(np.ascontiguousarray(vlim, float).tobytes(),
+                                             np.ascontiguousarray(alim, float).tobytes())),
+                           path, gridpoints=grid, solver_wrapper="seidel")
     result = instance.compute_parameterization(0.0, 0.0)
     sd = result[1] if result is not None else None
     if sd is None or not np.all(np.isfinite(sd)):
@@ -277,7 +289,7 @@ def _hermite(t, q, v, vmax) -> float:
     limit (what the export check reads, exactly)."""
     from ..export.check import hermite_peak
 
-    return float(np.max(hermite_peak(t, q, v) / vmax)) if len(t) > 1 else 0.0
+    return float(np.max(hermite_peak(t, q, v, scale=1.0 / vmax))) if len(t) > 1 else 0.0
 
 
 def hermite_ratio(traj: JointTrajectory, limits) -> float:

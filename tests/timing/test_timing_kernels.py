@@ -38,3 +38,26 @@ def test_timed_path_kernels_equal_scipy():
     rv, ra = out.ratios(t, vl, al)
     np.testing.assert_allclose(rv, np.abs(vel[:, :4]) / vl, rtol=1e-12)
     np.testing.assert_allclose(ra, np.abs(accel[:, :4]) / al, rtol=1e-10, atol=1e-12)
+
+
+def test_hermite_peak_bounds_the_densely_sampled_cubic_and_touches_it():
+    """The closed-form peak of the cubic Hermite's velocity against scipy's
+    CubicHermiteSpline sampled 2,000 times an interval: never below the samples, and
+    within what the sampling can miss."""
+    from scipy.interpolate import CubicHermiteSpline
+
+    from mocaptk.export.check import hermite_peak
+
+    rng = np.random.default_rng(3)
+    t = np.cumsum(rng.uniform(0.005, 0.02, 60))
+    q = np.cumsum(rng.normal(0, 0.01, (60, 4)), axis=0)
+    v = rng.normal(0, 1.0, (60, 4))
+    per = hermite_peak(t, q, v, per_interval=True)
+    spl = CubicHermiteSpline(t, q, v, axis=0)
+    for i in range(len(t) - 1):
+        td = np.linspace(t[i], t[i + 1], 2001)
+        sampled = np.abs(spl(td, 1)).max(0)
+        assert np.all(per[i] >= sampled - 1e-12)
+        assert np.allclose(per[i], sampled, rtol=1e-5)
+    vmax = np.array([1.0, 2.0, 0.5, 4.0])
+    assert np.allclose(hermite_peak(t, q, v, scale=1 / vmax), per.max(0) / vmax, rtol=1e-15)
