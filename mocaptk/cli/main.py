@@ -12,12 +12,13 @@ import warnings
 
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
-from . import batch, clean, config, convert, ik, info, retarget, robots, stream, summary, view
+from . import (batch, clean, config, convert, dynamics, ik, info, retarget, robots, stream,
+               summary, view)
 from .options import add_reader_options
 
 COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
             "retarget": retarget, "config": config, "view": view, "stream": stream,
-            "batch": batch, "summary": summary}
+            "batch": batch, "summary": summary, "dynamics": dynamics}
 
 
 def build_parser() -> argparse.ArgumentParser:
