@@ -112,7 +112,12 @@ def summary(fit) -> str:
     r = fit.report
     lines = [f"fit: {r['solver']} after {r['iterations']} iterations "
              f"({r['unknowns']} unknowns, {r['frames']} frames, "
-             f"{r['frames_without_detection']} without a detection)",
+             f"{r['frames_without_detection']} without a detection)"]
+    if not r["converged"]:
+        lines.append(f"  the last step still lowered the cost by {100 * r['last_decrease']:.2f} %"
+                     " (converged: below 0.01 %); --iterations N lets it go on. Slow "
+                     "convergence comes from frames where the arm is straight (below)")
+    lines += [
              f"segments: upper arm {fit.body.upper_arm.length:.3f} m "
              f"{fit.body.upper_arm.mass:.2f} kg, forearm with hand "
              f"{fit.body.forearm.length:.3f} m {fit.body.forearm.mass:.2f} kg",

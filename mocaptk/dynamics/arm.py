@@ -238,6 +238,7 @@ def _result(p: Problem, q_all, tau_all, sol, time, side, ok) -> ArmDynamics:
         "rate_hz": p.rate, "substeps": S, "unknowns": int(sol.x.size),
         "residuals": int(sol.fun.size), "iterations": int(sol.iterations),
         "solver": sol.message, "converged": bool(sol.success), "cost": float(sol.cost),
+        "last_decrease": float(sol.last_decrease),
         "segments": {
             "upper_arm": vars(p.body.upper_arm) | {"gyration": list(p.body.upper_arm.gyration)},
             "forearm_with_hand": vars(p.body.forearm) | {"gyration": list(p.body.forearm.gyration)}},

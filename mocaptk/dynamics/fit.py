@@ -396,6 +396,7 @@ def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=No
     r, J = f._evaluate(x)
     cost = 0.5 * float(r @ r)
     lam, nu, iters, steps, message = 1e-4, 2.0, 0, 0, "iteration limit reached"
+    last = float("nan")  # the last accepted step's decrease, as a share of the cost
     while iters < max_iterations:
         iters += 1
         g = J.T @ r
@@ -417,7 +418,8 @@ def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=No
         rho = (cost - cost_new) / predicted if predicted > 0 else -1.0
         if cost_new < cost:
             steps += 1
-            done = cost - cost_new <= tol * cost
+            last = (cost - cost_new) / cost
+            done = last <= tol
             x, cost = x_new, cost_new
             r, J = f._evaluate(x)
             lam *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3) if rho > 0 else 1.0
@@ -433,14 +435,15 @@ def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=No
             if lam > 1e12:
                 message = "no step lowers the cost"
                 break
-    sol = Solution(x, r, cost, iters, steps, message, message == "converged")
+    sol = Solution(x, r, cost, iters, steps, message, message == "converged", last)
     return f.configurations(x), f.torques(x), f.track(x), sol
 
 
 @dataclass
 class Solution:
     """What the solver did: the unknowns ``x``, residuals ``fun``, final ``cost`` (half
-    the sum of squares), ``iterations`` (steps tried), ``accepted`` steps, ``message``."""
+    the sum of squares), ``iterations`` (steps tried), ``accepted`` steps, ``message``,
+    ``last_decrease`` (the last accepted step's, as a share of the cost)."""
 
     x: np.ndarray
     fun: np.ndarray
@@ -449,6 +452,7 @@ class Solution:
     accepted: int
     message: str
     success: bool
+    last_decrease: float
 
 
 def _initial_torques(p: Problem, q: np.ndarray) -> np.ndarray:

@@ -9,7 +9,8 @@ the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); 
 the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
 then the retarget pipeline per stage (pipeline.py); then the retarget fidelity per mode on real
 recordings (fidelity.py); then what Rerun logging adds (viz.py); then the real-time step
-(stream.py); and mocaptk batch's scaling on 1 and 2 workers (batch.py).
+(stream.py); mocaptk batch's scaling on 1 and 2 workers (batch.py); and the arm inverse
+dynamics' speed and accuracy (dynamics.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -154,3 +155,5 @@ if __name__ == "__main__":
     # the two cores with whatever the benchmarks above leave running (measured in-process
     # after them: 1.60x and +25 %; on its own: 1.90-2.05x and +3 %)
     subprocess.run([sys.executable, str(Path(__file__).with_name("batch.py"))], check=True)
+    print(flush=True)
+    subprocess.run([sys.executable, str(Path(__file__).with_name("dynamics.py"))], check=True)

@@ -215,3 +215,24 @@ def rms_share(est: np.ndarray, truth: np.ndarray, scale) -> tuple:
 def peaks(tau: np.ndarray) -> tuple:
     """The peak |torque| of the shoulder (vector norm) and the elbow."""
     return float(np.linalg.norm(tau[:, :3], axis=1).max()), float(np.abs(tau[:, 3]).max())
+
+
+def exercise(duration: float, *, seed: int = 0, **kw) -> Motion:
+    """``duration`` s of arm exercise: minimum-jerk moves between random bent poses
+    (upper arm anywhere in the front half, elbow 0.4-2.2 rad), one every 1.5 s, driven
+    by their inverse dynamics and a PD term: a long recording with known torques."""
+    rng = np.random.default_rng(seed)
+    model, data = arm_model(kw.get("body") or arm_body())
+    n = int(np.ceil(duration / 1.5)) + 1
+    poses = []
+    for _ in range(n):
+        R = pin.utils.rotate("y", rng.uniform(-1.2, 1.2)) @ pin.utils.rotate(
+            "z", rng.uniform(0.3, 2.8)) @ pin.utils.rotate("x", rng.uniform(-1.0, 1.0))
+        poses.append(np.r_[pin.Quaternion(R).coeffs(), rng.uniform(0.4, 2.2)])
+    moves = [reach(model, data, poses[i], poses[i + 1], start=1.5 * i + 0.2, move=1.2)
+             for i in range(n - 1)]
+
+    def torque(t, q, v):
+        return moves[min(int(t // 1.5), n - 2)](t, q, v)
+
+    return simulate(poses[0], np.zeros(4), torque, duration=duration, **kw)
