@@ -32,6 +32,7 @@ from ..robot.arm_chain import arm4_geometry, body_axes
 from .arm4 import solve_arm4
 from .arm7 import SINGULAR_DEG
 from .frames import WORLD_TO_BODY, body_frame, initial_pose, to_frame, unit
+from .joint_centres import LegMeasures, leg_centres, leg_markers
 from .kernels.legs import legs_all
 from .result import trajectory
 
@@ -50,23 +51,47 @@ PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "
        "LTOE", "RTOE")
 
 
-def inputs(space: str) -> tuple:
-    """The landmarks (``"world"``) or Plug-in Gait markers (``"lab"``) the skeleton is
-    built from."""
+#: the bone outputs that give the leg joint centres directly
+BONES = ("LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO")
+
+
+def inputs(space: str, labels=None) -> tuple:
+    """The landmarks (``"world"``) or markers (``"lab"``) the skeleton is built from.
+    From markers: Plug-in Gait's bone outputs for the leg joint centres when ``labels``
+    has them (or ``labels`` is None), else the raw leg markers of a full-body set
+    (:mod:`.joint_centres`: Plug-in Gait or CMU/HDM05)."""
     if space == "world":
         return tuple(LANDMARKS.values())
     if space != "lab":
         raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
                            f"Plug-in Gait markers), not space {space!r}")
-    return PIG
+    have = {s.upper() for s in labels} if labels is not None else None
+    if have is None or all(b in have for b in BONES):
+        return PIG
+    upper = tuple(n for n in PIG if n not in BONES)
+    missing = [n for n in upper if n not in have]
+    try:
+        _, legs_need = leg_markers(have)
+    except DataError as exc:
+        raise DataError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
+                        f"Gait's outputs {', '.join(BONES)})"
+                        + (f"; and the arms and head need {', '.join(missing)}"
+                           if missing else "")) from None
+    if missing:
+        raise DataError(f"NAO's angles need {', '.join(missing)} for the arms and head")
+    return upper + tuple(legs_need)
 
 
-def skeleton(raw: dict, space: str) -> dict:
+def skeleton(raw: dict, space: str, measures: LegMeasures | None = None) -> dict:
     """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) from the
-    :func:`inputs` (name -> (T, 3))."""
+    :func:`inputs` (name -> (T, 3)); the leg joint centres from the raw markers with
+    ``measures`` (:class:`~.joint_centres.LegMeasures`) when there are no bone outputs."""
     if space == "world":
         return {k: raw[v] @ WORLD_TO_BODY.T for k, v in LANDMARKS.items()}
-    pig = raw
+    pig = {k.upper(): v for k, v in raw.items()}
+    if not all(b in pig for b in BONES):
+        for side, (hip, knee, ankle) in leg_centres(pig, measures).items():
+            pig[side + "FEP"], pig[side + "FEO"], pig[side + "TIO"] = hip, knee, ankle
     p = {"lear": 0.5 * (pig["LBHD"] + pig["LFHD"]), "rear": 0.5 * (pig["RBHD"] + pig["RFHD"]),
          "nose": 0.5 * (pig["LFHD"] + pig["RFHD"])}
     for s in ("L", "R"):
@@ -80,14 +105,18 @@ def skeleton(raw: dict, space: str) -> dict:
 
 def _skeleton(markers: Markers) -> tuple[dict, str]:
     """Skeleton points (T, 3) in body-like axes and the input."""
-    names = inputs(markers.space)
+    src = markers.source or None
+    try:
+        names = inputs(markers.space, markers.labels)
+    except DataError as exc:
+        raise DataError(exc.message, path=src) from None
     column = {s.upper(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n.upper() not in column]
     if missing:
-        raise DataError(f"NAO's angles need {', '.join(missing)}",
-                        path=markers.source or None)
+        raise DataError(f"NAO's angles need {', '.join(missing)}", path=src)
     raw = {n: markers.positions[:, column[n.upper()]] for n in names}
-    return skeleton(raw, markers.space), ("world" if markers.space == "world" else "markers")
+    return (skeleton(raw, markers.space, LegMeasures.of(markers)),
+            ("world" if markers.space == "world" else "markers"))
 
 
 def legs(F: np.ndarray, p: dict, k: str) -> np.ndarray:

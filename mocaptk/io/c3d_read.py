@@ -158,7 +158,9 @@ def read_c3d(path: str | Path, *, strip_subject: bool = True, engine: str = "num
             "processor": layout.processor_name,
             "notes": layout.notes + notes,
             "parameters": {"MANUFACTURER": {k: str(p.value) for k, p in
-                                            layout.parameters.get("MANUFACTURER", {}).items()}},
+                                            layout.parameters.get("MANUFACTURER", {}).items()},
+                           # the subject's measurements (Plug-in Gait: widths in mm)
+                           "PROCESSING": _numbers(layout.parameters.get("PROCESSING", {}))},
         },
     )
 
@@ -223,3 +225,13 @@ def _decode_with_ezc3d(path: Path):
     an = np.asarray(c["data"]["analogs"], dtype=np.float64)  # (1, C, N)
     raw = an[0].T.reshape(-1) if an.size else np.empty(0)
     return xyz, res, raw
+
+
+def _numbers(group: dict) -> dict:
+    """The parameters of ``group`` that hold one finite number: name -> float."""
+    out = {}
+    for k, p in group.items():
+        v = np.asarray(p.value).ravel() if not isinstance(p.value, str) else None
+        if v is not None and v.size == 1 and v.dtype.kind in "fiu" and np.isfinite(v[0]):
+            out[k] = float(v[0])
+    return out

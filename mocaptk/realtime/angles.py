@@ -212,7 +212,7 @@ class NaoAngles:
                             f"Plug-in Gait markers), not {space!r} input")
         column = {s.upper(): i for i, s in enumerate(labels)}
         self.space = space
-        need = nao.inputs(space)
+        need = nao.inputs(space, labels)
         missing = [n for n in need if n.upper() not in column]
         if missing:
             raise DataError(f"NAO's angles need {', '.join(missing)}, not among "

@@ -30,6 +30,8 @@ def test_builtin_sets_load_and_are_consistent():
     (C3D / "btk_shd01.c3d", "plugin_gait_full"),  # upper body plus the pelvis markers
     (C3D / "ktk_tennis_serve.c3d", "plugin_gait_full"),  # prefix "Derrick:" removed
     (C3D / "pycgm_Movement_trial.c3d", "plugin_gait_full"),
+    (C3D / "cmu_135_02.c3d", "cmu_41"),  # all 41 labels
+    (C3D / "hdm05_HDM_bd_05-01_01_120.c3d", "cmu_41"),
     (C3D / "ezc3d_Qualisys.c3d", None),  # ISB labels: donors from the data
     (MP / "2dto3d_pose_world_data.json", "mediapipe_pose33"),
 ])
