@@ -115,7 +115,9 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
         corr = float(np.corrcoef(a, b)[0, 1]) if a.std() > 1e-12 and b.std() > 1e-12 else \
             float("nan")
         joints[name] = {"rmse_deg": math.degrees(float(np.sqrt(np.mean((a - b) ** 2)))),
-                        "correlation": corr, "lag_s": float(lags[j]),
+                        # a joint that does not move has no lag (nor a correlation)
+                        "correlation": corr,
+                        "lag_s": float(lags[j]) if np.isfinite(corr) else float("nan"),
                         "peak_velocity_share": float(peak[j]),
                         "at_limit_share": float(at_limit[j]),
                         "ik_outside_range_share": float(outside[j])}
