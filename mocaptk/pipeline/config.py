@@ -78,6 +78,12 @@ ks = 0.25               # stiffness per frame^2, in (0, 1)
 [guard]
 margin_deg = 0.5        # final clamp, inside each end of the range
 
+[balance]
+enabled = false         # NAO: keep the centre of mass over the supporting foot or feet
+                        # (frame by frame; not yet through the timing: see the README)
+margin_mm = 10.0        # the centre of mass's ground projection this far inside the soles
+threshold_mm = 35.0     # feet heights within this of each other: both feet support
+
 [timing]
 #~ method = "toppra"       # [mode] (timing: none) toppra | decimate | none (the capture's clock)
 timing = "human"        # human (never faster than the capture) | optimal

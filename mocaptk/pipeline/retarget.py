@@ -170,6 +170,14 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         if over <= 1.0:
             break
         filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
+    balanced = None
+    if c.balance.enabled and "balance" in rob.retarget and m.space in ("lab", "world"):
+        from ..balance import balance, support_legs
+
+        supports = support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)
+        traj, balanced = stage("balance", balance, traj, rob, supports, limits,
+                               margin_m=c.balance.margin_mm / 1000.0)
+        kept["balanced"] = traj
     rate = tm.rate_hz or None
     if tm.method == "toppra":
         traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate)
@@ -184,5 +192,33 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     kept["retimed"] = traj
     segs = segment_errors(rebuilt, rob, ik, limits, shoulder_offset=c.ik.shoulder_offset,
                           elbow_width=c.ik.elbow_width)
+    if balanced is not None:
+        from ..balance.correct import exported_margins
+
+        traj = _with_support(traj, ik, supports)
+        balanced["exported_margin_mm"] = exported_margins(traj, rob)
     report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
+    if balanced is not None:
+        report["balance"] = balanced
     return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)
+
+
+def _with_support(traj, ik, supports):
+    """``traj`` with flags ``support_left`` and ``support_right`` per sample: the support
+    the two capture frames around the instant it plays share (both feet during the home
+    moves)."""
+    from ..balance import BOTH, LEFT, RIGHT
+
+    from ..balance.support import shared
+
+    src = traj.source_time
+    at = np.full(traj.n_frames, BOTH, dtype=np.int8)
+    ok = np.isfinite(src)
+    # between two capture frames, the support they share (a single leg next to a change)
+    after = np.clip(np.searchsorted(ik.time, src[ok] - 1e-9), 0, len(supports) - 1)
+    before = np.clip(after - 1, 0, len(supports) - 1)
+    at[ok] = shared(supports[after], supports[before])
+    flags = dict(traj.flags)
+    flags["support_left"] = (at == LEFT) | (at == BOTH)
+    flags["support_right"] = (at == RIGHT) | (at == BOTH)
+    return traj.replace(flags=flags)

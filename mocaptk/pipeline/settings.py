@@ -101,6 +101,13 @@ class Guard:
 
 
 @dataclass(frozen=True)
+class Balance:
+    enabled: bool
+    margin_mm: float
+    threshold_mm: float
+
+
+@dataclass(frozen=True)
 class Timing:
     method: str
     timing: str
@@ -132,6 +139,7 @@ class Settings:
     saturate: Saturate
     pollard: Pollard
     guard: Guard
+    balance: Balance
     timing: Timing
     moves: Moves
     export: Export

@@ -10,7 +10,8 @@ Kinds:
 * ``pepper-like``: Pepper's vector angles from landmarks or markers: ``[body]``,
   ``[arms.*]`` with ``joints``, ``upper``, ``fore``; ``[head]``, ``[hip]``;
 * ``nao-like``: NAO's whole body: as ``pepper-like`` without ``[hip]``, with ``[legs.*]``,
-  ``[zero]`` (joints held at 0) and ``[tied]`` (joints that copy another).
+  ``[zero]`` (joints held at 0), ``[tied]`` (joints that copy another) and ``[balance]``
+  (``soles``, ``left_polygon``, ``right_polygon``, ``weights``: :mod:`mocaptk.balance`).
 
 Every kind may have ``[human_range]`` (cosine scaling) and ``[home]`` (the neutral pose).
 """
@@ -24,12 +25,13 @@ COMMON = {"kind", "human_range", "home"}
 SECTIONS = {
     "arm7": COMMON | {"thorax", "arms"},
     "pepper-like": COMMON | {"body", "arms", "head", "hip"},
-    "nao-like": COMMON | {"body", "arms", "legs", "head", "zero", "tied"},
+    "nao-like": COMMON | {"body", "arms", "legs", "head", "zero", "tied", "balance"},
 }
 ARM_KEYS = {"arm7": {"joints", "hand", "hand_axis", "bar"},
             "pepper-like": {"joints", "upper", "fore"}, "nao-like": {"joints", "upper", "fore"}}
 SUB_KEYS = {"thorax": {"axes"}, "body": {"axes"}, "head": {"joints"}, "hip": {"joints"},
-            "zero": {"joints"}}
+            "zero": {"joints"},
+            "balance": {"soles", "left_polygon", "right_polygon", "weights"}}
 SIDES = ("left", "right")
 
 

@@ -1,0 +1,142 @@
+"""NAO's centre of mass over its feet, with Pinocchio: where the centre of mass lies in a
+supporting sole's frame (the sole flat on the floor: the floor is that frame's x-y
+plane), its Jacobian in the joint angles, the other sole's pose relative to it, and the
+support polygon (one sole's rectangle, or the convex hull of both).
+
+The model has a free-flyer root, so that the torso (NAO's root link, 1.05 kg) counts in
+the centre of mass: with a fixed base Pinocchio leaves the root link out.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import MocaptkError
+
+SIDES = ("left", "right")
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+class Body:
+    """NAO (or a robot with a ``[balance]`` table in its ``retarget.toml``) for balance.
+
+    Attributes:
+        names: The joints the configuration vectors hold, in order.
+    """
+
+    def __init__(self, robot):
+        import pinocchio as pin
+
+        bal = robot.retarget.get("balance")
+        if not bal:
+            raise MocaptkError(f"robot {robot.name!r} has no [balance] table in its "
+                               "retarget.toml (soles and their support rectangles)")
+        self.pin = pin
+        self.model = pin.buildModelFromUrdf(str(robot.urdf), pin.JointModelFreeFlyer())
+        self.data = self.model.createData()
+        self.names = tuple(n for n in self.model.names[2:])
+        self.iq = np.array([self.model.joints[self.model.getJointId(n)].idx_q
+                            for n in self.names])
+        self.iv = np.array([self.model.joints[self.model.getJointId(n)].idx_v
+                            for n in self.names])
+        self.soles = {s: self.model.getFrameId(bal["soles"][s]) for s in SIDES}
+        self.rects = {s: _corners(bal[f"{s}_polygon"]) for s in SIDES}
+        self.mass = float(sum(I.mass for I in self.model.inertias))
+
+    def configuration(self, angles: np.ndarray) -> np.ndarray:
+        """Pinocchio's configuration (nq,) for joint ``angles`` (in :attr:`names`' order),
+        the root at the origin."""
+        q = self.pin.neutral(self.model)
+        q[self.iq] = angles
+        return q
+
+    def update(self, angles: np.ndarray) -> None:
+        """Kinematics, frames, Jacobians and the centre of mass at ``angles``."""
+        pin, m, d = self.pin, self.model, self.data
+        q = self.configuration(angles)
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        pin.centerOfMass(m, d, q, False)
+        self.Jcom = pin.jacobianCenterOfMass(m, d, q, False)
+
+    def _frame(self, side):
+        pin = self.pin
+        fid = self.soles[side]
+        J = pin.getFrameJacobian(self.model, self.data, fid,
+                                 pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        return self.data.oMf[fid], J
+
+    def com_in_sole(self, side: str) -> tuple[np.ndarray, np.ndarray]:
+        """(the centre of mass (3,) in ``side``'s sole frame, its Jacobian (3, n) in the
+        joint angles), after :meth:`update`."""
+        M, Js = self._frame(side)
+        r = self.data.com[0] - M.translation
+        J = M.rotation.T @ (self.Jcom - Js[:3] + _skew(r) @ Js[3:])
+        return M.rotation.T @ r, J[:, self.iv]
+
+    def other_sole(self, anchor: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The other sole relative to ``anchor``'s: (its corners' x-y (4, 2) in the anchor
+        frame, the flat-on-the-floor error (3,): height, and the x and y of its normal,
+        that error's Jacobian (3, n)), after :meth:`update`."""
+        other = SIDES[1 - SIDES.index(anchor)]
+        Ma, Ja = self._frame(anchor)
+        Mo, Jo = self._frame(other)
+        Ra = Ma.rotation
+        rel = Ma.inverse() * Mo
+        p = Mo.translation - Ma.translation
+        Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew(p) @ Ja[3:])
+        Jw = Ra.T @ (Jo[3:] - Ja[3:])
+        n = rel.rotation[:, 2]
+        err = np.array([rel.translation[2], n[0], n[1]])
+        J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
+        corners = (np.c_[self.rects[other], np.zeros(4)] @ rel.rotation.T + rel.translation)
+        return corners[:, :2], err, J[:, self.iv]
+
+    def polygon(self, support: str, anchor: str) -> np.ndarray:
+        """The support polygon (K, 2), counter-clockwise, in ``anchor``'s sole frame."""
+        if support != "both":
+            return self.rects[anchor]
+        corners, _, _ = self.other_sole(anchor)
+        return hull(np.vstack([self.rects[anchor], corners]))
+
+
+def _corners(box: dict) -> np.ndarray:
+    (x0, x1), (y0, y1) = box["x"], box["y"]
+    return np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1]], dtype=float)
+
+
+def hull(points: np.ndarray) -> np.ndarray:
+    """The convex hull (K, 2) of ``points``, counter-clockwise."""
+    from scipy.spatial import ConvexHull
+
+    return points[ConvexHull(points).vertices]
+
+
+def margin(polygon: np.ndarray, point: np.ndarray) -> float:
+    """Signed distance [m] of ``point`` (2,) inside the convex ``polygon`` (K, 2),
+    counter-clockwise: positive inside (to the nearest edge), negative outside."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    e = b - a
+    n = np.c_[-e[:, 1], e[:, 0]] / np.linalg.norm(e, axis=1, keepdims=True)  # inward
+    return float(np.min(np.sum((point - a) * n, axis=1)))
+
+
+def inside_point(polygon: np.ndarray, point: np.ndarray, margin_m: float) -> np.ndarray:
+    """The point on the segment from ``point`` to the polygon's centroid nearest to
+    ``point`` that lies ``margin_m`` inside (the centroid itself if none does)."""
+    centre = polygon.mean(axis=0)
+    if margin(polygon, point) >= margin_m:
+        return point
+    lo, hi = 0.0, 1.0
+    if margin(polygon, centre) < margin_m:
+        return centre
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if margin(polygon, point + mid * (centre - point)) >= margin_m:
+            hi = mid
+        else:
+            lo = mid
+    return point + hi * (centre - point)

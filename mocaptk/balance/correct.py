@@ -1,0 +1,157 @@
+"""The balance correction (paper 002, eq. 6 with its sign corrected; SPEC section 8).
+
+For each frame, the supporting sole is flat on the floor (the floor is its frame's x-y
+plane). Where the centre of mass's ground projection lies less than ``margin`` inside
+the support polygon, the pose moves by the smallest weighted change that brings it to a
+point that far inside (on the way to the polygon's centroid):
+
+    dth_c = W^-1 J^T (J W^-1 J^T)^-1 dX
+
+with J the centre of mass's horizontal Jacobian, dX the required shift and W the joint
+weights (the legs cheap, the arms and head dear: balance costs the legs). In double
+support the other sole is held flat on the floor too (its height and tilt join J and dX
+as three more rows). The step repeats, the joints kept inside their ranges, until the
+centre of mass is inside (a few iterations: the Jacobian changes with the pose).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..trajectory import JointTrajectory
+from . import support as sp
+from .com import Body, inside_point, margin
+
+MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
+AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
+FLAT_TOL = 0.002   # [m] / [rad]: the other sole counts as flat on the floor within this
+ITERATIONS = 30
+MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
+
+
+def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.ndarray,
+                 free: np.ndarray, lower: np.ndarray, upper: np.ndarray,
+                 margin_m: float = MARGIN) -> tuple[np.ndarray, float]:
+    """(the corrected joint angles (n,), the final margin [m]) of one frame."""
+    anchor = "left" if support in ("left", "both") else "right"
+    q = angles.copy()
+    w_inv = 1.0 / weights[free]
+    m = -np.inf
+    for _ in range(ITERATIONS):
+        body.update(q)
+        c, Jc = body.com_in_sole(anchor)
+        poly = body.polygon(support, anchor)
+        m = margin(poly, c[:2])
+        rows, err = [], []
+        if m < margin_m:
+            rows.append(Jc[:2])
+            err.append(inside_point(poly, c[:2], margin_m + AIM) - c[:2])
+        if support == "both":
+            _, flat, Jf = body.other_sole(anchor)
+            if np.abs(flat).max() > FLAT_TOL or rows:
+                rows.append(Jf)
+                err.append(-flat)
+        if not rows:
+            break
+        J = np.vstack(rows)[:, free]
+        e = np.concatenate(err)
+        JW = J * w_inv
+        step = np.zeros_like(q)
+        step[free] = JW.T @ np.linalg.lstsq(JW @ J.T, e, rcond=None)[0]
+        big = np.abs(step).max()
+        if big > MAX_STEP:
+            step *= MAX_STEP / big
+        q = np.clip(q + step, lower, upper)
+    else:  # out of iterations: the margin where it stopped
+        body.update(q)
+        c, _ = body.com_in_sole(anchor)
+        m = margin(body.polygon(support, anchor), c[:2])
+    return q, float(m)
+
+
+def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
+            margin_m: float = MARGIN) -> tuple[JointTrajectory, dict]:
+    """``traj`` (NAO's joints) balanced frame by frame over ``supports`` (T,) (BOTH, LEFT,
+    RIGHT: :mod:`.support`); returns it and a report (frames changed, the largest
+    change per joint, margins before and after)."""
+    body = Body(robot)
+    col = {n: i for i, n in enumerate(traj.joint_names)}
+    lim = limits.select(list(body.names)) if all(n in limits.joint_names for n in body.names) \
+        else None
+    n = len(body.names)
+    lower = np.full(n, -np.inf) if lim is None else np.asarray(lim.lower, float)
+    upper = np.full(n, np.inf) if lim is None else np.asarray(lim.upper, float)
+    bal = robot.retarget["balance"]
+    legs = {j for side in ("left", "right") for j in robot.retarget["legs"][side]["joints"]}
+    weights = np.array([bal["weights"]["legs"] if j in legs else bal["weights"]["other"]
+                        for j in body.names])
+    free = np.array([j in col and j not in robot.retarget.get("tied", {})
+                     and j not in robot.retarget.get("zero", {}).get("joints", ())
+                     for j in body.names])
+    out = traj.positions.copy()
+    before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
+    changed = np.zeros(traj.n_frames, bool)
+    effective = sp.held(supports)
+    for t in range(traj.n_frames):
+        a = np.array([traj.positions[t, col[j]] if j in col else 0.0 for j in body.names])
+        s = sp.NAMES[int(effective[t])]
+        body.update(a)
+        anchor = "left" if s in ("left", "both") else "right"
+        before[t] = margin(body.polygon(s, anchor), body.com_in_sole(anchor)[0][:2])
+        q, after[t] = correct_pose(body, a, s, weights=weights, free=free, lower=lower,
+                                   upper=upper, margin_m=margin_m)
+        if after[t] < margin_m - 1e-4 and t > 0:  # not reached from the desired pose:
+            prev = np.array([out[t - 1, col[j]] if j in col else 0.0 for j in body.names])
+            q2, m2 = correct_pose(body, np.where(free, prev, a), s, weights=weights,
+                                  free=free, lower=lower, upper=upper, margin_m=margin_m)
+            if m2 > after[t]:  # from the previous frame's balanced pose instead
+                q, after[t] = q2, m2
+        if not np.array_equal(q, a):
+            changed[t] = True
+            for i, j in enumerate(body.names):
+                if j in col:
+                    out[t, col[j]] = q[i]
+    delta = np.degrees(np.abs(out - traj.positions).max(axis=0))
+    report = {
+        "margin_mm": 1e3 * margin_m, "frames_changed": int(changed.sum()),
+        "frames": int(traj.n_frames),
+        "support_share": {name: float(np.mean(supports == k)) for k, name in
+                          enumerate(sp.NAMES)},
+        "margin_before_mm": {"min": 1e3 * float(before.min()),
+                             "p5": 1e3 * float(np.percentile(before, 5))},
+        "margin_after_mm": {"min": 1e3 * float(after.min()),
+                            "p5": 1e3 * float(np.percentile(after, 5))},
+        "largest_change_deg": {j: float(delta[i]) for i, j in enumerate(traj.joint_names)
+                               if delta[i] > 1e-9},
+    }
+    return traj.with_stage("balance", report, positions=out), report
+
+
+def support_of(traj: JointTrajectory) -> np.ndarray:
+    """BOTH, LEFT or RIGHT (T,) from a trajectory's ``support_left`` and
+    ``support_right`` flags."""
+    left = np.asarray(traj.flags["support_left"], bool)
+    right = np.asarray(traj.flags["support_right"], bool)
+    return np.where(left & right, sp.BOTH, np.where(left, sp.LEFT, sp.RIGHT)).astype(np.int8)
+
+
+def margins(traj: JointTrajectory, robot, supports: np.ndarray) -> np.ndarray:
+    """The centre of mass's margin [m] inside the support polygon at every sample (T,)."""
+    body = Body(robot)
+    col = {n: i for i, n in enumerate(traj.joint_names)}
+    out = np.empty(traj.n_frames)
+    for t in range(traj.n_frames):
+        body.update(np.array([traj.positions[t, col[j]] if j in col else 0.0
+                              for j in body.names]))
+        s = sp.NAMES[int(supports[t])]
+        anchor = "left" if s in ("left", "both") else "right"
+        out[t] = margin(body.polygon(s, anchor), body.com_in_sole(anchor)[0][:2])
+    return out
+
+
+def exported_margins(traj: JointTrajectory, robot) -> dict:
+    """The margin [mm] on the samples of a trajectory with support flags: min, 5th
+    percentile, and the share of samples at least 10 mm inside."""
+    m = margins(traj, robot, support_of(traj))
+    return {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
+            "share_at_10mm": float(np.mean(m >= 0.010 - 1e-9))}

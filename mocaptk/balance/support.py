@@ -1,0 +1,141 @@
+"""Which leg supports the body, frame by frame (paper 002, section 2; SPEC section 8).
+
+Both legs where the feet's heights differ by at most ``threshold`` (35 mm), else the
+lower foot; a short majority window over the decisions removes isolated flips (off-line
+centred, so that it adds no lag; :class:`SupportQueue` is the causal queue of real time).
+A foot's height is that of its lowest marker (heel, toe, fifth metatarsal) in the lab's
+z, or of its lowest landmark (heel, foot index) from MediaPipe's world landmarks (y down).
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+from ..errors import DataError
+
+THRESHOLD = 0.035  # [m] lambda
+WINDOW = 5         # decisions in the majority window
+BOTH, LEFT, RIGHT = 0, 1, 2
+NAMES = ("both", "left", "right")
+
+FOOT_MARKERS = {"L": ("LHEE", "LTOE", "LMT5"), "R": ("RHEE", "RTOE", "RMT5")}
+FOOT_LANDMARKS = {"L": ("left_heel", "left_foot_index"),
+                  "R": ("right_heel", "right_foot_index")}
+
+
+def foot_heights(markers) -> np.ndarray:
+    """Heights (T, 2) [m] of the left and right foot (lowest point of each)."""
+    world = markers.space == "world"
+    names = FOOT_LANDMARKS if world else FOOT_MARKERS
+    column = {s.upper(): i for i, s in enumerate(markers.labels)}
+    out = np.empty((markers.n_frames, 2))
+    for k, side in enumerate("LR"):
+        cols = [column[n.upper()] for n in names[side] if n.upper() in column]
+        if not cols:
+            raise DataError(f"no {'left' if side == 'L' else 'right'} foot markers "
+                            f"({', '.join(names[side])}) to tell the support leg",
+                            path=markers.source or None)
+        up = -markers.positions[:, cols, 1] if world else markers.positions[:, cols, 2]
+        with np.errstate(invalid="ignore"):
+            out[:, k] = np.nanmin(np.where(np.isfinite(up), up, np.nan), axis=1) \
+                if np.isfinite(up).any() else np.nan
+    return out
+
+
+def decide(heights: np.ndarray, threshold: float = THRESHOLD) -> np.ndarray:
+    """The per-frame rule: BOTH, LEFT or RIGHT (T,) int8; a frame without a height keeps
+    the previous decision (BOTH at the start)."""
+    d = heights[:, 0] - heights[:, 1]
+    out = np.where(np.abs(d) <= threshold, BOTH, np.where(d < 0, LEFT, RIGHT)).astype(np.int8)
+    bad = ~np.isfinite(d)
+    if bad.any():  # forward fill
+        idx = np.maximum.accumulate(np.where(bad, -1, np.arange(len(d))))
+        out = np.where(idx >= 0, out[np.maximum(idx, 0)], BOTH).astype(np.int8)
+    return out
+
+
+def majority(labels: np.ndarray, window: int = WINDOW) -> np.ndarray:
+    """Each label replaced by the most frequent in the centred ``window`` (ties: its
+    own)."""
+    if window <= 1 or len(labels) < 2:
+        return labels.copy()
+    h = window // 2
+    padded = np.r_[np.full(h, labels[0]), labels, np.full(h, labels[-1])]
+    counts = np.stack([np.convolve(padded == c, np.ones(window), "valid") for c in range(3)])
+    best = counts.argmax(0).astype(np.int8)
+    own = counts[labels, np.arange(len(labels))]
+    return np.where(own >= counts.max(0), labels, best).astype(np.int8)
+
+
+def through_both(labels: np.ndarray) -> np.ndarray:
+    """``labels`` with a frame of double support wherever the support jumps from one leg
+    straight to the other (the weight passes over both feet)."""
+    out = labels.copy()
+    jump = (out[1:] != BOTH) & (out[:-1] != BOTH) & (out[1:] != out[:-1])
+    out[1:][jump] = BOTH
+    return out
+
+
+def shared(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """The support two neighbouring frames share: a single leg where one of them stands
+    on it (the other on both feet), else ``a``."""
+    return np.where(a == BOTH, b, a).astype(np.int8) if a.shape else a
+
+
+def held(labels: np.ndarray, reach: int = 1) -> np.ndarray:
+    """Per frame, the support to balance over: a double-support frame within ``reach``
+    frames of a single-support one keeps the centre of mass over that leg (the nearer
+    one's, where both legs are that near). The weight then moves between the feet while
+    both are down, not in the frame where one lifts."""
+    labels = np.asarray(labels, dtype=np.int8)
+    out = labels.copy()
+    T = len(labels)
+    idx = np.arange(T)
+    dist = {}
+    for leg in (LEFT, RIGHT):
+        where = np.flatnonzero(labels == leg)
+        if not where.size:
+            dist[leg] = np.full(T, np.inf)
+            continue
+        k = np.clip(np.searchsorted(where, idx), 0, where.size - 1)
+        dist[leg] = np.minimum(np.abs(where[k] - idx), np.abs(where[np.maximum(k - 1, 0)] - idx))
+    both = labels == BOTH
+    # ties: the leg the weight was on before
+    single = np.where(labels != BOTH, idx, -1)
+    prev = labels[np.maximum(np.maximum.accumulate(single), 0)]
+    tie_l = (dist[LEFT] == dist[RIGHT]) & (prev == LEFT)
+    near_l = both & (dist[LEFT] <= reach) & ((dist[LEFT] < dist[RIGHT]) | tie_l)
+    near_r = both & (dist[RIGHT] <= reach) & ((dist[RIGHT] < dist[LEFT]) |
+                                             ((dist[LEFT] == dist[RIGHT]) & ~tie_l))
+    out[near_l], out[near_r] = LEFT, RIGHT
+    return out
+
+
+def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW
+                 ) -> np.ndarray:
+    """The supporting leg(s) per frame (T,): BOTH, LEFT or RIGHT, never straight from
+    one leg to the other."""
+    return through_both(majority(decide(foot_heights(markers), threshold), window))
+
+
+class SupportQueue:
+    """The causal version for real time: the majority of the last ``window`` decisions
+    (ties: the previous answer)."""
+
+    def __init__(self, threshold: float = THRESHOLD, window: int = WINDOW):
+        self.threshold = threshold
+        self.queue = deque(maxlen=window)
+        self.last = BOTH
+
+    def step(self, left: float, right: float) -> int:
+        """The support after one frame's foot heights [m]."""
+        d = left - right
+        if np.isfinite(d):
+            self.queue.append(BOTH if abs(d) <= self.threshold else (LEFT if d < 0 else RIGHT))
+        if self.queue:
+            counts = np.bincount(np.fromiter(self.queue, dtype=np.int64), minlength=3)
+            if counts.max() > counts[self.last]:
+                self.last = int(counts.argmax())
+        return self.last
