@@ -90,27 +90,47 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                      for j in body.names])
     out = traj.positions.copy()
     before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
-    changed = np.zeros(traj.n_frames, bool)
     effective = sp.held(supports)
-    for t in range(traj.n_frames):
-        a = np.array([traj.positions[t, col[j]] if j in col else 0.0 for j in body.names])
+    inp = np.array([[traj.positions[t, col[j]] if j in col else 0.0 for j in body.names]
+                    for t in range(traj.n_frames)])
+    res = inp.copy()
+
+    def solve(t, start):
         s = sp.NAMES[int(effective[t])]
-        body.update(a)
+        q, m = correct_pose(body, start, s, weights=weights, free=free, lower=lower,
+                            upper=upper, margin_m=margin_m)
+        if m < margin_m - 1e-4 and t > 0:  # not reached: from the previous frame's pose
+            q2, m2 = correct_pose(body, np.where(free, res[t - 1], start), s,
+                                  weights=weights, free=free, lower=lower, upper=upper,
+                                  margin_m=margin_m)
+            if m2 > m:
+                q, m = q2, m2
+        res[t], after[t] = q, m
+
+    for t in range(traj.n_frames):
+        s = sp.NAMES[int(effective[t])]
+        body.update(inp[t])
         anchor = "left" if s in ("left", "both") else "right"
         before[t] = margin(body.polygon(s, anchor), body.com_in_sole(anchor)[0][:2])
-        q, after[t] = correct_pose(body, a, s, weights=weights, free=free, lower=lower,
-                                   upper=upper, margin_m=margin_m)
-        if after[t] < margin_m - 1e-4 and t > 0:  # not reached from the desired pose:
-            prev = np.array([out[t - 1, col[j]] if j in col else 0.0 for j in body.names])
-            q2, m2 = correct_pose(body, np.where(free, prev, a), s, weights=weights,
-                                  free=free, lower=lower, upper=upper, margin_m=margin_m)
-            if m2 > after[t]:  # from the previous frame's balanced pose instead
-                q, after[t] = q2, m2
-        if not np.array_equal(q, a):
-            changed[t] = True
-            for i, j in enumerate(body.names):
-                if j in col:
-                    out[t, col[j]] = q[i]
+        if effective[t] != sp.BOTH:  # single support first
+            solve(t, inp[t])
+    # double support: the correction moves linearly between those of the single-support
+    # frames around (the weight shifts across the phase, not in one frame), then each
+    # frame is corrected from there as far as the hull of both soles requires
+    edges = np.flatnonzero(np.diff(np.r_[0, (effective == sp.BOTH).astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        da = res[a - 1] - inp[a - 1] if a > 0 else None
+        db = res[b] - inp[b] if b < traj.n_frames else None
+        da = db if da is None else da
+        db = da if db is None else db
+        for t in range(a, b):
+            u = (t - a + 1) / (b - a + 1)
+            delta = (1 - u) * da + u * db if da is not None else 0.0
+            solve(t, np.clip(inp[t] + delta, lower, upper))
+    changed = np.any(res != inp, axis=1)
+    for i, j in enumerate(body.names):
+        if j in col:
+            out[:, col[j]] = res[:, i]
     delta = np.degrees(np.abs(out - traj.positions).max(axis=0))
     report = {
         "margin_mm": 1e3 * margin_m, "frames_changed": int(changed.sum()),

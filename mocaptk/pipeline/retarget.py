@@ -180,7 +180,10 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         kept["balanced"] = traj
     rate = tm.rate_hz or None
     if tm.method == "toppra":
-        traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate)
+        # balanced poses are kept sample by sample (a spline through fewer knots would
+        # cut the corners where the weight moves from foot to foot)
+        knots = {"knot_rate": traj.rate} if balanced is not None else {}
+        traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate, **knots)
     elif tm.method == "decimate":
         traj = stage("timing", decimate, traj, tm.decimate)
     else:

@@ -193,11 +193,12 @@ def _solve(path, grid, lim, vcap, scale_v, scale_a):
     return _Timed(path, grid, sd)
 
 
-def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float | None = None
-           ) -> JointTrajectory:
+def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float | None = None,
+           knot_rate: float = KNOT_RATE) -> JointTrajectory:
     """Re-time ``traj`` under ``limits`` (velocity and acceleration); output sampled at
     ``rate`` [Hz] (default: the input's rate), with velocities, accelerations and
-    ``source_time``."""
+    ``source_time``. ``knot_rate`` [Hz]: most knots per second of capture (every sample
+    where the poses themselves must be kept, as balanced ones)."""
     import toppra as ta
 
     if timing not in TIMINGS:
@@ -215,7 +216,7 @@ def retime(traj: JointTrajectory, limits, *, timing: str = "human", rate: float 
     # the path's knots: every sample up to KNOT_RATE per second (the motion was low-passed
     # well below that; more knots only let the spline follow sample noise, which toppra
     # would then crawl through)
-    step = max(1, round(in_rate / KNOT_RATE))
+    step = max(1, round(in_rate / knot_rate))
     idx = np.r_[np.arange(0, len(s) - 1, step), len(s) - 1]
     # every sample near both ends, so that starting and stopping at rest takes one sample,
     # not one knot interval
