@@ -24,15 +24,21 @@ from .com import Body, inside_point, margin
 
 MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
+BETWEEN = 0.001    # [m] the frames' own margin above the one asked: the motion between
+                   # two frames dips up to 0.5 mm below theirs
 FLAT_TOL = 0.002   # [m] / [rad]: the other sole counts as flat on the floor within this
-ITERATIONS = 30
+ITERATIONS = 60
 MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
 
 
 def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.ndarray,
                  free: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                 margin_m: float = MARGIN) -> tuple[np.ndarray, float]:
-    """(the corrected joint angles (n,), the final margin [m]) of one frame."""
+                 margin_m: float = MARGIN, other_down: bool = False
+                 ) -> tuple[np.ndarray, float]:
+    """(the corrected joint angles (n,), the final margin [m]) of one frame.
+    ``other_down``: the other foot is on the floor too (a frame of double support where
+    the weight is still on one leg): it is put flat, the centre of mass kept over the
+    ``support`` leg."""
     anchor = "left" if support in ("left", "both") else "right"
     q = angles.copy()
     w_inv = 1.0 / weights[free]
@@ -46,7 +52,7 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
         if m < margin_m:
             rows.append(Jc[:2])
             err.append(inside_point(poly, c[:2], margin_m + AIM) - c[:2])
-        if support == "both":
+        if support == "both" or other_down:
             _, flat, Jf = body.other_sole(anchor)
             if np.abs(flat).max() > FLAT_TOL or rows:
                 rows.append(Jf)
@@ -95,16 +101,24 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                     for t in range(traj.n_frames)])
     res = inp.copy()
 
+    target = margin_m + BETWEEN
+
     def solve(t, start):
         s = sp.NAMES[int(effective[t])]
+        down = bool(supports[t] == sp.BOTH)
         q, m = correct_pose(body, start, s, weights=weights, free=free, lower=lower,
-                            upper=upper, margin_m=margin_m)
-        if m < margin_m - 1e-4 and t > 0:  # not reached: from the previous frame's pose
+                            upper=upper, margin_m=target, other_down=down)
+        if m < target - 1e-4 and t > 0:  # not reached: from the previous frame's pose
             q2, m2 = correct_pose(body, np.where(free, res[t - 1], start), s,
                                   weights=weights, free=free, lower=lower, upper=upper,
-                                  margin_m=margin_m)
+                                  margin_m=target, other_down=down)
             if m2 > m:
                 q, m = q2, m2
+        if m < target - 1e-4 and not np.array_equal(start, inp[t]):  # or from its own
+            q3, m3 = correct_pose(body, inp[t], s, weights=weights, free=free, lower=lower,
+                                  upper=upper, margin_m=target, other_down=down)
+            if m3 > m:
+                q, m = q3, m3
         res[t], after[t] = q, m
 
     for t in range(traj.n_frames):
