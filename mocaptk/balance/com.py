@@ -92,7 +92,8 @@ class Body:
         n = rel.rotation[:, 2]
         err = np.array([rel.translation[2], n[0], n[1]])
         J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
-        corners = (np.c_[self.rects[other], np.zeros(4)] @ rel.rotation.T + rel.translation)
+        corners = (np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T
+                   + rel.translation)
         return corners[:, :2], err, J[:, self.iv]
 
     def polygon(self, support: str, anchor: str) -> np.ndarray:
@@ -115,28 +116,33 @@ def hull(points: np.ndarray) -> np.ndarray:
     return points[ConvexHull(points).vertices]
 
 
+def _edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(the edges' start points (K, 2), their inward unit normals (K, 2)) of a convex
+    counter-clockwise polygon."""
+    e = np.roll(polygon, -1, axis=0) - polygon
+    n = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]
+    return polygon, n
+
+
 def margin(polygon: np.ndarray, point: np.ndarray) -> float:
     """Signed distance [m] of ``point`` (2,) inside the convex ``polygon`` (K, 2),
     counter-clockwise: positive inside (to the nearest edge), negative outside."""
-    a, b = polygon, np.roll(polygon, -1, axis=0)
-    e = b - a
-    n = np.c_[-e[:, 1], e[:, 0]] / np.linalg.norm(e, axis=1, keepdims=True)  # inward
-    return float(np.min(np.sum((point - a) * n, axis=1)))
+    a, n = _edges(polygon)
+    return float(np.min(((point - a) * n).sum(axis=1)))
 
 
 def inside_point(polygon: np.ndarray, point: np.ndarray, margin_m: float) -> np.ndarray:
     """The point on the segment from ``point`` to the polygon's centroid nearest to
-    ``point`` that lies ``margin_m`` inside (the centroid itself if none does)."""
+    ``point`` that lies ``margin_m`` inside (the centroid itself if none does). Each
+    edge's distance is linear along the segment, so the point is exact."""
+    a, n = _edges(polygon)
     centre = polygon.mean(axis=0)
-    if margin(polygon, point) >= margin_m:
+    d0 = ((point - a) * n).sum(axis=1)
+    if d0.min() >= margin_m:
         return point
-    lo, hi = 0.0, 1.0
-    if margin(polygon, centre) < margin_m:
-        return centre
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        if margin(polygon, point + mid * (centre - point)) >= margin_m:
-            hi = mid
-        else:
-            lo = mid
-    return point + hi * (centre - point)
+    rate = ((centre - point) * n).sum(axis=1)  # > 0 on the edges the centroid is inside of
+    need = d0 < margin_m
+    with np.errstate(divide="ignore", invalid="ignore"):
+        alpha = np.where(need & (rate > 0), (margin_m - d0) / rate, np.where(need, np.inf, 0.0))
+    u = float(alpha.max())
+    return centre if not u <= 1.0 else point + u * (centre - point)
