@@ -22,12 +22,11 @@ from ..markers import Markers
 from . import ik
 from .body import ArmBody, arm_body
 from .camera import Camera, fit_shoulder
-from .fit import Noise, Problem, solve
+from .fit import STRAIGHT_DEG, Noise, Problem, solve
 from .model import arm_model, positions, shoulder_rotations, static_torques
 
 SIDES = ("left", "right")
 SUBSTEPS = 4  # knots per frame interval: the dynamics on a grid 4x finer than the video
-STRAIGHT_DEG = 10.0  # an arm this close to straight does not show its elbow's axis
 MAX_GAP_S = 0.5  # a run of frames without a detection longer than this is an error
 
 

@@ -39,6 +39,8 @@ from scipy.sparse.linalg import splu
 
 from .model import NV, static_torques
 
+STRAIGHT_DEG = 10.0  # an arm this close to straight does not show its elbow's axis
+SETTLE = 1e-3  # converged when no torque the landmarks show changes by more (x static)
 TOL = 1e-4     # converged when a step lowers the cost by less than this share of it
 HUBER = 3.0  # the 2D residual is quadratic up to this many noise levels, linear beyond
 
@@ -376,7 +378,8 @@ def _huber(r: np.ndarray) -> tuple:
     return out, g
 
 
-def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=None):
+def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=None,
+          settle: float = SETTLE):
     """(configurations (N, 5), torques (N, 4) [N m], the shoulder's track (T, 3) [m] or
     None, a :class:`Solution`) of the fit.
 
@@ -388,11 +391,15 @@ def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=No
     damping follows Nielsen's rule (from the ratio of the actual to the predicted
     decrease). The elbow stays in [0, pi]: an unknown on its bound that the step would
     push out is held for that step, and the rest is clipped. Converged when an accepted
-    step lowers the cost by less than ``tol`` of it."""
+    step lowers the cost by less than ``tol`` of it, or when it changes no torque the
+    landmarks can show by more than ``settle`` of the static torque: the shoulder's
+    anywhere, the elbow's where the arm is bent (a straight arm's elbow axis, which no
+    landmark shows, may go on turning slowly)."""
     f = Fit(p)
     x = np.zeros(f.n)
     x[NV * f.N: 2 * NV * f.N] = (_initial_torques(p, p.base) / f.scale).ravel()
     lo, hi = f.bounds()
+    bent = p.base[:, 4] >= math.radians(STRAIGHT_DEG)
     r, J = f._evaluate(x)
     cost = 0.5 * float(r @ r)
     lam, nu, iters, steps, message = 1e-4, 2.0, 0, 0, "iteration limit reached"
@@ -419,7 +426,9 @@ def solve(p: Problem, *, max_iterations: int = 50, tol: float = TOL, progress=No
         if cost_new < cost:
             steps += 1
             last = (cost - cost_new) / cost
-            done = last <= tol
+            change = np.abs(f.torques(x_new) - f.torques(x)) / f.scale
+            seen = np.r_[change[:, :3].ravel(), change[bent, 3]]
+            done = last <= tol or (seen.size > 0 and float(seen.max()) <= settle)
             x, cost = x_new, cost_new
             r, J = f._evaluate(x)
             lam *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3) if rho > 0 else 1.0
