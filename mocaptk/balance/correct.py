@@ -76,17 +76,26 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
 
 
 def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
-            margin_m: float = MARGIN) -> tuple[JointTrajectory, dict]:
+            margin_m: float = MARGIN, guard_margin: float = 0.0
+            ) -> tuple[JointTrajectory, dict]:
     """``traj`` (NAO's joints) balanced frame by frame over ``supports`` (T,) (BOTH, LEFT,
-    RIGHT: :mod:`.support`); returns it and a report (frames changed, the largest
-    change per joint, margins before and after)."""
+    RIGHT: :mod:`.support`, one a frame); returns it and a report (frames changed, the
+    largest change per joint, margins before and after). The joints stay
+    ``guard_margin`` [rad] inside their ranges, as the guard keeps them."""
+    from ..adapt.guard import guard_bounds
+    from ..errors import DataError
+
+    if len(supports) != traj.n_frames:
+        raise DataError(f"{len(supports)} support labels for {traj.n_frames} frames")
     body = Body(robot)
     col = {n: i for i, n in enumerate(traj.joint_names)}
     lim = limits.select(list(body.names)) if all(n in limits.joint_names for n in body.names) \
         else None
     n = len(body.names)
-    lower = np.full(n, -np.inf) if lim is None else np.asarray(lim.lower, float)
-    upper = np.full(n, np.inf) if lim is None else np.asarray(lim.upper, float)
+    if lim is None:
+        lower, upper = np.full(n, -np.inf), np.full(n, np.inf)
+    else:
+        lower, upper = guard_bounds(lim, guard_margin)
     bal = robot.retarget["balance"]
     legs = {j for side in ("left", "right") for j in robot.retarget["legs"][side]["joints"]}
     weights = np.array([bal["weights"]["legs"] if j in legs else bal["weights"]["other"]
@@ -158,7 +167,8 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
         "largest_change_deg": {j: float(delta[i]) for i, j in enumerate(traj.joint_names)
                                if delta[i] > 1e-9},
     }
-    return traj.with_stage("balance", report, positions=out), report
+    return traj.with_stage("balance", report, positions=out, velocities=None,
+                           accelerations=None), report
 
 
 def support_of(traj: JointTrajectory) -> np.ndarray:

@@ -38,10 +38,28 @@ def foot_heights(markers) -> np.ndarray:
                             f"({', '.join(names[side])}) to tell the support leg",
                             path=markers.source or None)
         up = -markers.positions[:, cols, 1] if world else markers.positions[:, cols, 2]
+        if not world:
+            _check_up(markers, column, up)
         with np.errstate(invalid="ignore"):
             out[:, k] = np.nanmin(np.where(np.isfinite(up), up, np.nan), axis=1) \
                 if np.isfinite(up).any() else np.nan
     return out
+
+
+def _check_up(markers, column, feet_z) -> None:
+    """The lab's z must point up (C3D from Vicon and most systems): the shoulders above
+    the feet."""
+    top = [column[n] for n in ("LSHO", "RSHO", "C7", "CLAV") if n in column]
+    if not top:
+        return
+    with np.errstate(invalid="ignore"):
+        head = np.nanmedian(markers.positions[:, top, 2])
+        feet = np.nanmedian(feet_z)
+    if np.isfinite(head) and np.isfinite(feet) and not head > feet + 0.5:
+        raise DataError("the support leg reads the feet's heights along the lab's z axis, "
+                        "but the shoulders are not above the feet along z: is this "
+                        "recording's vertical another axis (y up)?",
+                        path=markers.source or None)
 
 
 def decide(heights: np.ndarray, threshold: float = THRESHOLD) -> np.ndarray:
@@ -61,6 +79,8 @@ def majority(labels: np.ndarray, window: int = WINDOW) -> np.ndarray:
     own)."""
     if window <= 1 or len(labels) < 2:
         return labels.copy()
+    if window % 2 == 0:
+        raise ValueError(f"the majority window must be odd, not {window}")
     h = window // 2
     padded = np.r_[np.full(h, labels[0]), labels, np.full(h, labels[-1])]
     counts = np.stack([np.convolve(padded == c, np.ones(window), "valid") for c in range(3)])

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 HELP = "shoulder and elbow torques of one arm from MediaPipe landmarks and a camera"
@@ -60,13 +61,17 @@ def camera_of(args: argparse.Namespace):
         return Camera.from_fov(args.fov, *size)
     if args.camera is not None:
         fx, fy, cx, cy = args.camera
-        w, h = size if size else (2.0 * cx, 2.0 * cy)  # the principal point at the centre
+        if size is None:  # MediaPipe's image landmarks are fractions of the image's size
+            print(f"mocaptk: note: no --image-size: taken as {2 * cx:g} x {2 * cy:g} "
+                  "(twice the principal point); give it if the image is another size",
+                  file=sys.stderr)
+        w, h = size if size else (2.0 * cx, 2.0 * cy)
         return Camera(fx, fy, cx, cy, float(w), float(h))
     return None
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..dynamics import arm_dynamics, read_body, write_dynamics
+    from ..dynamics import Noise, arm_dynamics, read_body, write_dynamics
     from ..dynamics.export import metadata, output_format
     from ..errors import DataError
     from ..io import read
@@ -93,7 +98,7 @@ def run(args: argparse.Namespace) -> int:
                        body_overrides=overrides, camera=camera, gravity=args.gravity,
                        substeps=args.substeps, max_iterations=args.iterations,
                        body_source=args.body)
-    meta = metadata(fit, source=args.input, camera=camera)
+    meta = metadata(fit, source=args.input, camera=camera, noise=Noise())
     out = write_dynamics(fit, args.output, force=args.force, inputs=[args.input], meta=meta)
     if args.report:
         with atomic_path(args.report) as tmp:
@@ -113,10 +118,13 @@ def summary(fit) -> str:
     lines = [f"fit: {r['solver']} after {r['iterations']} iterations "
              f"({r['unknowns']} unknowns, {r['frames']} frames, "
              f"{r['frames_without_detection']} without a detection)"]
-    if not r["converged"]:
+    if r["solver"] == "iteration limit reached" and math.isfinite(r["last_decrease"]):
         lines.append(f"  the last step still lowered the cost by {100 * r['last_decrease']:.2f} %"
-                     " (converged: below 0.01 %); --iterations N lets it go on. Slow "
-                     "convergence comes from frames where the arm is straight (below)")
+                     " (converged: below 0.01 %); --iterations N lets it go on")
+    elif not r["converged"]:
+        lines.append("  no step lowered the cost further: the landmarks and the model "
+                     "disagree more than the noise levels allow (check the camera and the "
+                     "body)")
     lines += [
              f"segments: upper arm {fit.body.upper_arm.length:.3f} m "
              f"{fit.body.upper_arm.mass:.2f} kg, forearm with hand "

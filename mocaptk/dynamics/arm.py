@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import ConfigError, DataError
 from ..markers import Markers
 from . import ik
 from .body import ArmBody, arm_body
@@ -120,13 +120,13 @@ def _interpolated(x: np.ndarray, ok: np.ndarray) -> np.ndarray:
     return np.column_stack([np.interp(t, t[ok], c[ok]) for c in flat.T]).reshape(x.shape)
 
 
-def _check_gaps(ok: np.ndarray, rate: float, path):
+def _check_gaps(ok: np.ndarray, rate: float, path, offset: int = 0):
     edges = np.flatnonzero(np.diff(np.r_[1, ok.astype(np.int8), 1]))
     for a, b in zip(edges[::2], edges[1::2]):
         if (b - a) / rate > MAX_GAP_S:
             raise DataError(f"the arm is not detected for {(b - a) / rate:.2f} s from frame "
-                            f"{a} (more than {MAX_GAP_S} s): trim the recording or split it",
-                            path=path)
+                            f"{offset + a} (more than {MAX_GAP_S} s): trim the recording or "
+                            "split it", path=path)
 
 
 def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None = None,
@@ -149,6 +149,10 @@ def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None =
         progress: Called as ``progress(iteration, cost)`` after each solver step.
     """
     path = markers.source or None
+    if not (isinstance(substeps, int) and substeps >= 1):
+        raise ConfigError(f"substeps must be a whole number of at least 1, not {substeps!r}")
+    if not (isinstance(max_iterations, int) and max_iterations >= 1):
+        raise ConfigError(f"the iteration limit must be at least 1, not {max_iterations!r}")
     lm = arm_landmarks(markers, side)
     ok = np.isfinite(lm).all((1, 2))
     first, last = (np.flatnonzero(ok)[[0, -1]] if ok.any() else (0, -1))
@@ -157,9 +161,16 @@ def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None =
                         "dynamics needs at least 3", path=path)
     sl = slice(first, last + 1)
     lm, ok = lm[sl], ok[sl]
-    _check_gaps(ok, markers.rate, path)
+    _check_gaps(ok, markers.rate, path, offset=markers.first_frame + int(first))
     rate = float(markers.rate)
     time = markers.time[sl]
+    step = np.diff(time)
+    if step.size and np.abs(step * rate - 1.0).max() > 0.1:
+        i = int(np.argmax(np.abs(step * rate - 1.0)))
+        raise DataError(f"the frames are not evenly spaced (the step after frame "
+                        f"{markers.first_frame + int(first) + i} is {1e3 * step[i]:.1f} ms, "
+                        f"against {1e3 / rate:.1f} ms at {rate:g} fps): the dynamics needs "
+                        "a constant frame rate; resample the landmarks first", path=path)
     if body is None:
         lengths = [float(np.median(np.linalg.norm(lm[ok, b] - lm[ok, a], axis=1)))
                    for a, b in ((0, 1), (1, 2))]
@@ -179,7 +190,8 @@ def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None =
             rel = np.concatenate([np.zeros((len(lm), 1, 3)), positions(model, data, q_ik)], 1)
             uv_ok = uv.copy()
             uv_ok[~ok] = np.nan
-            shoulder = fit_shoulder(camera, rel, uv_ok, sigma_px=noise.image_px, path=path)
+            shoulder = fit_shoulder(camera, rel, uv_ok, sigma_px=noise.image_px, path=path,
+                                    first_frame=markers.first_frame + int(first))
     prob = Problem(model, data, body, rate, substeps, base, targets,
                    camera=camera if uv is not None else None, shoulder=shoulder,
                    pixels=uv, noise=noise)

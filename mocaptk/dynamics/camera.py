@@ -84,7 +84,7 @@ def _linear(cam: Camera, rel: np.ndarray, uv: np.ndarray, seen: np.ndarray) -> n
 
 
 def fit_shoulder(cam: Camera, rel: np.ndarray, uv: np.ndarray, *, sigma_px: float = 2.0,
-                 smooth_m: float = SMOOTH_M, path=None) -> np.ndarray:
+                 smooth_m: float = SMOOTH_M, path=None, first_frame: int = 0) -> np.ndarray:
     """The shoulder's position in the camera frame, (T, 3) [m].
 
     Args:
@@ -93,6 +93,7 @@ def fit_shoulder(cam: Camera, rel: np.ndarray, uv: np.ndarray, *, sigma_px: floa
         uv: Their pixels (T, K, 2); NaN where not seen.
         sigma_px: The landmarks' pixel noise: the reprojection residual's scale.
         smooth_m: The expected change of the position between frames.
+        first_frame: The file's number of the first frame, for errors.
     """
     seen = np.isfinite(uv).all(-1) & np.isfinite(rel).all(-1)
     T0 = _linear(cam, rel, uv, seen)
@@ -103,7 +104,7 @@ def fit_shoulder(cam: Camera, rel: np.ndarray, uv: np.ndarray, *, sigma_px: floa
     near = T0[ok, 2] - np.nanmax(np.abs(rel[ok, :, 2]), axis=1)
     if np.any(near < MIN_DEPTH):
         bad = int(np.flatnonzero(ok)[np.argmax(near < MIN_DEPTH)])
-        raise DataError(f"the camera puts the arm behind it (frame {bad}): check the "
+        raise DataError(f"the camera puts the arm behind it (frame {first_frame + bad}): check the "
                         "intrinsics and the image size", path=path)
     frames = np.arange(len(T0))
     T0 = np.column_stack([np.interp(frames, frames[ok], T0[ok, k]) for k in range(3)])

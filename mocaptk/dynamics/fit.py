@@ -9,23 +9,28 @@ alone are about 8 % off on a falling arm. ``q_k = q_ik,k (+) delta_k`` on the
 configuration manifold (``pinocchio.integrate``) around the IK's solution, so the
 unknowns are plain vectors.
 
-Residuals, each divided by the scale of its kind and by its noise (:class:`Noise`):
+Residuals, each divided by the size of an error that counts as one (:class:`Noise`):
 
-* 3D: the elbow's and wrist's positions against the rescaled landmarks, by the arm's
-  length;
-* 2D: their reprojection against the image landmarks, by the image diagonal, with a
-  Huber loss (a landmark detector's outliers);
-* dynamics: ``RNEA(q_k, qd_k, qdd_k) - tau_k``, by each joint's static holding torque;
+* 3D: the upper arm's and forearm's vectors against the rescaled landmarks', by
+  sqrt(2) times the landmarks' noise in metres;
+* 2D: the shoulder's, elbow's and wrist's reprojection against the image landmarks, by
+  the pixel noise, with a Huber loss (a landmark detector's outliers);
+* dynamics: ``RNEA(q_k, qd_k, qdd_k) - tau_k``, by each joint's static holding torque
+  times a small share (a penalty);
 * torque smoothness ``d tau / dt``, by the static torque per second (not ``|tau|``,
   which biases holding torques toward zero);
-* velocity and acceleration smoothness: ``qdd`` and ``d qdd / dt``.
+* the upper arm's roll rate, velocity and acceleration smoothness (``qdd`` and
+  ``d qdd / dt``), a weak pull to the IK, and the shoulder's track held nearly still.
 
-The sums over knots approximate integrals over time (each residual times the square
-root of its interval), so the weights do not depend on ``substeps``. The Jacobian is
-analytic: Pinocchio's RNEA derivatives (``computeRNEADerivatives``), the derivatives of
-``difference`` and ``integrate`` on the manifold, the frames' Jacobians and the
-projection's. scipy's ``least_squares`` (trust region, sparse) solves it, the elbow
-bounded to [0, pi].
+Dividing by noise levels in each quantity's own unit is the normalisation the paper's
+conclusion asks for (3D by the arm's length, 2D by the image diagonal, torques by the
+static torque), with the weights made physical. The sums over knots approximate
+integrals over time (each residual times the square root of its interval), so the
+weights do not depend on ``substeps``. The Jacobian is analytic: Pinocchio's RNEA
+derivatives (``computeRNEADerivatives``), the derivatives of ``difference`` and
+``integrate`` on the manifold, the frames' Jacobians and the projection's. The steps are
+Levenberg-Marquardt, each solved exactly by a sparse LU factorisation (:func:`solve`),
+the elbow bounded to [0, pi].
 """
 
 from __future__ import annotations

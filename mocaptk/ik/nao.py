@@ -75,10 +75,10 @@ def inputs(space: str, labels=None) -> tuple:
     except DataError as exc:
         raise DataError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
                         f"Gait's outputs {', '.join(BONES)})"
-                        + (f"; and the arms and head need {', '.join(missing)}"
+                        + (f"; and the arms, head and feet need {', '.join(missing)}"
                            if missing else "")) from None
     if missing:
-        raise DataError(f"NAO's angles need {', '.join(missing)} for the arms and head")
+        raise DataError(f"NAO's angles need {', '.join(missing)} for the arms, head and feet")
     return upper + tuple(legs_need)
 
 

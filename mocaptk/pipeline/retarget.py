@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MocaptkError, MocaptkWarning
+from ..errors import ConfigError, MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .fidelity import fidelity
@@ -174,9 +174,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     if c.balance.enabled and "balance" in rob.retarget and m.space in ("lab", "world"):
         from ..balance import balance, support_legs
 
-        supports = support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)
+        if tm.method != "toppra":
+            raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
+                              "legs move faster than the capture's clock allows")
+        frames = np.searchsorted(rebuilt.time, traj.time - 1e-9)  # _holes trimmed the ends
+        supports = support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)[frames]
         traj, balanced = stage("balance", balance, traj, rob, supports, limits,
-                               margin_m=c.balance.margin_mm / 1000.0)
+                               margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
         kept["balanced"] = traj
     rate = tm.rate_hz or None
     if tm.method == "toppra":

@@ -116,3 +116,18 @@ def test_balanced_poses_keep_the_com_over_the_support(name, frames):
                                                               ("Hip", "Knee", "Ankle"))]
     change = np.degrees(np.abs(out.positions[:, upper] - q.positions[:, upper]))
     assert np.median(change) < 1.0               # the legs balance, not the arms
+
+
+def test_balance_refuses_a_y_up_recording_and_a_timing_without_toppra():
+    from mocaptk.errors import ConfigError, DataError
+    from mocaptk.pipeline import retarget
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    y_up = Markers(m.positions[:, :, [0, 2, 1]] * np.array([1, 1, -1]), m.labels, m.rate)
+    with pytest.raises(DataError, match="shoulders are not above the feet along z"):
+        support_legs(y_up)
+    with pytest.raises(ConfigError, match="needs \\[timing\\] method"):
+        retarget(m, "nao", config={"balance": {"enabled": True},
+                                   "timing": {"method": "none"}})

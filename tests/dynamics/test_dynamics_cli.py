@@ -108,3 +108,18 @@ def test_the_sample_with_its_documented_camera(tmp_path):
     assert fit.report["error_3d_m"]["median"] < 0.01
     assert np.abs(np.median(fit.shoulder, axis=0) - [0.19, -0.4, 2.6]).max() < 0.05
     assert fit.report["frames_without_detection"] == 8
+
+
+def test_options_and_timestamps_are_checked(reach_file, tmp_path, capsys):
+    _, src, _ = reach_file
+    assert main(["dynamics", str(src), "--arm", "left", "-o", str(tmp_path / "a.csv"),
+                 "--substeps", "0"]) == 2
+    assert "substeps must be a whole number of at least 1" in capsys.readouterr().err
+    frames = json.loads(src.read_text())
+    for f in frames[10:]:  # a dropped webcam frame: the timestamps jump by one frame
+        f["timestamp_ms"] += 1000.0 / 30.0
+    uneven = tmp_path / "uneven.json"
+    uneven.write_text(json.dumps(frames))
+    assert main(["dynamics", str(uneven), "--arm", "left", "-o", str(tmp_path / "b.csv")]) == 2
+    err = capsys.readouterr().err
+    assert "not evenly spaced (the step after frame 9" in err and "uneven.json" in err
