@@ -45,19 +45,31 @@ class LegMeasures:
 
     @classmethod
     def of(cls, markers) -> LegMeasures:
-        """The recording's own measurements (Vicon's ``PROCESSING`` parameters, in mm)
-        where it has them, else the defaults."""
+        """The recording's own measurements (Vicon's ``PROCESSING`` parameters, in mm:
+        ``LKneeWidth``, ``RKneeWidth``, ``LAnkleWidth``, ``RAnkleWidth``,
+        ``MarkerDiameter``) where it has them, each value on its own; the defaults for
+        the others."""
         proc = ((markers.provenance or {}).get("parameters") or {}).get("PROCESSING") or {}
         proc = {k.upper(): v for k, v in proc.items()}
         d = cls()
-        try:
-            knee = tuple(float(proc[f"{s}KNEEWIDTH"]) / 1000.0 for s in SIDES)
-            ankle = tuple(float(proc[f"{s}ANKLEWIDTH"]) / 1000.0 for s in SIDES)
-        except (KeyError, TypeError, ValueError):
+
+        def width(key, default, lo=0.03, hi=0.3):
+            try:
+                v = float(proc[key]) / 1000.0
+            except (KeyError, TypeError, ValueError):
+                return default, False
+            return (v, True) if lo < v < hi else (default, False)
+
+        knee = [width(f"{s}KNEEWIDTH", d.knee_width[i]) for i, s in enumerate(SIDES)]
+        ankle = [width(f"{s}ANKLEWIDTH", d.ankle_width[i]) for i, s in enumerate(SIDES)]
+        diameter, has_d = width("MARKERDIAMETER", 2 * d.marker_radius, 0.003, 0.05)
+        found = sum(f for _, f in knee + ankle) + has_d
+        if not found:
             return d
-        if all(0.03 < w < 0.3 for w in knee + ankle):
-            return cls(knee, ankle, d.marker_radius, "the recording's PROCESSING parameters")
-        return d
+        source = ("the recording's PROCESSING parameters" if found == 5 else
+                  f"{found} of 5 from the recording's PROCESSING parameters, the rest defaults")
+        return cls(tuple(v for v, _ in knee), tuple(v for v, _ in ankle), diameter / 2,
+                   source)
 
 
 # marker set -> the roles' markers (per side, without the L/R prefix, or pairs)

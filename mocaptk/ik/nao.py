@@ -119,6 +119,21 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
             ("world" if markers.space == "world" else "markers"))
 
 
+def leg_centres_source(markers: Markers) -> str:
+    """Where the hip, knee and ankle centres come from, in words (for the provenance)."""
+    if markers.space == "world":
+        return "MediaPipe's hip, knee and ankle landmarks"
+    have = {s.upper() for s in markers.labels}
+    if all(b in have for b in BONES):
+        return "Plug-in Gait's bone outputs (" + ", ".join(BONES) + ")"
+    name, _ = leg_markers(have)
+    m = LegMeasures.of(markers)
+    return (f"{name} raw markers: hips by Harrington et al. 2007, knees and ankles by the "
+            f"chord with knee widths {1e3 * m.knee_width[0]:g}/{1e3 * m.knee_width[1]:g} mm, "
+            f"ankle widths {1e3 * m.ankle_width[0]:g}/{1e3 * m.ankle_width[1]:g} mm and a "
+            f"{1e3 * m.marker_radius:g} mm marker radius ({m.source})")
+
+
 def legs(F: np.ndarray, p: dict, k: str) -> np.ndarray:
     """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll) (T, 5) of leg ``k``
     (``"l"``/``"r"``) in the torso frames ``F`` (:mod:`.kernels.legs`)."""
@@ -200,4 +215,5 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     Q = np.stack([q[j] for j in names], axis=1)
     return trajectory(markers, rob, names, Q, lim, singular=singular,
                       stage={"method": "vector angles (paper 002)", "input": space,
-                             "singular_deg": singular_deg, "causal": causal})
+                             "singular_deg": singular_deg, "causal": causal,
+                             "leg_centres": leg_centres_source(markers)})

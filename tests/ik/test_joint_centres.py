@@ -108,3 +108,15 @@ def test_a_recording_without_legs_says_what_is_missing():
                                         r".*lacks .*LASI") as e:
         joint_angles(m, "nao")
     assert "wave_figure8.c3d" in str(e.value)
+
+
+def test_the_provenance_says_where_the_leg_centres_came_from(pycgm):
+    keep = [i for i, label in enumerate(pycgm.labels) if label not in BONES]
+    raw = Markers(pycgm.positions[:, keep], tuple(pycgm.labels[i] for i in keep), pycgm.rate,
+                  provenance=pycgm.provenance)
+    info = [s["ik"] for s in joint_angles(raw, "nao").provenance["stages"] if "ik" in s][0]
+    assert info["leg_centres"].startswith("Plug-in Gait raw markers")
+    assert "knee widths 144/139 mm" in info["leg_centres"]
+    assert "4 of 5 from the recording's PROCESSING" in info["leg_centres"]  # no diameter
+    bones = [s["ik"] for s in joint_angles(pycgm, "nao").provenance["stages"] if "ik" in s][0]
+    assert bones["leg_centres"].startswith("Plug-in Gait's bone outputs")
