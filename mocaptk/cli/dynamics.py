@@ -125,6 +125,11 @@ def summary(fit) -> str:
         lines.append("  no step lowered the cost further: the landmarks and the model "
                      "disagree more than the noise levels allow (check the camera and the "
                      "body)")
+    if r.get("torque_rate_loosened"):
+        lines.append(f"  a fast movement: the torque's rate was let go to "
+                     f"{r['torque_rate_used']:g} static torques per second (fitted "
+                     f"{r['torque_rate_loosened'] + 1} times), so that the fit follows the "
+                     "landmarks within 3x their noise")
     lines += [
              f"segments: upper arm {fit.body.upper_arm.length:.3f} m "
              f"{fit.body.upper_arm.mass:.2f} kg, forearm with hand "

@@ -12,6 +12,7 @@ SPEC section 9): the steps in order.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -28,6 +29,9 @@ from .model import arm_model, positions, shoulder_rotations, static_torques
 SIDES = ("left", "right")
 SUBSTEPS = 4  # knots per frame interval: the dynamics on a grid 4x finer than the video
 MAX_GAP_S = 0.5  # a run of frames without a detection longer than this is an error
+MISFIT = 3.0     # a fit whose median 3D error exceeds this many landmark noise levels...
+LOOSEN = 4.0     # ...is fitted again with the torque's rate allowed this many times more
+LOOSEN_TRIES = 3
 
 
 @dataclass
@@ -195,11 +199,28 @@ def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None =
     prob = Problem(model, data, body, rate, substeps, base, targets,
                    camera=camera if uv is not None else None, shoulder=shoulder,
                    pixels=uv, noise=noise)
-    q_all, tau_all, track, sol = solve(prob, max_iterations=max_iterations,
-                                       progress=progress)
+    start = prob.shoulder
+    loosened = 0
+    while True:
+        q_all, tau_all, track, sol = solve(prob, max_iterations=max_iterations,
+                                           progress=progress)
+        # the discrepancy principle: a fit that stays further from the landmarks than
+        # their noise allows is held back by the torque's smoothness (a fast movement):
+        # loosen that, and fit again
+        idx = np.arange(0, len(q_all), substeps)
+        err = np.linalg.norm(positions(model, data, q_all[idx]) - targets, axis=2)
+        misfit = float(np.nanmedian(err))
+        if misfit <= MISFIT * noise.landmarks_m or loosened == LOOSEN_TRIES:
+            break
+        loosened += 1
+        noise = dataclasses.replace(noise, torque_rate=noise.torque_rate * LOOSEN)
+        prob.noise, prob.shoulder = noise, start
     if track is not None:
         prob.shoulder = track
-    return _result(prob, q_all, tau_all, sol, time, side, ok)
+    out = _result(prob, q_all, tau_all, sol, time, side, ok)
+    out.report["torque_rate_used"] = noise.torque_rate
+    out.report["torque_rate_loosened"] = loosened
+    return out
 
 
 def _knots(model, q: np.ndarray, substeps: int) -> np.ndarray:

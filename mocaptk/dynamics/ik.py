@@ -59,7 +59,8 @@ def _converge(model, data, q, te, tw, ie, iw):
     """(configuration, remaining error [m]) after task-priority steps from ``q``. The
     wrist's step is damped (``DAMPING``): near a straight arm only the upper arm's roll
     moves the wrist, by little, and an undamped step would spin it to chase noise. The
-    elbow is held at its bound 0 when a step would bend it backwards."""
+    elbow is held at its bounds, 0 and pi, when a step would take it out (past pi the
+    forearm would fold through the upper arm: the same positions, another arm)."""
     import pinocchio as pin
 
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -81,7 +82,7 @@ def _converge(model, data, q, te, tw, ie, iw):
         dq = dq_e + Jd.T @ np.linalg.solve(Jd @ Jd.T + DAMPING ** 2 * np.eye(3),
                                           dw - Jw @ dq_e)
         q = pin.integrate(model, q, dq)
-        q[4] = max(q[4], 0.0)
+        q[4] = min(max(q[4], 0.0), np.pi)  # the elbow stays in its range: [0, pi]
     return q, err
 
 

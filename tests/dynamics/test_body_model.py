@@ -90,3 +90,28 @@ def test_the_shoulder_track_from_exact_projections():
     behind = track * np.array([1.0, 1.0, -1.0])  # the same pixels, seen from the back
     with pytest.raises(DataError, match="behind it"):
         fit_shoulder(cam, rel, cam.project(behind[:, None] + rel))
+
+
+def test_ik_on_a_real_mediapipe_recording_is_exact_and_the_fit_follows_it():
+    """2dto3d_pose_world_data.json (real Tasks-API world landmarks, 42.7 fps, limb
+    lengths varying +-30 %): the IK meets every rescaled target (a warm start past pi
+    used to be clamped into a folded arm), and the fit stays near the landmarks."""
+    from conftest import MP
+
+    from mocaptk.dynamics import arm_dynamics
+    from mocaptk.dynamics.arm import arm_landmarks
+    from mocaptk.io import read
+    from mocaptk.markers import Markers
+
+    m = read(MP / "2dto3d_pose_world_data.json", space="world")
+    lm = arm_landmarks(m, "right")
+    ok = np.isfinite(lm).all((1, 2))
+    body = arm_body(upper_arm=0.226, forearm=0.197)
+    model, data = arm_model(body)
+    target = ik.rescaled(lm[ok, 0], lm[ok, 1], lm[ok, 2], (0.226, 0.197))
+    q = ik.solve(model, data, target)
+    assert np.abs(positions(model, data, q) - target).max() < 1e-6
+    part = Markers(m.positions[100:300], m.labels, m.rate, space="world")
+    fit = arm_dynamics(part, side="right")
+    assert fit.report["converged"]
+    assert fit.report["error_3d_m"]["median"] < 0.05
