@@ -92,16 +92,8 @@ def cases(folder: Path) -> None:
                 figs.append(f"{100 * sh:.1f} / {100 * el:.1f} %")
         print(f"  {name:56s} " + "; ".join(figs), flush=True)
     mo = S.free_fall()
-    import pinocchio as pin
-
-    m, d, h = mo.model, mo.data, 1.0 / 30.0
-    tau = []
-    for k in range(1, len(mo.q) - 1):
-        df, db = pin.difference(m, mo.q[k], mo.q[k + 1]), pin.difference(m, mo.q[k - 1],
-                                                                        mo.q[k])
-        tau.append(pin.rnea(m, d, mo.q[k], (df + db) / (2 * h), (df - db) / h ** 2))
     scale = static_torques(mo.body)
-    cd = S.rms_share(np.array(tau), mo.tau[1:-1], scale)
+    cd = S.rms_share(S.differentiated_torques(mo), mo.tau[1:-1], scale)
     fit = arm_dynamics(read_markers(film(mo, folder, 1, world_noise=0.0, px_noise=0.0,
                                          length_jitter=0.0)), side="left", camera=S.CAMERA,
                        body=mo.body)

@@ -6,7 +6,6 @@ MediaPipe file."""
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
 from helpers import arm_sim as S
 
@@ -47,14 +46,8 @@ def test_the_fit_beats_differentiating_the_noise_free_frames(tmp_path):
     motion by several per cent of the static torque; the fit, which holds the dynamics on
     knots between the frames, by a fraction of that."""
     mo = S.free_fall()
-    m, d, h = mo.model, mo.data, 1.0 / 30.0
-    tau = []
-    for k in range(1, len(mo.q) - 1):
-        df, db = pin.difference(m, mo.q[k], mo.q[k + 1]), pin.difference(m, mo.q[k - 1],
-                                                                        mo.q[k])
-        tau.append(pin.rnea(m, d, mo.q[k], (df + db) / (2 * h), (df - db) / h ** 2))
     scale = static_torques(mo.body)
-    diffs = S.rms_share(np.array(tau), mo.tau[1:-1], scale)
+    diffs = S.rms_share(S.differentiated_torques(mo), mo.tau[1:-1], scale)
     fit = S.recover(mo, tmp_path, body=mo.body, world_noise=0.0, px_noise=0.0,
                     length_jitter=0.0)
     fitted = S.rms_share(fit.torque, mo.tau, scale)

@@ -236,3 +236,18 @@ def exercise(duration: float, *, seed: int = 0, **kw) -> Motion:
         return moves[min(int(t // 1.5), n - 2)](t, q, v)
 
     return simulate(poses[0], np.zeros(4), torque, duration=duration, **kw)
+
+
+def differentiated_torques(motion: Motion) -> np.ndarray:
+    """RNEA of the recorded frames with central differences at the frame rate (T - 2, 4),
+    the shoulder's in the world frame: what differentiating the positions gives."""
+    m, d = motion.model, motion.data
+    h = float(np.median(np.diff(motion.time)))
+    tau = []
+    for k in range(1, len(motion.q) - 1):
+        df = pin.difference(m, motion.q[k], motion.q[k + 1])
+        db = pin.difference(m, motion.q[k - 1], motion.q[k])
+        tau.append(pin.rnea(m, d, motion.q[k], (df + db) / (2 * h), (df - db) / h ** 2))
+    tau = np.array(tau)
+    tau[:, :3] = shoulder_to_world(motion.q[1:-1], tau[:, :3])
+    return tau
