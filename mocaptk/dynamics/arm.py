@@ -23,8 +23,8 @@ from ..markers import Markers
 from . import ik
 from .body import ArmBody, arm_body
 from .camera import Camera, fit_shoulder
-from .fit import STRAIGHT_DEG, Noise, Problem, solve
-from .model import arm_model, positions, shoulder_rotations, static_torques
+from .fit import STRAIGHT_DEG, Noise, Problem, central_rates, knot_differences, solve
+from .model import arm_model, positions, shoulder_to_world, static_torques
 
 SIDES = ("left", "right")
 SUBSTEPS = 4  # knots per frame interval: the dynamics on a grid 4x finer than the video
@@ -105,7 +105,7 @@ def arm_landmarks(markers: Markers, side: str) -> np.ndarray:
     return markers.positions[:, [markers.index(n) for n in names]]
 
 
-def _image(markers: Markers, side: str, camera: Camera) -> np.ndarray | None:
+def image_landmarks(markers: Markers, side: str, camera: Camera) -> np.ndarray | None:
     """Shoulder, elbow, wrist pixels (T, 3, 2): MediaPipe's normalised image landmarks
     times the camera's image size (or an OpenPose file's pixels), None when the file has
     neither."""
@@ -188,7 +188,7 @@ def arm_dynamics(markers: Markers, *, side: str = "left", body: ArmBody | None =
     base = _knots(model, q_ik, substeps)
     uv = shoulder = None
     if camera is not None:
-        img = _image(markers, side, camera)
+        img = image_landmarks(markers, side, camera)
         if img is not None:
             uv = img[sl]
             rel = np.concatenate([np.zeros((len(lm), 1, 3)), positions(model, data, q_ik)], 1)
@@ -236,25 +236,18 @@ def _knots(model, q: np.ndarray, substeps: int) -> np.ndarray:
 
 
 def _result(p: Problem, q_all, tau_all, sol, time, side, ok) -> ArmDynamics:
-    import pinocchio as pin
-
     S, m = p.substeps, p.model
     hk = 1.0 / (p.rate * S)
     N = len(q_all)
-    v = np.zeros((N, 4))
-    a = np.zeros((N, 4))
-    for k in range(1, N - 1):
-        df, db = pin.difference(m, q_all[k], q_all[k + 1]), pin.difference(m, q_all[k - 1],
-                                                                          q_all[k])
-        v[k], a[k] = (df + db) / (2 * hk), (df - db) / hk ** 2
-    v[0], v[-1] = pin.difference(m, q_all[0], q_all[1]) / hk, \
-        pin.difference(m, q_all[-2], q_all[-1]) / hk
+    diff = knot_differences(m, q_all)
+    v, a = np.zeros((N, 4)), np.zeros((N, 4))
+    v[1:-1], a[1:-1] = central_rates(diff, hk)
+    v[0], v[-1] = diff[0] / hk, diff[-1] / hk  # one-sided at the ends
     a[0], a[-1] = a[1], a[-2]
     idx = np.arange(0, N, S)
     q, v, a, tau = q_all[idx], v[idx], a[idx], tau_all[idx].copy()
-    R = shoulder_rotations(q)
     for arr in (v, a):  # the fit's torques are in the world frame already
-        arr[:, :3] = np.einsum("tij,tj->ti", R, arr[:, :3])
+        arr[:, :3] = shoulder_to_world(q, arr[:, :3])
     pos = positions(m, p.data, q)
     err3 = np.linalg.norm(pos - p.targets, axis=2).mean(1)
     errpx = None

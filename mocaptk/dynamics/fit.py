@@ -42,7 +42,7 @@ import numpy as np
 from scipy import sparse
 from scipy.sparse.linalg import splu
 
-from .model import NV, static_torques
+from .model import NV, shoulder_rotations, shoulder_to_world, static_torques
 
 STRAIGHT_DEG = 10.0  # an arm this close to straight does not show its elbow's axis
 SETTLE = 1e-3  # converged when no torque the landmarks show changes by more (x static)
@@ -220,8 +220,8 @@ class Fit:
         kn = np.arange(N)
         col_t, col_s = NV * N, 2 * NV * N  # the torques' first column, the track's
         A0, A1 = pin.ArgumentPosition.ARG0, pin.ArgumentPosition.ARG1
-        q = np.array([pin.integrate(m, qb, dk) for qb, dk in zip(p.base, d)])
-        diff = np.array([pin.difference(m, q[k], q[k + 1]) for k in range(N - 1)])
+        q = self.configurations(x)
+        diff = knot_differences(m, q)
         if jac:
             Jint = np.array([pin.dIntegrate(m, qb, dk, A1) for qb, dk in zip(p.base, d)])
             D0 = np.array([pin.dDifference(m, q[k], q[k + 1], A0) for k in range(N - 1)])
@@ -231,10 +231,9 @@ class Fit:
         # dynamics at the interior knots
         sq = math.sqrt(hk * p.rate)  # each knot stands for hk of time; a frame for 1/rate
         ki = kn[1:-1]
-        df, db = diff[1:], diff[:-1]
-        v, a = (df + db) / (2 * hk), (df - db) / hk ** 2
+        v, a = central_rates(diff, hk)
         t = np.array([pin.rnea(m, data, q[k], v[i], a[i]) for i, k in enumerate(ki)])
-        R = _rotations(q[ki])
+        R = shoulder_rotations(q[ki])
         # the shoulder's torque in the world frame: R(q) times RNEA's (upper arm frame),
         # so that a straight arm's roll, which the data hardly see, does not turn the
         # torque unknowns with it
@@ -352,16 +351,20 @@ class Fit:
             out.add(rr, blocks)
 
 
-def _rotations(q: np.ndarray) -> np.ndarray:
-    """The upper arm's orientations (K, 3, 3) in configurations ``q`` (K, 5) (quaternion
-    x, y, z, w first)."""
-    u = q[:, :4] / np.linalg.norm(q[:, :4], axis=1, keepdims=True)
-    x, y, z, w = u.T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
-        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
-        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1)],
-        axis=1)
+def knot_differences(model, q: np.ndarray) -> np.ndarray:
+    """``difference(q_k, q_k+1)`` (N - 1, 4) of consecutive configurations (N, 5): the
+    tangent from each knot to the next (the shoulder's in its frame; by the rotation
+    vector's symmetry, also the tangent at the next knot)."""
+    import pinocchio as pin
+
+    return np.array([pin.difference(model, q[k], q[k + 1]) for k in range(len(q) - 1)])
+
+
+def central_rates(diff: np.ndarray, hk: float) -> tuple[np.ndarray, np.ndarray]:
+    """(velocities, accelerations) (N - 2, 4) at the interior knots: central differences
+    of :func:`knot_differences` ``diff`` on knots ``hk`` [s] apart."""
+    df, db = diff[1:], diff[:-1]
+    return (df + db) / (2 * hk), (df - db) / hk ** 2
 
 
 def _skews(v: np.ndarray) -> np.ndarray:
@@ -470,20 +473,16 @@ class Solution:
 
 
 def _initial_torques(p: Problem, q: np.ndarray) -> np.ndarray:
-    pin, m, data = _pin(), p.model, p.data
-    hk = 1.0 / (p.rate * p.substeps)
-    N = len(q)
-    out = np.zeros((N, NV))
-    for k in range(1, N - 1):
-        df, db = pin.difference(m, q[k], q[k + 1]), pin.difference(m, q[k - 1], q[k])
-        out[k] = pin.rnea(m, data, q[k], (df + db) / (2 * hk), (df - db) / hk ** 2)
-        out[k, :3] = _rotations(q[k][None])[0] @ out[k, :3]
-    if N > 2:
-        out[0], out[-1] = out[1], out[-2]
-    return out
-
-
-def _pin():
+    """The torques (N, 4) [N m] the knots' motion ``q`` needs (the shoulder's in the world
+    frame); the end knots copy their neighbours'."""
     import pinocchio as pin
 
-    return pin
+    N = len(q)
+    out = np.zeros((N, NV))
+    if N > 2:
+        v, a = central_rates(knot_differences(p.model, q), 1.0 / (p.rate * p.substeps))
+        out[1:-1] = [pin.rnea(p.model, p.data, q[k], v[i], a[i])
+                     for i, k in enumerate(range(1, N - 1))]
+        out[1:-1, :3] = shoulder_to_world(q[1:-1], out[1:-1, :3])
+        out[0], out[-1] = out[1], out[-2]
+    return out

@@ -81,9 +81,9 @@ def log_dynamics(fit, markers, *, camera=None, path=None, spawn=False) -> Path |
                 origins=at, vectors=vec * ARROW_M_PER_NM).partition(np.ones(T, int)))
         has_image = camera is not None and fit.error_px is not None
         if has_image:
-            from ..dynamics.arm import _image
+            from ..dynamics.arm import image_landmarks
 
-            uv = _image(markers, fit.side, camera)[first:first + T]
+            uv = image_landmarks(markers, fit.side, camera)[first:first + T]
             ok = np.isfinite(uv).all((1, 2))
             rec.log("/image/landmarks", rr.Points2D.from_fields(colors=[LANDMARK_COLOUR],
                                                                 radii=[4.0]), static=True)

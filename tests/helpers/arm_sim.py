@@ -241,13 +241,11 @@ def exercise(duration: float, *, seed: int = 0, **kw) -> Motion:
 def differentiated_torques(motion: Motion) -> np.ndarray:
     """RNEA of the recorded frames with central differences at the frame rate (T - 2, 4),
     the shoulder's in the world frame: what differentiating the positions gives."""
+    from mocaptk.dynamics.fit import central_rates, knot_differences
+
     m, d = motion.model, motion.data
     h = float(np.median(np.diff(motion.time)))
-    tau = []
-    for k in range(1, len(motion.q) - 1):
-        df = pin.difference(m, motion.q[k], motion.q[k + 1])
-        db = pin.difference(m, motion.q[k - 1], motion.q[k])
-        tau.append(pin.rnea(m, d, motion.q[k], (df + db) / (2 * h), (df - db) / h ** 2))
-    tau = np.array(tau)
+    v, a = central_rates(knot_differences(m, motion.q), h)
+    tau = np.array([pin.rnea(m, d, q, vk, ak) for q, vk, ak in zip(motion.q[1:-1], v, a)])
     tau[:, :3] = shoulder_to_world(motion.q[1:-1], tau[:, :3])
     return tau
