@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
 from ..io.atomic import atomic_path
+from ..io.meta import json_safe
 from .options import add_input_robot_output, add_rerun_options, read_recording
 
 HELP = ("recording -> robot trajectory: rebuild, denoise, IK, saturation into the range, "
@@ -35,17 +35,6 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
     add_rerun_options(p)
-
-
-def _json_safe(x):
-    """``x`` with every NaN or infinite float as None (JSON has no NaN)."""
-    if isinstance(x, dict):
-        return {k: _json_safe(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_json_safe(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
 
 
 def configuration(args: argparse.Namespace):
@@ -88,7 +77,7 @@ def run(args: argparse.Namespace) -> int:
         log_retarget(result, robot, data, path=rrd, spawn=spawn)
     if args.report:
         with atomic_path(Path(args.report)) as tmp:
-            Path(tmp).write_text(json.dumps(_json_safe({
+            Path(tmp).write_text(json.dumps(json_safe({
                 "input": str(args.input), "output": str(out), "robot": robot.name,
                 "preserve": c.retarget.preserve, "preset": c.retarget.preset,
                 "seconds": result.seconds, **result.fidelity}), indent=1, allow_nan=False))

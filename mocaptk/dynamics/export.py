@@ -6,7 +6,6 @@ under the key ``mocaptk``: the Parquet schema's metadata, or a first line
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict
 from pathlib import Path
 
@@ -37,18 +36,7 @@ def metadata(result, *, source=None, camera=None, noise=None) -> dict:
         out["camera"] = asdict(camera)
     if noise is not None:
         out["noise"] = asdict(noise)
-    return _finite(out)
-
-
-def _finite(x):
-    """``x`` with every NaN or infinite float replaced by None (valid JSON)."""
-    if isinstance(x, dict):
-        return {k: _finite(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_finite(v) for v in x]
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
-    return x
+    return metamod.json_safe(out)
 
 
 def write_dynamics(result, path, *, force: bool = False, inputs=(), meta=None) -> Path:

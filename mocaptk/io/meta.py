@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 
 import numpy as np
 
@@ -68,6 +69,18 @@ def loads(text, path) -> dict:
 def events_from(meta: dict) -> tuple[Event, ...]:
     """Events back from ``markers_meta``'s list form."""
     return tuple(Event(str(a), str(b), float(c)) for a, b, c in meta.get("events") or [])
+
+
+def json_safe(x):
+    """``x`` with every NaN or infinite float (nested in dicts, lists, tuples) replaced by
+    None: JSON has no NaN."""
+    if isinstance(x, dict):
+        return {k: json_safe(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [json_safe(v) for v in x]
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    return x
 
 
 def dumps(meta: dict) -> str:
