@@ -107,6 +107,7 @@ class Recording(ClosesOnExit):
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
+        self.layout = None  # a blueprint that replaces :meth:`blueprint` (other views)
         self.rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
     # ------------------------------------------------------------ markers
@@ -290,7 +291,8 @@ class Recording(ClosesOnExit):
             self.report("colours", "joint panels, one colour per stage:\n" + "\n".join(
                 f"  {stage:10s} rgb{STAGE_COLOURS.get(stage, (255, 255, 255))}"
                 for stage in self.stages) + f"\n  {'limits':10s} rgb{LIMIT_COLOUR}, dots")
-        self.rec.send_blueprint(self.blueprint(), make_active=True, make_default=True)
+        self.rec.send_blueprint(self.layout or self.blueprint(), make_active=True,
+                                make_default=True)
         self.rec.flush()
         self.rec.disconnect()
         if self.tmp:
