@@ -44,7 +44,16 @@ class Body:
                             for n in self.names])
         self.soles = {s: self.model.getFrameId(bal["soles"][s]) for s in SIDES}
         self.rects = {s: _corners(bal[f"{s}_polygon"]) for s in SIDES}
-        self.mass = float(sum(I.mass for I in self.model.inertias))
+
+    def angles_of(self, traj) -> np.ndarray:
+        """A trajectory's joint angles (T, n) in :attr:`names`' order (0 for a joint it
+        does not hold)."""
+        out = np.zeros((traj.n_frames, len(self.names)))
+        col = {n: i for i, n in enumerate(traj.joint_names)}
+        for i, j in enumerate(self.names):
+            if j in col:
+                out[:, i] = traj.positions[:, col[j]]
+        return out
 
     def configuration(self, angles: np.ndarray) -> np.ndarray:
         """Pinocchio's configuration (nq,) for joint ``angles`` (in :attr:`names`' order),
@@ -77,31 +86,49 @@ class Body:
         J = M.rotation.T @ (self.Jcom - Js[:3] + _skew(r) @ Js[3:])
         return M.rotation.T @ r, J[:, self.iv]
 
-    def other_sole(self, anchor: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The other sole relative to ``anchor``'s: (its corners' x-y (4, 2) in the anchor
-        frame, the flat-on-the-floor error (3,): height, and the x and y of its normal,
-        that error's Jacobian (3, n)), after :meth:`update`."""
+    def _relative(self, anchor: str):
+        """(the other side, its sole's placement in ``anchor``'s sole frame)."""
         other = SIDES[1 - SIDES.index(anchor)]
+        return other, self.data.oMf[self.soles[anchor]].inverse() * \
+            self.data.oMf[self.soles[other]]
+
+    def other_sole(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
+        """The other sole relative to ``anchor``'s: (the error of it lying flat on the
+        floor (3,): height, and the x and y of its normal; that error's Jacobian (3, n)),
+        after :meth:`update`."""
+        other, rel = self._relative(anchor)
         Ma, Ja = self._frame(anchor)
         Mo, Jo = self._frame(other)
         Ra = Ma.rotation
-        rel = Ma.inverse() * Mo
         p = Mo.translation - Ma.translation
         Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew(p) @ Ja[3:])
         Jw = Ra.T @ (Jo[3:] - Ja[3:])
         n = rel.rotation[:, 2]
         err = np.array([rel.translation[2], n[0], n[1]])
         J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
-        corners = (np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T
-                   + rel.translation)
-        return corners[:, :2], err, J[:, self.iv]
+        return err, J[:, self.iv]
 
     def polygon(self, support: str, anchor: str) -> np.ndarray:
-        """The support polygon (K, 2), counter-clockwise, in ``anchor``'s sole frame."""
+        """The support polygon (K, 2), counter-clockwise, in ``anchor``'s sole frame: its
+        rectangle, or in double support the hull of both soles' (the other's corners
+        projected on the floor), after :meth:`update`."""
         if support != "both":
             return self.rects[anchor]
-        corners, _, _ = self.other_sole(anchor)
-        return hull(np.vstack([self.rects[anchor], corners]))
+        other, rel = self._relative(anchor)
+        corners = np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T \
+            + rel.translation
+        return hull(np.vstack([self.rects[anchor], corners[:, :2]]))
+
+    def com_margin(self, support: str) -> float:
+        """The centre of mass's margin [m] inside the polygon of ``support`` (``"left"``,
+        ``"right"``, ``"both"``), after :meth:`update`."""
+        anchor = anchor_of(support)
+        return margin(self.polygon(support, anchor), self.com_in_sole(anchor)[0][:2])
+
+
+def anchor_of(support: str) -> str:
+    """The sole a support's frame is taken on: its leg's, the left one for ``"both"``."""
+    return "left" if support in ("left", "both") else "right"
 
 
 def _corners(box: dict) -> np.ndarray:

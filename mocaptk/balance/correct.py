@@ -20,7 +20,7 @@ import numpy as np
 
 from ..trajectory import JointTrajectory
 from . import support as sp
-from .com import Body, inside_point, margin
+from .com import Body, anchor_of, inside_point, margin
 
 MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
@@ -39,7 +39,7 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     ``other_down``: the other foot is on the floor too (a frame of double support where
     the weight is still on one leg): it is put flat, the centre of mass kept over the
     ``support`` leg."""
-    anchor = "left" if support in ("left", "both") else "right"
+    anchor = anchor_of(support)
     q = angles.copy()
     w_inv = 1.0 / weights[free]
     m = -np.inf
@@ -53,7 +53,7 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
             rows.append(Jc[:2])
             err.append(inside_point(poly, c[:2], margin_m + AIM) - c[:2])
         if support == "both" or other_down:
-            _, flat, Jf = body.other_sole(anchor)
+            flat, Jf = body.other_sole(anchor)
             if np.abs(flat).max() > FLAT_TOL or rows:
                 rows.append(Jf)
                 err.append(-flat)
@@ -70,8 +70,7 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
         q = np.clip(q + step, lower, upper)
     else:  # out of iterations: the margin where it stopped
         body.update(q)
-        c, _ = body.com_in_sole(anchor)
-        m = margin(body.polygon(support, anchor), c[:2])
+        m = body.com_margin(support)
     return q, float(m)
 
 
@@ -106,8 +105,7 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     out = traj.positions.copy()
     before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
     effective = sp.held(supports)
-    inp = np.array([[traj.positions[t, col[j]] if j in col else 0.0 for j in body.names]
-                    for t in range(traj.n_frames)])
+    inp = body.angles_of(traj)
     res = inp.copy()
 
     target = margin_m + BETWEEN
@@ -131,10 +129,8 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
         res[t], after[t] = q, m
 
     for t in range(traj.n_frames):
-        s = sp.NAMES[int(effective[t])]
         body.update(inp[t])
-        anchor = "left" if s in ("left", "both") else "right"
-        before[t] = margin(body.polygon(s, anchor), body.com_in_sole(anchor)[0][:2])
+        before[t] = body.com_margin(sp.NAMES[int(effective[t])])
         if effective[t] != sp.BOTH:  # single support first
             solve(t, inp[t])
     # double support: the correction moves linearly between those of the single-support
@@ -171,6 +167,13 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                            accelerations=None), report
 
 
+def support_flags(supports: np.ndarray) -> dict:
+    """The trajectory flags ``support_left`` and ``support_right`` (T,) of BOTH, LEFT or
+    RIGHT labels; :func:`support_of` reads them back."""
+    return {"support_left": (supports == sp.LEFT) | (supports == sp.BOTH),
+            "support_right": (supports == sp.RIGHT) | (supports == sp.BOTH)}
+
+
 def support_of(traj: JointTrajectory) -> np.ndarray:
     """BOTH, LEFT or RIGHT (T,) from a trajectory's ``support_left`` and
     ``support_right`` flags."""
@@ -182,20 +185,16 @@ def support_of(traj: JointTrajectory) -> np.ndarray:
 def margins(traj: JointTrajectory, robot, supports: np.ndarray) -> np.ndarray:
     """The centre of mass's margin [m] inside the support polygon at every sample (T,)."""
     body = Body(robot)
-    col = {n: i for i, n in enumerate(traj.joint_names)}
     out = np.empty(traj.n_frames)
-    for t in range(traj.n_frames):
-        body.update(np.array([traj.positions[t, col[j]] if j in col else 0.0
-                              for j in body.names]))
-        s = sp.NAMES[int(supports[t])]
-        anchor = "left" if s in ("left", "both") else "right"
-        out[t] = margin(body.polygon(s, anchor), body.com_in_sole(anchor)[0][:2])
+    for t, angles in enumerate(body.angles_of(traj)):
+        body.update(angles)
+        out[t] = body.com_margin(sp.NAMES[int(supports[t])])
     return out
 
 
 def exported_margins(traj: JointTrajectory, robot) -> dict:
     """The margin [mm] on the samples of a trajectory with support flags: min, 5th
-    percentile, and the share of samples at least 10 mm inside."""
+    percentile, and the share of samples at least :data:`MARGIN` (10 mm) inside."""
     m = margins(traj, robot, support_of(traj))
     return {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
-            "share_at_10mm": float(np.mean(m >= 0.010 - 1e-9))}
+            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9))}

@@ -101,7 +101,7 @@ def through_both(labels: np.ndarray) -> np.ndarray:
 def shared(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The support two neighbouring frames share: a single leg where one of them stands
     on it (the other on both feet), else ``a``."""
-    return np.where(a == BOTH, b, a).astype(np.int8) if a.shape else a
+    return np.where(a == BOTH, b, a).astype(np.int8)
 
 
 def held(labels: np.ndarray, reach: int = 1) -> np.ndarray:

@@ -214,8 +214,8 @@ def _with_support(traj, ik, supports):
     """``traj`` with flags ``support_left`` and ``support_right`` per sample: the support
     the two capture frames around the instant it plays share (both feet during the home
     moves)."""
-    from ..balance import BOTH, LEFT, RIGHT
-
+    from ..balance import BOTH
+    from ..balance.correct import support_flags
     from ..balance.support import shared
 
     src = traj.source_time
@@ -225,7 +225,4 @@ def _with_support(traj, ik, supports):
     after = np.clip(np.searchsorted(ik.time, src[ok] - 1e-9), 0, len(supports) - 1)
     before = np.clip(after - 1, 0, len(supports) - 1)
     at[ok] = shared(supports[after], supports[before])
-    flags = dict(traj.flags)
-    flags["support_left"] = (at == LEFT) | (at == BOTH)
-    flags["support_right"] = (at == RIGHT) | (at == BOTH)
-    return traj.replace(flags=flags)
+    return traj.replace(flags=dict(traj.flags) | support_flags(at))
