@@ -62,6 +62,23 @@ class Body:
         q[self.iq] = angles
         return q
 
+    def placements(self, angles: np.ndarray) -> tuple:
+        """For many configurations (T, n): (the centre of mass (T, 3), each sole's
+        origin (T, 3) and rotation (T, 3, 3), as dicts by side), in the root's frame.
+        Kinematics only: no Jacobians."""
+        pin, m, d = self.pin, self.model, self.data
+        n = len(angles)
+        com = np.empty((n, 3))
+        pos = {s: np.empty((n, 3)) for s in SIDES}
+        rot = {s: np.empty((n, 3, 3)) for s in SIDES}
+        for t in range(n):
+            com[t] = pin.centerOfMass(m, d, self.configuration(angles[t]), False)
+            pin.updateFramePlacements(m, d)
+            for s in SIDES:
+                M = d.oMf[self.soles[s]]
+                pos[s][t], rot[s][t] = M.translation, M.rotation
+        return com, pos, rot
+
     def update(self, angles: np.ndarray) -> None:
         """Kinematics, frames, Jacobians and the centre of mass at ``angles``."""
         pin, m, d = self.pin, self.model, self.data
@@ -108,6 +125,22 @@ class Body:
         J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
         return err, J[:, self.iv]
 
+    def other_corners(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
+        """The other sole's four corners' heights (4,) above ``anchor``'s sole plane (the
+        floor), and their Jacobian (4, n), after :meth:`update`: a lifted foot must
+        clear the floor with all of them, not only with its sole's origin."""
+        other, rel = self._relative(anchor)
+        Ma, Ja = self._frame(anchor)
+        Mo, Jo = self._frame(other)
+        Ra = Ma.rotation
+        p = Mo.translation - Ma.translation
+        Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew(p) @ Ja[3:])
+        Jw = Ra.T @ (Jo[3:] - Ja[3:])
+        rc = np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T  # (4, 3)
+        heights = rel.translation[2] + rc[:, 2]
+        J = Jv[2][None, :] + rc[:, 1:2] * Jw[0][None, :] - rc[:, 0:1] * Jw[1][None, :]
+        return heights, J[:, self.iv]
+
     def polygon(self, support: str, anchor: str) -> np.ndarray:
         """The support polygon (K, 2), counter-clockwise, in ``anchor``'s sole frame: its
         rectangle, or in double support the hull of both soles' (the other's corners
@@ -149,6 +182,33 @@ def _edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     e = np.roll(polygon, -1, axis=0) - polygon
     n = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]
     return polygon, n
+
+
+def hull_margins(points: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """:func:`margin` of each point ``p`` (T, 2) in the convex hull of its own ``points``
+    (T, K, 2), for many at once: the hull's edges are the lines through two of the points
+    with all the others on one side; the margin is the smallest signed distance to them
+    (positive inside)."""
+    T, K, _ = points.shape
+    i, j = np.triu_indices(K, 1)
+    a, b = points[:, i], points[:, j]                       # (T, E, 2)
+    e = b - a
+    length = np.hypot(e[..., 0], e[..., 1])
+    n = np.stack([-e[..., 1], e[..., 0]], axis=-1) / np.maximum(length, 1e-12)[..., None]
+    side = np.einsum("tekd,ted->tek", points[:, None, :, :] - a[:, :, None, :], n)
+    tol = 1e-9
+    pos, neg = (side >= -tol).all(-1), (side <= tol).all(-1)
+    edge = (pos | neg) & (length > 1e-9)
+    sign = np.where(pos, 1.0, -1.0)
+    d = np.einsum("ted,ted->te", p[:, None, :] - a, n) * sign
+    return np.where(edge, d, np.inf).min(axis=1)
+
+
+def rect_margins(box: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """:func:`margin` of each point ``p`` (T, 2) in the rectangle ``box`` (4, 2) of
+    :func:`_corners` (axis-aligned), for many at once."""
+    (x0, y0), (x1, y1) = box[0], box[2]
+    return np.min(np.stack([p[:, 0] - x0, x1 - p[:, 0], p[:, 1] - y0, y1 - p[:, 1]]), axis=0)
 
 
 def margin(polygon: np.ndarray, point: np.ndarray) -> float:

@@ -26,8 +26,10 @@ MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
 BETWEEN = 0.001    # [m] the frames' own margin above the one asked: the motion between
                    # two frames dips up to 0.5 mm below theirs
-FLAT_TOL = 0.002   # [m] / [rad]: the other sole counts as flat on the floor within this
+FLAT_TOL = 0.0005  # [m] / [rad]: the other sole counts as flat on the floor within this
+CLEAR = 0.005      # [m] a lifted foot's lowest corner at least this far above the floor
 ITERATIONS = 60
+STEP_DEG = 1.0     # [deg] the moves from and to home: a pose per this much joint motion
 MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
 
 
@@ -38,7 +40,9 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     """(the corrected joint angles (n,), the final margin [m]) of one frame.
     ``other_down``: the other foot is on the floor too (a frame of double support where
     the weight is still on one leg): it is put flat, the centre of mass kept over the
-    ``support`` leg."""
+    ``support`` leg. Otherwise, on one leg, the lifted foot is raised where a corner of
+    its sole would be less than :data:`CLEAR` above the floor (a toe or heel pushing
+    into the floor tips the robot over its standing foot)."""
     anchor = anchor_of(support)
     q = angles.copy()
     w_inv = 1.0 / weights[free]
@@ -57,21 +61,78 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
             if np.abs(flat).max() > FLAT_TOL or rows:
                 rows.append(Jf)
                 err.append(-flat)
+        else:  # the lifted foot clears the floor with every corner
+            h, Jh = body.other_corners(anchor)
+            low = h < CLEAR - 1e-4
+            if low.any():
+                rows.append(Jh[low])
+                err.append(CLEAR - h[low])
         if not rows:
             break
-        J = np.vstack(rows)[:, free]
-        e = np.concatenate(err)
-        JW = J * w_inv
-        step = np.zeros_like(q)
-        step[free] = JW.T @ np.linalg.lstsq(JW @ J.T, e, rcond=None)[0]
-        big = np.abs(step).max()
-        if big > MAX_STEP:
-            step *= MAX_STEP / big
-        q = np.clip(q + step, lower, upper)
+        q = _step(q, rows, err, free, w_inv, lower, upper)
     else:  # out of iterations: the margin where it stopped
         body.update(q)
         m = body.com_margin(support)
     return q, float(m)
+
+
+def _step(q, rows, err, free, w_inv, lower, upper) -> np.ndarray:
+    """One weighted least-norm step (eq. 6) toward the rows' targets, its largest joint
+    change capped at :data:`MAX_STEP`, inside the range."""
+    J = np.vstack(rows)[:, free]
+    e = np.concatenate(err)
+    JW = J * w_inv
+    step = np.zeros_like(q)
+    step[free] = JW.T @ np.linalg.lstsq(JW @ J.T, e, rcond=None)[0]
+    big = np.abs(step).max()
+    if big > MAX_STEP:
+        step *= MAX_STEP / big
+    return np.clip(q + step, lower, upper)
+
+
+def lean(body: Body, angles: np.ndarray, side: str, *, weights: np.ndarray,
+         free: np.ndarray, lower: np.ndarray, upper: np.ndarray, tol: float = 0.001
+         ) -> tuple[np.ndarray, float]:
+    """(``angles`` with the centre of mass over the centre of ``side``'s sole and both
+    soles flat on the floor, the distance [m] left to that centre): the transient pose
+    before the other foot lifts (paper 002, section 2.3: LeftLeaning and RightLeaning
+    are "obtained by transferring weight from the center to the left [right] leg"), here
+    of the pose at hand rather than of one stored pose."""
+    q = angles.copy()
+    w_inv = 1.0 / weights[free]
+    centre = body.rects[side].mean(axis=0)
+    dist = np.inf
+    for _ in range(ITERATIONS):
+        body.update(q)
+        c, Jc = body.com_in_sole(side)
+        flat, Jf = body.other_sole(side)
+        d = centre - c[:2]
+        dist = float(np.hypot(*d))
+        if dist < tol and np.abs(flat).max() < FLAT_TOL:
+            break
+        q = _step(q, [Jc[:2], Jf], [d, -flat], free, w_inv, lower, upper)
+    return q, dist
+
+
+def setup(robot, joint_names, limits, guard_margin: float = 0.0):
+    """(the :class:`Body`, the joint weights W, which joints the correction may move,
+    their lower and upper bounds) for ``robot``'s balance over a trajectory's joints."""
+    from ..adapt.guard import guard_bounds
+
+    body = Body(robot)
+    n = len(body.names)
+    if all(j in limits.joint_names for j in body.names):
+        lower, upper = guard_bounds(limits.select(list(body.names)), guard_margin)
+    else:
+        lower, upper = np.full(n, -np.inf), np.full(n, np.inf)
+    bal = robot.retarget["balance"]
+    legs = {j for side in ("left", "right") for j in robot.retarget["legs"][side]["joints"]}
+    weights = np.array([bal["weights"]["legs"] if j in legs else bal["weights"]["other"]
+                        for j in body.names])
+    free = np.array([j in joint_names and j not in robot.retarget.get("tied", {})
+                     and j not in robot.retarget.get("zero", {}).get("joints", ())
+                     for j in body.names])
+    return body, weights, free, lower, upper
 
 
 def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
@@ -81,27 +142,12 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     RIGHT: :mod:`.support`, one a frame); returns it and a report (frames changed, the
     largest change per joint, margins before and after). The joints stay
     ``guard_margin`` [rad] inside their ranges, as the guard keeps them."""
-    from ..adapt.guard import guard_bounds
     from ..errors import DataError
 
     if len(supports) != traj.n_frames:
         raise DataError(f"{len(supports)} support labels for {traj.n_frames} frames")
-    body = Body(robot)
+    body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
     col = {n: i for i, n in enumerate(traj.joint_names)}
-    lim = limits.select(list(body.names)) if all(n in limits.joint_names for n in body.names) \
-        else None
-    n = len(body.names)
-    if lim is None:
-        lower, upper = np.full(n, -np.inf), np.full(n, np.inf)
-    else:
-        lower, upper = guard_bounds(lim, guard_margin)
-    bal = robot.retarget["balance"]
-    legs = {j for side in ("left", "right") for j in robot.retarget["legs"][side]["joints"]}
-    weights = np.array([bal["weights"]["legs"] if j in legs else bal["weights"]["other"]
-                        for j in body.names])
-    free = np.array([j in col and j not in robot.retarget.get("tied", {})
-                     and j not in robot.retarget.get("zero", {}).get("joints", ())
-                     for j in body.names])
     out = traj.positions.copy()
     before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
     effective = sp.held(supports)
@@ -167,6 +213,63 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                            accelerations=None), report
 
 
+def _between(body, a, b, support: str, margin_m: float, step_deg: float, kw) -> list:
+    """Balanced poses between ``a`` and ``b`` (without either), one per ``step_deg`` of
+    the joint that moves most: the straight line between them, each pose corrected over
+    ``support`` (both feet flat for ``"both"``)."""
+    n = max(2, int(np.ceil(np.degrees(np.abs(b - a).max()) / step_deg)) + 1)
+    out = []
+    for u in np.linspace(0.0, 1.0, n)[1:-1]:
+        q, _ = correct_pose(body, (1 - u) * a + u * b, support, margin_m=margin_m, **kw)
+        out.append(q)
+    return out
+
+
+def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: np.ndarray,
+             *, margin_m: float = MARGIN, guard_margin: float = 0.0,
+             step_deg: float = STEP_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """The balanced moves from ``home`` (J,) to the first frame of ``traj`` and from its
+    last frame back home, as poses sampled every ``step_deg`` of the joint that moves
+    most, with the support each stands on: ``(into (K, J), its supports (K,), out_of
+    (L, J), its supports (L,))`` in ``traj``'s joint order, without home or the frames
+    themselves. Every pose keeps the centre of mass ``margin_m`` inside the support:
+    both feet flat on the floor while the weight moves; where the frame stands on one
+    leg, first the frame leaning on that leg (:func:`lean`, paper 002's transient
+    pose) with both feet down, then the other foot lifting, clear of the floor."""
+    body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
+    angles = body.angles_of(traj)
+    col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
+    h = np.zeros(len(body.names))
+    for k, i in enumerate(col):
+        if i >= 0:
+            h[i] = home[k]
+    kw = dict(weights=weights, free=free, lower=lower, upper=upper)
+
+    def segment(a, b, support, other_down):
+        return _between(body, a, b, support, margin_m, step_deg, kw)
+
+    def path(frame, s):
+        """(poses, their supports) from home to ``frame``, without either."""
+        if s == sp.BOTH:
+            poses = segment(h, frame, "both", False)
+            return poses, [sp.BOTH] * len(poses)
+        name = sp.NAMES[int(s)]
+        leaning, _ = lean(body, frame, name, **kw)
+        down = segment(h, leaning, "both", False) + [leaning]
+        up = segment(leaning, frame, name, False)
+        return down + up, [sp.BOTH] * len(down) + [int(s)] * len(up)
+
+    def as_rows(poses, frame):
+        res = np.tile(traj.positions[frame], (len(poses), 1))
+        for r, q in zip(res, poses):
+            r[col >= 0] = q[col[col >= 0]]
+        return res
+
+    (p_in, s_in), (p_out, s_out) = path(angles[0], supports[0]), path(angles[-1], supports[-1])
+    return (as_rows(p_in, 0), np.array(s_in, dtype=np.int8),
+            as_rows(p_out[::-1], -1), np.array(s_out[::-1], dtype=np.int8))
+
+
 def support_flags(supports: np.ndarray) -> dict:
     """The trajectory flags ``support_left`` and ``support_right`` (T,) of BOTH, LEFT or
     RIGHT labels; :func:`support_of` reads them back."""
@@ -193,8 +296,13 @@ def margins(traj: JointTrajectory, robot, supports: np.ndarray) -> np.ndarray:
 
 
 def exported_margins(traj: JointTrajectory, robot) -> dict:
-    """The margin [mm] on the samples of a trajectory with support flags: min, 5th
-    percentile, and the share of samples at least :data:`MARGIN` (10 mm) inside."""
-    m = margins(traj, robot, support_of(traj))
+    """The margins [mm] on the samples of a trajectory with support flags, of the centre
+    of mass (min, 5th percentile, the share of samples at least :data:`MARGIN` (10 mm)
+    inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the share inside)."""
+    from .zmp import zmp_margins
+
+    m, z = zmp_margins(traj, robot, support_of(traj))
     return {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
-            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9))}
+            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
+            "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),
+            "zmp_share_inside": float(np.mean(z >= 0.0))}

@@ -172,7 +172,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
     balanced = None
     if c.balance.enabled and "balance" in rob.retarget and m.space in ("lab", "world"):
-        from ..balance import balance, support_legs
+        from ..balance import BOTH, balance, support_legs
 
         if tm.method != "toppra":
             raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
@@ -182,17 +182,31 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         traj, balanced = stage("balance", balance, traj, rob, supports, limits,
                                margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
         kept["balanced"] = traj
+        if c.moves.home:  # from home and back, balanced too, timed with the rest
+            from ..balance.correct import approach
+            from ..timing import home_pose
+
+            home = home_pose(rob, limits, traj.joint_names)
+            into, s_in, out_of, s_out = stage(
+                "balance", approach, traj, rob, supports, limits, home,
+                margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
+            traj = _with_approach(traj, home, into, out_of)
+            both = np.array([BOTH], dtype=np.int8)
+            supports = np.r_[both, s_in, supports, s_out, both]
+        played = traj  # the poses the timing plays, at the capture's rate
     rate = tm.rate_hz or None
     if tm.method == "toppra":
         # balanced poses are kept sample by sample (a spline through fewer knots would
         # cut the corners where the weight moves from foot to foot)
         knots = {"knot_rate": traj.rate} if balanced is not None else {}
         traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate, **knots)
+        if balanced is not None:
+            traj = _with_support(traj, played.time, supports)
     elif tm.method == "decimate":
         traj = stage("timing", decimate, traj, tm.decimate)
     else:
         traj = capture_clock(traj)
-    if c.moves.home and tm.method != "decimate":
+    if c.moves.home and tm.method != "decimate" and balanced is None:
         traj = stage("home moves", with_home_moves, traj, rob, limits, rate=rate)
     if traj.velocities is None:
         traj = traj.replace(velocities=np.gradient(traj.positions, traj.time, axis=0))
@@ -200,9 +214,16 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     segs = segment_errors(rebuilt, rob, ik, limits, shoulder_offset=c.ik.shoulder_offset,
                           elbow_width=c.ik.elbow_width)
     if balanced is not None:
-        from ..balance.correct import exported_margins
+        from ..balance.correct import exported_margins, support_of
+        from ..balance.zmp import slow_down
 
-        traj = _with_support(traj, ik, supports)
+        # where the moving robot's ZMP leaves the soles, slower
+        traj, balanced["zmp_timing"] = stage(
+            "balance", slow_down, traj, rob, support_of,
+            rate=rate or 1.0 / float(np.median(np.diff(traj.time))),
+            target=c.balance.zmp_margin_mm / 1000.0)
+        if c.moves.home:
+            traj = _approach_flags(traj, kept["balanced"])
         balanced["exported_margin_mm"] = exported_margins(traj, rob)
     report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
     if balanced is not None:
@@ -210,19 +231,37 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)
 
 
-def _with_support(traj, ik, supports):
+def _with_approach(traj, home, into, out_of):
+    """``traj`` (at the capture's rate) from ``home`` through the poses ``into`` to its
+    first frame, and from its last through ``out_of`` back to ``home``: the added poses
+    one capture step apart, before and after the capture's clock, for the timing to pace
+    (it starts and ends at rest)."""
+    dt = 1.0 / traj.rate
+    before, after = np.vstack([home, into]), np.vstack([out_of, home])
+    t = np.r_[traj.time[0] - dt * np.arange(len(before), 0, -1), traj.time,
+              traj.time[-1] + dt * np.arange(1, len(after) + 1)]
+    return traj.replace(positions=np.vstack([before, traj.positions, after]), time=t,
+                        velocities=None, accelerations=None, source_time=None, flags={})
+
+
+def _approach_flags(traj, frames):
+    """The re-timed ``traj`` on a clock from 0, as with the home moves, with NaN
+    ``source_time`` and the ``approach`` flag where it plays the moves from and to home,
+    not the capture ``frames``."""
+    src = traj.source_time
+    out = (src < frames.time[0] - 1e-9) | (src > frames.time[-1] + 1e-9)
+    return traj.replace(time=traj.time - traj.time[0], source_time=np.where(out, np.nan, src),
+                        flags=dict(traj.flags) | {"approach": out})
+
+
+def _with_support(traj, frame_time, supports):
     """``traj`` with flags ``support_left`` and ``support_right`` per sample: the support
-    the two capture frames around the instant it plays share (both feet during the home
-    moves)."""
-    from ..balance import BOTH
+    the two frames (at ``frame_time``, labelled ``supports``) around the instant it plays
+    share (a single leg next to a change)."""
     from ..balance.correct import support_flags
     from ..balance.support import shared
 
-    src = traj.source_time
-    at = np.full(traj.n_frames, BOTH, dtype=np.int8)
-    ok = np.isfinite(src)
-    # between two capture frames, the support they share (a single leg next to a change)
-    after = np.clip(np.searchsorted(ik.time, src[ok] - 1e-9), 0, len(supports) - 1)
+    after = np.clip(np.searchsorted(frame_time, traj.source_time - 1e-9), 0, len(supports) - 1)
     before = np.clip(after - 1, 0, len(supports) - 1)
-    at[ok] = shared(supports[after], supports[before])
+    at = shared(supports[after], supports[before])
     return traj.replace(flags=dict(traj.flags) | support_flags(at))

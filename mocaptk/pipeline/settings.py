@@ -104,6 +104,7 @@ class Guard:
 class Balance:
     enabled: bool
     margin_mm: float
+    zmp_margin_mm: float
     threshold_mm: float
 
 
