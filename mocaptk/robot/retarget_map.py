@@ -11,7 +11,8 @@ Kinds:
   ``[arms.*]`` with ``joints``, ``upper``, ``fore``; ``[head]``, ``[hip]``;
 * ``nao-like``: NAO's whole body: as ``pepper-like`` without ``[hip]``, with ``[legs.*]``,
   ``[zero]`` (joints held at 0), ``[tied]`` (joints that copy another) and ``[balance]``
-  (``soles``, ``left_polygon``, ``right_polygon``, ``weights``: :mod:`mocaptk.balance`).
+  (``soles``, ``left_polygon``, ``right_polygon``, ``weights``: :mod:`mocaptk.balance`)
+  and ``[physics]`` (the physics check's servos: :mod:`mocaptk.balance.physics`).
 
 Every kind may have ``[human_range]`` (cosine scaling) and ``[home]`` (the neutral pose).
 """
@@ -25,13 +26,16 @@ COMMON = {"kind", "human_range", "home"}
 SECTIONS = {
     "arm7": COMMON | {"thorax", "arms"},
     "pepper-like": COMMON | {"body", "arms", "head", "hip"},
-    "nao-like": COMMON | {"body", "arms", "legs", "head", "zero", "tied", "balance"},
+    "nao-like": COMMON | {"body", "arms", "legs", "head", "zero", "tied", "balance",
+                          "physics"},
 }
 ARM_KEYS = {"arm7": {"joints", "hand", "hand_axis", "bar"},
             "pepper-like": {"joints", "upper", "fore"}, "nao-like": {"joints", "upper", "fore"}}
 SUB_KEYS = {"thorax": {"axes"}, "body": {"axes"}, "head": {"joints"}, "hip": {"joints"},
             "zero": {"joints"},
-            "balance": {"soles", "left_polygon", "right_polygon", "weights"}}
+            "balance": {"soles", "left_polygon", "right_polygon", "weights"},
+            "physics": {"timestep", "friction", "fall_tilt_deg", "fall_height", "stiff",
+                        "compliant"}}
 SIDES = ("left", "right")
 
 
