@@ -32,6 +32,12 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         "scaling, Pollard filter) on the capture's clock, for comparison")
     p.add_argument("--arm", choices=("left", "right", "both"), help="overrides [ik] arm")
     p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
+    p.add_argument("--balance", choices=("auto", "on", "off"),
+                   help="overrides [balance] enabled: NAO's centre of mass and ZMP kept over "
+                        "its feet (auto, the default: where the recording allows it)")
+    p.add_argument("--physics", action="store_true",
+                   help="also simulate the robot playing the result in MuJoCo (a robot "
+                        "with soles, the physics extra): does it fall? In the report too")
     p.add_argument("--report", metavar="JSON", help="write the fidelity report as JSON")
     p.add_argument("--force", action="store_true", help="overwrite existing outputs")
     add_rerun_options(p)
@@ -48,6 +54,8 @@ def configuration(args: argparse.Namespace):
         cfg["ik"]["arm"] = args.arm
     if args.timing:
         cfg["timing"]["timing"] = args.timing
+    if getattr(args, "balance", None):
+        cfg["balance"]["enabled"] = args.balance
     return cfg, typed(cfg)
 
 
@@ -75,13 +83,29 @@ def run(args: argparse.Namespace) -> int:
         from ..viz import log_retarget
 
         log_retarget(result, robot, data, path=rrd, spawn=spawn)
+    physics = None
+    if args.physics:
+        from ..balance.physics import simulate
+
+        physics = simulate(result.final, robot)
     if args.report:
+        extra = {"physics": physics.as_dict()} if physics is not None else {}
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps(json_safe({
                 "input": str(args.input), "output": str(out), "robot": robot.name,
                 "preserve": c.retarget.preserve, "preset": c.retarget.preset,
-                "seconds": result.seconds, **result.fidelity}), indent=1, allow_nan=False))
+                "seconds": result.seconds, **result.fidelity, **extra}), indent=1,
+                allow_nan=False))
     print(fidelity_table(result.fidelity), file=sys.stderr)
+    bal = result.fidelity.get("balance")
+    if bal:
+        e = bal["exported_margin_mm"]
+        print(f"balance: the centre of mass at least {e['min']:.1f} mm inside the support "
+              f"({100 * e['share_at_10mm']:.1f} % of samples 10 mm inside), the ZMP inside "
+              f"on {100 * e['zmp_share_inside']:.1f} % (min {e['zmp_min']:.1f} mm)",
+              file=sys.stderr)
+    if physics is not None:
+        print(f"physics (MuJoCo): {physics.summary()}", file=sys.stderr)
     total = sum(result.seconds.values())
     print("time per stage: " + ", ".join(f"{k} {1e3 * v:.0f} ms" for k, v in
                                          result.seconds.items()) + f" (total {total:.2f} s)",

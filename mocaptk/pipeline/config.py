@@ -79,8 +79,10 @@ ks = 0.25               # stiffness per frame^2, in (0, 1)
 margin_deg = 0.5        # final clamp, inside each end of the range
 
 [balance]
-enabled = false         # NAO: keep the centre of mass over the supporting foot or feet,
-                        # the ZMP inside them, balanced moves from and to home
+enabled = "auto"        # auto | on | off. A robot with a [balance] table (NAO): the centre
+                        # of mass kept over the supporting foot or feet, the ZMP inside
+                        # them, balanced moves from and to home. auto: where it can (a
+                        # full-body recording, z up, toppra timing), else a warning
 margin_mm = 10.0        # the centre of mass's ground projection this far inside the soles
 zmp_margin_mm = 5.0     # the moving robot's ZMP (cart-table) this far inside: slower there
 threshold_mm = 35.0     # feet heights within this of each other: both feet support

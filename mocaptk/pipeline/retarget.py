@@ -170,15 +170,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         if over <= 1.0:
             break
         filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
-    balanced = None
-    if c.balance.enabled and "balance" in rob.retarget and m.space in ("lab", "world"):
-        from ..balance import BOTH, balance, support_legs
+    balanced, supports = None, None
+    if c.balance.enabled != "off" and "balance" in rob.retarget:
+        supports = _supports(rebuilt, m, rob, c, tm)
+    if supports is not None:
+        from ..balance import BOTH, balance
 
-        if tm.method != "toppra":
-            raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
-                              "legs move faster than the capture's clock allows")
-        frames = np.searchsorted(rebuilt.time, traj.time - 1e-9)  # _holes trimmed the ends
-        supports = support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)[frames]
+        supports = supports[np.searchsorted(rebuilt.time, traj.time - 1e-9)]  # _holes
         traj, balanced = stage("balance", balance, traj, rob, supports, limits,
                                margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
         kept["balanced"] = traj
@@ -229,6 +227,30 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     if balanced is not None:
         report["balance"] = balanced
     return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)
+
+
+def _supports(rebuilt, m, robot, c, tm):
+    """The support legs per frame of the recording, for the balance; None where it
+    cannot run (with ``[balance] enabled = "auto"``: a warning says why; ``"on"``: an
+    error)."""
+    from ..balance import support_legs
+    from ..errors import MocaptkError, MocaptkWarning
+
+    try:
+        if tm.method != "toppra":
+            raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
+                              "legs move faster than the capture's clock allows")
+        if m.space not in ("lab", "world"):
+            raise ConfigError(f"balance needs 3D positions, not {m.space} coordinates")
+        return support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)
+    except MocaptkError as exc:
+        if c.balance.enabled == "on":
+            raise
+        import warnings
+
+        warnings.warn(f"{robot.name} is not balanced ([balance] enabled = \"auto\"): "
+                      f"{exc}", MocaptkWarning, stacklevel=3)
+        return None
 
 
 def _with_approach(traj, home, into, out_of):

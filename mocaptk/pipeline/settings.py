@@ -102,7 +102,7 @@ class Guard:
 
 @dataclass(frozen=True)
 class Balance:
-    enabled: bool
+    enabled: str  # auto | on | off (true and false are taken for on and off)
     margin_mm: float
     zmp_margin_mm: float
     threshold_mm: float
@@ -157,7 +157,8 @@ CHOICES = {("retarget", "preserve"): ("pose", "timing"),
            ("scale", "human"): ("table", "recording"),
            ("pollard", "direction"): ("both", "forward", "backward"),
            ("timing", "method"): ("toppra", "decimate", "none"),
-           ("timing", "timing"): ("human", "optimal")}
+           ("timing", "timing"): ("human", "optimal"),
+           ("balance", "enabled"): ("auto", "on", "off")}
 
 
 # fields that take a number or a string ("0.5s", "none")
@@ -187,6 +188,8 @@ def typed(cfg: dict, where: str = "retarget configuration") -> Settings:
         for f in dataclasses.fields(cls):
             kind = {"str": str, "bool": bool, "int": int, "float": float}[f.type]
             v = cfg[name][f.name]
+            if (name, f.name) == ("balance", "enabled") and isinstance(v, bool):
+                v = "on" if v else "off"
             if not ((name, f.name) in EITHER and isinstance(v, (int, float))
                     and not isinstance(v, bool)):
                 v = _value(kind, v, f"{where}: [{name}] {f.name}")

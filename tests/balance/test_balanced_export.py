@@ -1,0 +1,115 @@
+"""The exported trajectory of ``retarget --robot nao`` with balance, checked the way a
+user would: its centre of mass and cart-table ZMP recomputed with Pinocchio from the
+exported joint angles and support flags (not by mocaptk.balance), and NAO playing it in
+MuJoCo. Without balance the same checks fail."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import C3D
+from scipy.spatial import ConvexHull
+
+from mocaptk.io import read_markers
+from mocaptk.pipeline import retarget
+from mocaptk.robot import load_robot
+
+SOLE = {"left": ([-0.047, 0.110], [-0.038, 0.050]), "right": ([-0.047, 0.110], [-0.050, 0.038])}
+NAO = load_robot("nao")
+
+
+def independent_margins(traj):
+    """(the COM's, the ZMP's margin (T,)) [m] inside the support polygon the flags give:
+    the anchor sole flat on the floor (its frame), the other's corners projected; the ZMP
+    of the cart-table model from the COM's second differences over the exported time."""
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    left, right = traj.flags["support_left"], traj.flags["support_right"]
+    frames = {s: model.getFrameId(s[0] + "_sole") for s in ("left", "right")}
+    com = {s: [] for s in frames}
+    polys = []
+    for t in range(traj.n_frames):
+        q = pin.neutral(model)
+        for j, name in enumerate(traj.joint_names):
+            q[model.joints[model.getJointId(name)].idx_q] = traj.positions[t, j]
+        c = pin.centerOfMass(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for s, f in frames.items():
+            com[s].append(data.oMf[f].actInv(c))
+        anchor = "left" if left[t] else "right"
+        M = data.oMf[frames[anchor]]
+        pts = []
+        for side in (["left", "right"] if left[t] and right[t] else [anchor]):
+            (x0, x1), (y0, y1) = SOLE[side]
+            Ms = M.actInv(data.oMf[frames[side]])
+            pts += [Ms.act(np.array([x, y, 0.0]))[:2]
+                    for x, y in ((x0, y0), (x1, y0), (x1, y1), (x0, y1))]
+        polys.append((anchor, ConvexHull(np.array(pts)).equations))
+    out_c, out_z = [], []
+    acc = {s: np.gradient(np.gradient(np.array(v), traj.time, axis=0), traj.time, axis=0)
+           for s, v in com.items()}
+    for t, (anchor, eq) in enumerate(polys):
+        c, a = com[anchor][t], acc[anchor][t]
+        z = c[:2] - c[2] * a[:2] / (9.81 + a[2])
+        out_c.append(-np.max(eq[:, :2] @ c[:2] + eq[:, 2]))
+        out_z.append(-np.max(eq[:, :2] @ z + eq[:, 2]))
+    return np.array(out_c), np.array(out_z)
+
+
+@pytest.fixture(scope="module")
+def runs():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    on = retarget(m, NAO)  # balanced by default
+    off = retarget(m, NAO, config={"balance": {"enabled": "off"}})
+    return on, off
+
+
+def test_the_balanced_export_keeps_com_and_zmp_inside(runs):
+    on, _ = runs
+    traj = on.final
+    m_com, m_zmp = independent_margins(traj)
+    assert np.mean(m_com >= 0.010 - 1e-6) == 1.0     # every exported sample, 10 mm inside
+    assert np.mean(m_zmp >= 0.0) >= 0.99             # the moving robot's ZMP too
+    rep = on.fidelity["balance"]["exported_margin_mm"]
+    assert rep["min"] == pytest.approx(1e3 * m_com.min(), abs=0.05)
+    assert rep["zmp_share_inside"] == pytest.approx(np.mean(m_zmp >= 0.0), abs=0.01)
+    # starts and ends at home, at rest, both feet down
+    assert traj.flags["approach"][0] and traj.flags["approach"][-1]
+    assert traj.flags["support_left"][[0, -1]].all() and traj.flags["support_right"][[0, -1]].all()
+    assert np.abs(traj.velocities[[0, -1]]).max() < 1e-6
+    # balance costs the legs: the arms' and the head's pose error stay where they were
+    for seg in ("left_upper_arm", "left_forearm", "right_upper_arm", "right_forearm"):
+        a = on.fidelity["segments"][seg]["final"]["median_deg"]
+        b = runs[1].fidelity["segments"][seg]["final"]["median_deg"]
+        assert abs(a - b) < 5.0
+
+
+def test_without_balance_the_checks_fail(runs):
+    _, off = runs
+    from mocaptk.balance import support_legs
+    from mocaptk.balance.correct import support_flags
+
+    # the unbalanced export, labelled with the capture's supports at the samples it plays
+    traj = off.final
+    src = np.nan_to_num(traj.source_time, nan=off.ik.time[0])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    s = support_legs(m)[np.clip(np.searchsorted(m.time, src - 1e-9), 0, m.n_frames - 1)]
+    m_com, _ = independent_margins(traj.replace(flags=dict(traj.flags) | support_flags(s)))
+    assert np.mean(m_com < 0.010) > 0.5              # NAO would fall over most of it
+
+
+def test_nao_plays_the_balanced_export_without_falling_and_falls_without_it(runs):
+    pytest.importorskip("mujoco")
+    from mocaptk.balance.physics import simulate
+
+    on, off = runs
+    stood, fell = simulate(on.final, NAO), simulate(off.final, NAO)
+    assert not stood.fell and stood.max_tilt_deg < 15.0
+    assert fell.fell and fell.fall_time < off.final.time[-1]
