@@ -86,15 +86,18 @@ def stretch_factors(m_com: np.ndarray, m_zmp: np.ndarray, time: np.ndarray, *,
 
 def warp(traj: JointTrajectory, k: np.ndarray, rate: float) -> JointTrajectory:
     """``traj`` played ``k`` (T,) times slower around each sample, re-sampled at ``rate``
-    [Hz]: positions through the cubic Hermite of the samples and their velocities
-    divided by ``k`` (a monotone PCHIP without velocities), velocities and accelerations
-    its derivatives, ``source_time`` and the flags carried along. At rest stays at rest."""
+    [Hz]: positions through a monotone cubic (PCHIP's slopes: it never overshoots the
+    samples, so it stays inside the joints' ranges), its first and last slope the
+    trajectory's own velocity there divided by ``k`` (at rest stays at rest); velocities
+    and accelerations its derivatives, ``source_time`` and the flags carried along."""
     from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
     dt = np.diff(traj.time) * 0.5 * (k[1:] + k[:-1])
     tw = traj.time[0] + np.r_[0.0, np.cumsum(dt)]
-    f = (CubicHermiteSpline(tw, traj.positions, traj.velocities / k[:, None], axis=0)
-         if traj.velocities is not None else PchipInterpolator(tw, traj.positions, axis=0))
+    slopes = PchipInterpolator(tw, traj.positions, axis=0).derivative()(tw)
+    if traj.velocities is not None:
+        slopes[[0, -1]] = traj.velocities[[0, -1]] / k[[0, -1], None]
+    f = CubicHermiteSpline(tw, traj.positions, slopes, axis=0)
     n = int(np.floor((tw[-1] - tw[0]) * rate + 1e-9)) + 1
     t = tw[0] + np.arange(n) / rate
     if tw[-1] - t[-1] > 1e-9:

@@ -23,6 +23,8 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
         lim = limits or result.limits or robot.limits()
         rec.limits(lim, result.ik.joint_names, result.ik.time)
         rec.robot(robot, result.final)
+        if "support_left" in result.final.flags:
+            rec.balance(result.final, robot)
         rec.report("fidelity", fidelity_table(result.fidelity))
         rec.report("gaps", _gap_text(raw, result.rebuild_report))
     return rec.path

@@ -104,6 +104,7 @@ class Recording(ClosesOnExit):
         self.stages: list[str] = []
         self.has_robot = False
         self.has_markers = False
+        self.has_balance = False
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
@@ -252,6 +253,36 @@ class Recording(ClosesOnExit):
             send(self.rec, fields, arrays)
         self.has_robot = True
 
+    # ------------------------------------------------------------ balance
+    def balance(self, traj: JointTrajectory, robot) -> None:
+        """A balanced trajectory's support (+1 left, 0 both feet, -1 right) and the
+        margins [mm] of its centre of mass and ZMP inside the support polygon, per
+        sample, on the robot's clock (and the capture's, where it plays a frame)."""
+        from ..balance.correct import support_of
+        from ..balance.zmp import zmp_margins
+
+        rr = self.rr
+        s = support_of(traj)
+        m_com, m_zmp = zmp_margins(traj, robot, s)
+        support = np.select([s == 1, s == 2], [1.0, -1.0], 0.0)  # LEFT, RIGHT
+        ents = ["/balance/support", "/balance/margin/com", "/balance/margin/zmp",
+                "/balance/margin/required"]
+        styles = [("support: +1 left, 0 both, -1 right", (200, 200, 200)),
+                  ("centre of mass margin, mm", (80, 160, 255)),
+                  ("ZMP margin, mm", (255, 150, 60)), ("10 mm", LIMIT_COLOUR)]
+        self._static_each({e: [rr.SeriesLines(colors=[c], names=[n], widths=[1.5])]
+                           for e, (n, c) in zip(ents, styles)})
+        values = np.stack([support, 1e3 * m_com, 1e3 * m_zmp, np.full(len(s), 10.0)], 1)
+        src = traj.source_time if traj.source_time is not None else traj.time
+        body = np.isfinite(src)
+        if (~body).any():
+            self._scalars([rr.TimeColumn("robot_time", duration=traj.time[~body])], ents,
+                          values[~body])
+        if body.any():
+            self._scalars(self._capture_index(src[body], extra=[
+                rr.TimeColumn("robot_time", duration=traj.time[body])]), ents, values[body])
+        self.has_balance = True
+
     # ------------------------------------------------------------ reports, layout
     def report(self, title: str, text: str) -> None:
         """A text report under ``/report/<title>``."""
@@ -277,9 +308,17 @@ class Recording(ClosesOnExit):
                   for j in self.joints]
         top = (rrb.Horizontal(*spatial) if len(spatial) > 1 else spatial[0]) if spatial \
             else None
-        parts = [x for x in (top, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
+        balance = rrb.Horizontal(
+            rrb.TimeSeriesView(origin="/balance/support", name="support: +1 left, 0 both "
+                               "feet, -1 right"),
+            rrb.TimeSeriesView(origin="/balance/margin", name="centre of mass and ZMP, mm "
+                               "inside the support"), column_shares=[1.0, 2.0]) \
+            if self.has_balance else None
+        parts = [x for x in (top, balance, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
                                    if series else None) if x is not None]
-        body = rrb.Vertical(*parts) if len(parts) > 1 else parts[0]
+        shares = {id(top): 3.0, id(balance): 1.5}
+        body = rrb.Vertical(*parts, row_shares=[shares.get(id(x), 4.0) for x in parts]) \
+            if len(parts) > 1 else parts[0]
         timeline, fps = self.panel
         return rrb.Blueprint(body, rrb.TimePanel(timeline=timeline,
                                                  fps=fps or self.rate or 30.0),

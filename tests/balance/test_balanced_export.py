@@ -113,3 +113,29 @@ def test_nao_plays_the_balanced_export_without_falling_and_falls_without_it(runs
     stood, fell = simulate(on.final, NAO), simulate(off.final, NAO)
     assert not stood.fell and stood.max_tilt_deg < 15.0
     assert fell.fell and fell.fall_time < off.final.time[-1]
+
+
+def test_rerun_shows_the_support_and_the_margins(runs, tmp_path):
+    from rerun.chunk import RrdReader
+
+    from mocaptk.viz import log_retarget
+
+    on, _ = runs
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    path = log_retarget(on, NAO, m, path=tmp_path / "nao.rrd")
+    got = {}
+    for ch in RrdReader(str(path)).stream():
+        if ch.entity_path.startswith("/balance/") and not ch.is_static:
+            b = ch.to_record_batch()
+            got.setdefault(ch.entity_path, []).extend(
+                v[0] for v in b.column(b.schema.names.index("Scalars:scalars")).to_pylist())
+    traj = on.final
+    assert len(got["/balance/support"]) == traj.n_frames
+    left, right = traj.flags["support_left"], traj.flags["support_right"]
+    expect = np.where(left & right, 0.0, np.where(left, 1.0, -1.0))
+    # logged in two parts (the moves from home on the robot's clock, then the rest)
+    assert sorted(got["/balance/support"]) == sorted(expect.tolist())
+    m_com, _ = independent_margins(traj)
+    assert min(got["/balance/margin/com"]) == pytest.approx(1e3 * m_com.min(), abs=0.05)
