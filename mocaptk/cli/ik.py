@@ -25,6 +25,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--method", default="model", choices=("model", "paper"),
                    help="Pepper: exact inverse of the robot model (default) or paper 000's "
                         "vector angles with the three-valued elbow yaw")
+    p.add_argument("--upper-body", action="store_true",
+                   help="NAO: the arms and head only, the legs held standing (a recording "
+                        "without leg markers)")
     p.add_argument("--base", metavar="LINK", help="URDF arm: the link the arm hangs from")
     p.add_argument("--tip", metavar="LINK", help="URDF arm: the hand link")
     p.add_argument("--shoulder-offset", type=float, default=0.0, metavar="M",
@@ -47,7 +50,8 @@ def compute(data, args: argparse.Namespace):
                         method=args.method, base=args.base, tip=args.tip,
                         image_size=tuple(args.image_size) if args.image_size else None,
                         shoulder_offset=args.shoulder_offset, elbow_width=args.elbow_width,
-                        position_limits=args.limits)
+                        position_limits=args.limits,
+                        upper_body=getattr(args, "upper_body", False))
 
 
 def run(args: argparse.Namespace) -> int:

@@ -31,6 +31,9 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                    help="paper001: paper 001's chain (moving average, cosine range "
                         "scaling, Pollard filter) on the capture's clock, for comparison")
     p.add_argument("--arm", choices=("left", "right", "both"), help="overrides [ik] arm")
+    p.add_argument("--upper-body", action="store_true",
+                   help="NAO: the arms and head only, the legs held standing (overrides [ik] "
+                        "upper_body)")
     p.add_argument("--timing", choices=("human", "optimal"), help="overrides [timing] timing")
     p.add_argument("--balance", choices=("auto", "on", "off"),
                    help="overrides [balance] enabled: NAO's centre of mass and ZMP kept over "
@@ -52,6 +55,8 @@ def configuration(args: argparse.Namespace):
     cfg = load_config(args.config, preserve=args.preserve, preset=args.preset)
     if args.arm:
         cfg["ik"]["arm"] = args.arm
+    if getattr(args, "upper_body", False):
+        cfg["ik"]["upper_body"] = True
     if args.timing:
         cfg["timing"]["timing"] = args.timing
     if getattr(args, "balance", None):

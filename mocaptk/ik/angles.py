@@ -10,12 +10,13 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
                  solver: str = "auto", method: str = "model", base: str | None = None,
                  tip: str | None = None, image_size=None, shoulder_offset: float = 0.0,
                  elbow_width: float = 0.0, position_limits: str | None = None,
-                 ) -> JointTrajectory:
+                 upper_body: bool = False) -> JointTrajectory:
     """Joint angles of ``robot`` (a name, a robot folder, a URDF path or a Robot).
 
     By the robot's ``kind`` (:mod:`~mocaptk.robot.retarget_map`): ``pepper-like``,
     :func:`~mocaptk.ik.pepper.pepper_angles` (``method``, ``image_size``); ``nao-like``,
-    :func:`~mocaptk.ik.nao.nao_angles`; ``arm7`` (iCub and URDF arms):
+    :func:`~mocaptk.ik.nao.nao_angles` (``upper_body``: the arms and head only, the legs
+    held standing); ``arm7`` (iCub and URDF arms):
     :func:`~mocaptk.ik.arm.arm_angles` (``arm``, ``solver``, Plug-in Gait
     measurements; a URDF needs ``base`` and ``tip`` links).
     """
@@ -30,7 +31,7 @@ def joint_angles(markers: Markers, robot="icub", *, arm: str = "both",
     if rob.kind == "nao-like":
         from .nao import nao_angles
 
-        return nao_angles(markers, rob)
+        return nao_angles(markers, rob, legs=not upper_body)
     from .arm import arm_angles
 
     if not rob.retarget.get("arms"):

@@ -54,17 +54,31 @@ PIG = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "
 #: the bone outputs that give the leg joint centres directly
 BONES = ("LFEP", "RFEP", "LFEO", "RFEO", "LTIO", "RTIO")
 
+#: upper body only (``legs=False``): arms and head, and Plug-in Gait's thorax markers
+#: for the torso's vertical (no hips)
+UPPER = ("LSHO", "RSHO", "LELB", "RELB", "LWRA", "LWRB", "RWRA", "RWRB", "LFHD", "RFHD",
+         "LBHD", "RBHD", "C7", "T10", "CLAV", "STRN")
+UPPER_BODY_HINT = ("; or retarget the arms and head only with --upper-body ([ik] upper_body "
+                   "= true: NAO's legs then hold their standing pose)")
 
-def inputs(space: str, labels=None) -> tuple:
+
+def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
     """The landmarks (``"world"``) or markers (``"lab"``) the skeleton is built from.
     From markers: Plug-in Gait's bone outputs for the leg joint centres when ``labels``
     has them (or ``labels`` is None), else the raw leg markers of a full-body set
-    (:mod:`.joint_centres`: Plug-in Gait or CMU/HDM05)."""
+    (:mod:`.joint_centres`: Plug-in Gait or CMU/HDM05); without ``legs``, :data:`UPPER`."""
     if space == "world":
         return tuple(LANDMARKS.values())
     if space != "lab":
         raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
                            f"Plug-in Gait markers), not space {space!r}")
+    if not legs:
+        missing = [n for n in UPPER if labels is not None
+                   and n not in {s.upper() for s in labels}]
+        if missing:
+            raise DataError(f"NAO's arms and head need {', '.join(missing)} (Plug-in Gait's "
+                            "upper body: the thorax markers give the torso's vertical)")
+        return UPPER
     have = {s.upper() for s in labels} if labels is not None else None
     if have is None or all(b in have for b in BONES):
         return PIG
@@ -76,19 +90,30 @@ def inputs(space: str, labels=None) -> tuple:
         raise DataError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
                         f"Gait's outputs {', '.join(BONES)})"
                         + (f"; and the arms, head and feet need {', '.join(missing)}"
-                           if missing else "")) from None
+                           if missing else "") + UPPER_BODY_HINT) from None
     if missing:
         raise DataError(f"NAO's angles need {', '.join(missing)} for the arms, head and feet")
     return upper + tuple(legs_need)
 
 
-def skeleton(raw: dict, space: str, measures: LegMeasures | None = None) -> dict:
+def skeleton(raw: dict, space: str, measures: LegMeasures | None = None, *,
+             legs: bool = True) -> dict:
     """Skeleton points (T, 3) in body-like axes (x forward, y left, z up) from the
     :func:`inputs` (name -> (T, 3)); the leg joint centres from the raw markers with
-    ``measures`` (:class:`~.joint_centres.LegMeasures`) when there are no bone outputs."""
+    ``measures`` (:class:`~.joint_centres.LegMeasures`) when there are no bone outputs.
+    Without ``legs`` (markers): no hips or legs, and ``"up"``, the thorax's vertical."""
     if space == "world":
         return {k: raw[v] @ WORLD_TO_BODY.T for k, v in LANDMARKS.items()}
     pig = {k.upper(): v for k, v in raw.items()}
+    if not legs:
+        p = {"lear": 0.5 * (pig["LBHD"] + pig["LFHD"]),
+             "rear": 0.5 * (pig["RBHD"] + pig["RFHD"]), "nose": 0.5 * (pig["LFHD"] + pig["RFHD"]),
+             "up": 0.5 * (pig["C7"] + pig["CLAV"]) - 0.5 * (pig["T10"] + pig["STRN"])}
+        for s in ("L", "R"):
+            k = s.lower()
+            p.update({k + "sho": pig[s + "SHO"], k + "elb": pig[s + "ELB"],
+                      k + "wri": 0.5 * (pig[s + "WRA"] + pig[s + "WRB"])})
+        return p
     if not all(b in pig for b in BONES):
         for side, (hip, knee, ankle) in leg_centres(pig, measures).items():
             pig[side + "FEP"], pig[side + "FEO"], pig[side + "TIO"] = hip, knee, ankle
@@ -103,11 +128,11 @@ def skeleton(raw: dict, space: str, measures: LegMeasures | None = None) -> dict
     return p
 
 
-def _skeleton(markers: Markers) -> tuple[dict, str]:
+def _skeleton(markers: Markers, legs: bool = True) -> tuple[dict, str]:
     """Skeleton points (T, 3) in body-like axes and the input."""
     src = markers.source or None
     try:
-        names = inputs(markers.space, markers.labels)
+        names = inputs(markers.space, markers.labels, legs=legs)
     except DataError as exc:
         raise DataError(exc.message, path=src) from None
     column = {s.upper(): i for i, s in enumerate(markers.labels)}
@@ -115,12 +140,14 @@ def _skeleton(markers: Markers) -> tuple[dict, str]:
     if missing:
         raise DataError(f"NAO's angles need {', '.join(missing)}", path=src)
     raw = {n: markers.positions[:, column[n.upper()]] for n in names}
-    return (skeleton(raw, markers.space, LegMeasures.of(markers)),
-            ("world" if markers.space == "world" else "markers"))
+    return (skeleton(raw, markers.space, LegMeasures.of(markers) if legs else None,
+                     legs=legs), ("world" if markers.space == "world" else "markers"))
 
 
-def leg_centres_source(markers: Markers) -> str:
+def leg_centres_source(markers: Markers, legs: bool = True) -> str:
     """Where the hip, knee and ankle centres come from, in words (for the provenance)."""
+    if not legs:
+        return "none: the legs hold their standing pose (upper body only)"
     if markers.space == "world":
         return "MediaPipe's hip, knee and ankle landmarks"
     have = {s.upper() for s in markers.labels}
@@ -134,7 +161,7 @@ def leg_centres_source(markers: Markers) -> str:
             f"{1e3 * m.marker_radius:g} mm marker radius ({m.source})")
 
 
-def legs(F: np.ndarray, p: dict, k: str) -> np.ndarray:
+def leg_angles(F: np.ndarray, p: dict, k: str) -> np.ndarray:
     """(HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll) (T, 5) of leg ``k``
     (``"l"``/``"r"``) in the torso frames ``F`` (:mod:`.kernels.legs`)."""
     P = np.stack([p[k + n] for n in ("hip", "kne", "ank", "hee", "toe")], axis=1)
@@ -150,14 +177,24 @@ def head(F: np.ndarray, p: dict) -> tuple[np.ndarray, np.ndarray]:
 
 
 def torso(p: dict) -> np.ndarray:
-    """The torso frames (T, 3, 3) of skeleton points: NAO's torso axes."""
-    return body_frame(p["lsho"], p["rsho"], 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"]))
+    """The torso frames (T, 3, 3) of skeleton points: NAO's torso axes (the vertical from
+    the hips to the shoulders, or the thorax's ``"up"`` without legs)."""
+    up = p["up"] if "up" in p else 0.5 * (p["lsho"] + p["rsho"] - p["lhip"] - p["rhip"])
+    return body_frame(p["lsho"], p["rsho"], up)
 
 
-def arm_segments(markers: Markers) -> dict:
+def has_legs(traj: JointTrajectory) -> bool:
+    """Whether a NAO trajectory's legs follow the person (not held: upper body only)."""
+    for st in traj.provenance.get("stages", []):
+        if "ik" in st and isinstance(st["ik"], dict) and "legs" in st["ik"]:
+            return bool(st["ik"]["legs"])
+    return True
+
+
+def arm_segments(markers: Markers, legs: bool = True) -> dict:
     """side -> (upper arm, forearm) directions (T, 3) in the human torso frame (x forward,
     y left, z up), as NAO's angles see them."""
-    p, _ = _skeleton(markers)
+    p, _ = _skeleton(markers, legs)
     F = torso(p)
     return {side: (unit(to_frame(F, p[k + "elb"] - p[k + "sho"])),
                    unit(to_frame(F, p[k + "wri"] - p[k + "elb"])))
@@ -175,10 +212,11 @@ def leg_segments(markers: Markers) -> dict:
 
 
 def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_DEG,
-               causal: bool = False) -> JointTrajectory:
+               causal: bool = False, legs: bool = True) -> JointTrajectory:
     """NAO's 24 body joint angles (radians, not clamped; hands left out). ``causal``: an
     arm angle undefined at a singular pose is held from the last frame (as in real time)
-    instead of interpolated between its neighbours.
+    instead of interpolated between its neighbours. Without ``legs`` (upper body only:
+    a recording without leg markers), the legs hold their home (standing) pose.
 
     Returns:
         Joints in NAO's order (``HeadYaw`` ... ``RElbowRoll``, ``*HipYawPitch`` and
@@ -188,9 +226,10 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
 
     rob = load_robot(robot) if isinstance(robot, str) else robot
     R_bt = body_axes(rob)
-    p, space = _skeleton(markers)
+    p, space = _skeleton(markers, legs)
     T = markers.n_frames
     F = torso(p)
+    home = rob.retarget.get("home", {})
     lim = rob.limits()
     q = {}
     singular = np.zeros(T, dtype=bool)
@@ -203,7 +242,11 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
                               singular_deg=singular_deg, causal=causal)
         singular |= sing
         q.update(zip(joints, qa.T))
-        q.update(zip(rob.retarget["legs"][side]["joints"], legs(F, p, k).T))
+        leg_joints = rob.retarget["legs"][side]["joints"]
+        if legs:
+            q.update(zip(leg_joints, leg_angles(F, p, k).T))
+        else:
+            q.update({j: np.full(T, np.radians(home.get(j, 0.0))) for j in leg_joints})
     yaw, elev = head(F, p)
     base = initial_pose(elev[:, None], markers.rate)[0] if space == "world" else 0.0
     q["HeadYaw"], q["HeadPitch"] = yaw, base - elev
@@ -216,4 +259,5 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     return trajectory(markers, rob, names, Q, lim, singular=singular,
                       stage={"method": "vector angles (paper 002)", "input": space,
                              "singular_deg": singular_deg, "causal": causal,
-                             "leg_centres": leg_centres_source(markers)})
+                             "leg_centres": leg_centres_source(markers, legs),
+                             "legs": legs})

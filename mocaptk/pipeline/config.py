@@ -49,6 +49,7 @@ shoulder_offset = 0.0   # Plug-in Gait shoulder offset, m (0: the LSHO marker it
 elbow_width = 0.0       # Plug-in Gait elbow width, m (0: the LELB marker itself)
 base = ""               # URDF arm: base link
 tip = ""                # URDF arm: hand link
+upper_body = false      # NAO: the arms and head only, the legs held standing (no leg markers)
 
 [limits]
 position = ""           # limit profiles ("": the robot's default; mocaptk robots NAME)

@@ -33,7 +33,7 @@ def human_arm_directions(vec, chain) -> dict:
 
 
 def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_size,
-          limits) -> list:
+          limits, legs: bool = True) -> list:
     """Per arm: (joint names, axes (n, 3), lower, upper, [(segment, zero-pose link
     direction, joints before it, human direction (T, 3) in root axes)])."""
     out = []
@@ -42,10 +42,10 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
 
         seg = (pepper.arm_segments(markers, image_size=image_size)
                if robot.kind == "pepper-like"
-               else nao.arm_segments(markers))
+               else nao.arm_segments(markers, legs))
         R = body_axes(robot)
         parts = [(seg, arm4_geometry, ("upper_arm", "forearm"), (2, 4))]
-        if robot.kind == "nao-like" and "legs" in robot.retarget:
+        if robot.kind == "nao-like" and "legs" in robot.retarget and legs:
             parts.append((nao.leg_segments(markers), leg_geometry, ("thigh", "shank"),
                           (2, 3)))
         for human, geometry, names, depth in parts:
@@ -80,8 +80,13 @@ def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
     and the reachable frames (the arm's IK inside the range). None when the robot's arms
     are not of a kind this module knows."""
     try:
+        legs = True
+        if robot.kind == "nao-like":
+            from ..ik.nao import has_legs
+
+            legs = has_legs(ik)
         arms = _arms(markers, robot, shoulder_offset=shoulder_offset, elbow_width=elbow_width,
-                     image_size=image_size, limits=limits)
+                     image_size=image_size, limits=limits, legs=legs)
     except MocaptkError:  # an input these segments cannot be read from: no segment figures
         return None
     if not arms:

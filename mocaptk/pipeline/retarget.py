@@ -131,7 +131,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
     ik = stage("ik", joint_angles, m, rob, arm=c.ik.arm, solver=c.ik.solver,
                method=c.ik.method, base=c.ik.base or None, tip=c.ik.tip or None,
                shoulder_offset=c.ik.shoulder_offset, elbow_width=c.ik.elbow_width,
-               position_limits=c.limits.position or None)
+               position_limits=c.limits.position or None, upper_body=c.ik.upper_body)
     traj = _holes(ik)
     ik = traj
     kept = {"ik": ik}
@@ -237,6 +237,8 @@ def _supports(rebuilt, m, robot, c, tm):
     from ..errors import MocaptkError, MocaptkWarning
 
     try:
+        if c.ik.upper_body:  # the legs hold their standing pose: both feet down
+            return np.full(rebuilt.n_frames, 0, dtype=np.int8)
         if tm.method != "toppra":
             raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
                               "legs move faster than the capture's clock allows")

@@ -50,6 +50,7 @@ class IK:
     elbow_width: float
     base: str
     tip: str
+    upper_body: bool
 
 
 @dataclass(frozen=True)

@@ -235,7 +235,7 @@ class NaoAngles:
 
     def warm(self) -> None:
         self.arms.warm()
-        nao.legs(np.zeros((1, 3, 3)), {k + n: np.zeros((1, 3)) for k in "lr"
+        nao.leg_angles(np.zeros((1, 3, 3)), {k + n: np.zeros((1, 3)) for k in "lr"
                                        for n in ("hip", "kne", "ank", "hee", "toe")}, "l")
 
     def _raw(self, x):
@@ -253,7 +253,7 @@ class NaoAngles:
         for k, joints in enumerate(self.arms.joints):
             q.update(zip(joints, angles[4 * k:4 * k + 4]))
         for side, s in (("left", "l"), ("right", "r")):
-            q.update(zip(self.legs[side], nao.legs(F, p, s)[0].tolist()))
+            q.update(zip(self.legs[side], nao.leg_angles(F, p, s)[0].tolist()))
         for j in self.zero:
             q[j] = 0.0
         for j, src in self.tied.items():
