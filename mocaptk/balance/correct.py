@@ -29,6 +29,7 @@ BETWEEN = 0.001    # [m] the frames' own margin above the one asked: the motion 
 FLAT_TOL = 0.0005  # [m] / [rad]: the other sole counts as flat on the floor within this
 CLEAR = 0.005      # [m] a lifted foot's lowest corner at least this far above the floor
 ITERATIONS = 60
+SMOOTH_S = 0.075   # [s] the frames' corrections are averaged over this much
 STEP_DEG = 1.0     # [deg] the moves from and to home: a pose per this much joint motion
 MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
 
@@ -139,7 +140,8 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             margin_m: float = MARGIN, guard_margin: float = 0.0
             ) -> tuple[JointTrajectory, dict]:
     """``traj`` (NAO's joints) balanced frame by frame over ``supports`` (T,) (BOTH, LEFT,
-    RIGHT: :mod:`.support`, one a frame); returns it and a report (frames changed, the
+    RIGHT: :mod:`.support`, one a frame), the corrections then smoothed over
+    :data:`SMOOTH_S` and applied again; returns it and a report (frames changed, the
     largest change per joint, margins before and after). The joints stay
     ``guard_margin`` [rad] inside their ranges, as the guard keeps them."""
     from ..errors import DataError
@@ -192,6 +194,21 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             u = (t - a + 1) / (b - a + 1)
             delta = (1 - u) * da + u * db if da is not None else 0.0
             solve(t, np.clip(inp[t] + delta, lower, upper))
+    # neighbouring frames can land on different corrections (the steps are linearised):
+    # the corrections averaged over SMOOTH_S within each run of one support, then every
+    # frame corrected again from there (only as far as it still needs)
+    w = max(1, int(round(SMOOTH_S * traj.rate)))
+    if w > 1:
+        from scipy.ndimage import uniform_filter1d
+
+        runs = np.flatnonzero(np.diff(np.r_[-1, effective, -1]) != 0)
+        smooth = res - inp
+        for a, b in zip(runs[:-1], runs[1:]):
+            if b - a >= 3:
+                smooth[a:b] = uniform_filter1d(smooth[a:b], size=min(w, b - a), axis=0,
+                                               mode="nearest")
+        for t in range(traj.n_frames):
+            solve(t, np.clip(inp[t] + smooth[t], lower, upper))
     changed = np.any(res != inp, axis=1)
     for i, j in enumerate(body.names):
         if j in col:

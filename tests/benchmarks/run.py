@@ -10,7 +10,7 @@ the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table
 then the retarget pipeline per stage (pipeline.py); then the retarget fidelity per mode on real
 recordings (fidelity.py); then what Rerun logging adds (viz.py); then the real-time step
 (stream.py); mocaptk batch's scaling on 1 and 2 workers (batch.py); and the arm inverse
-dynamics' speed and accuracy (dynamics.py).
+dynamics' speed and accuracy (dynamics.py); NAO's balanced retarget (balance.py).
 Pass ``--quick`` for fewer accuracy cuts.
 """
 
@@ -157,3 +157,4 @@ if __name__ == "__main__":
     subprocess.run([sys.executable, str(Path(__file__).with_name("batch.py"))], check=True)
     print(flush=True)
     subprocess.run([sys.executable, str(Path(__file__).with_name("dynamics.py"))], check=True)
+    subprocess.run([sys.executable, str(Path(__file__).with_name("balance.py"))], check=True)
