@@ -131,3 +131,15 @@ def test_balance_refuses_a_y_up_recording_and_a_timing_without_toppra():
     with pytest.raises(ConfigError, match="needs \\[timing\\] method"):
         retarget(m, "nao", config={"balance": {"enabled": True},
                                    "timing": {"method": "none"}})
+
+
+def test_the_support_hull_equals_qhull():
+    from mocaptk.balance.com import hull, margin
+
+    rng = np.random.default_rng(3)
+    for _ in range(500):
+        pts = rng.normal(size=(8, 2))
+        got, ref = hull(pts), pts[ConvexHull(pts).vertices]
+        assert len(got) == len(ref) and {tuple(p) for p in got} == {tuple(p) for p in ref}
+        q = rng.normal(size=2)
+        assert margin(got, q) == pytest.approx(margin(ref, q), abs=1e-12)  # both CCW
