@@ -12,7 +12,7 @@ $(PY):
 
 # Re-install only when the project's dependencies change.
 $(VENV)/.installed: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e .
+	$(PY) -m pip install --quiet -e '.[physics]'
 	touch $@
 
 $(VENV)/.installed-test: pyproject.toml | $(PY)
@@ -38,6 +38,8 @@ demo: install
 	$(VENV)/bin/mocaptk retarget --force sample_data/wave_figure8.c3d --robot icub --timing human -o out/wave_figure8.icub.parquet --report out/wave_figure8.icub.report.json
 	$(VENV)/bin/mocaptk retarget --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o out/arm_head_exercise.pepper.naoqi.json --report out/arm_head_exercise.pepper.report.json
 	$(VENV)/bin/mocaptk retarget --force sample_data/arm_head_exercise.mediapipe.json --robot pepper -o out/arm_head_exercise.pepper.csv
+	$(VENV)/bin/mocaptk retarget --force sample_data/wave_figure8.c3d --robot nao --upper-body -o out/wave_figure8.nao.parquet --report out/wave_figure8.nao.report.json
+	$(VENV)/bin/mocaptk physics --force out/wave_figure8.nao.parquet --robot nao --report out/wave_figure8.nao.physics.json
 	$(VENV)/bin/mocaptk dynamics --force sample_data/arm_head_exercise.mediapipe.json --arm left --camera 900 900 640 360 --image-size 1280 720 -o out/arm_head_exercise.left_arm_torques.csv --rrd out/arm_head_exercise.left_arm_torques.rrd
 	@echo "demo outputs in $(OUT)/ and out/"
 

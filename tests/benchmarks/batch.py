@@ -31,6 +31,33 @@ FILES = (DATA / "pycgm_Movement_trial.c3d", DATA / "btk_shd01.c3d",
          DATA / "ktk_tennis_serve.c3d", ROOT / "sample_data" / "wave_figure8.c3d")
 
 
+def _half(args) -> float:
+    """One process of the ceiling: the library's loop over its share of the trials."""
+    inputs, out = args
+    import warnings as w
+
+    w.simplefilter("ignore")
+    from mocaptk import batch as b
+
+    t0 = time.perf_counter()
+    b.run("retarget", inputs, out, progress=False, robot="icub", workers=0)
+    return time.perf_counter() - t0
+
+
+def ceiling(folders, out: Path, processes: int) -> float:
+    """Wall time of the trials split over ``processes`` plain processes (no Dask, spawned
+    like Dask's workers, single-threaded): what this machine itself gives."""
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    parts = [(folders[k::processes], out / f"part{k}") for k in range(processes)]
+    with ProcessPoolExecutor(processes, mp_context=mp.get_context("spawn")) as pool:
+        list(pool.map(_half, [([folders[0]], out / "warm")] * processes))  # imports, kernels
+        t0 = time.perf_counter()
+        list(pool.map(_half, parts))
+        return time.perf_counter() - t0
+
+
 def main(argv=()) -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--trials", type=int, default=200)
@@ -67,6 +94,10 @@ def main(argv=()) -> None:
                 if wall < runs.get(workers, float("inf")):
                     runs[workers] = wall
                     info[workers] = (int((df["status"] == "ok").sum()), df["seconds"].sum())
+        # the machine's own ceiling: the same trials in 1 and 2 plain processes
+        folders = sorted(p for p in (d / "in").iterdir())
+        plain = {n: min(ceiling(folders, d / "out" / f"plain{n}-{r}", n) for r in range(REPEAT))
+                 for n in (1, 2)}
         for workers, label in ((0, "loop (in-process)"), (1, "Dask, 1 worker"),
                                (2, "Dask, 2 workers")):
             ok, own = info[workers]
@@ -79,6 +110,10 @@ def main(argv=()) -> None:
               f"{1e3 * (runs[1] - runs[0]) / a.trials:+.1f} ms = "
               f"{100 * (runs[1] / runs[0] - 1):+.1f} % (goal under 5 %), plus starting the "
               f"cluster once ({starts[1]:.1f} s)")
+        print(f"  the machine itself: the same trials in 1 and 2 plain processes (no Dask) "
+              f"take {plain[1]:.1f} s and {plain[2]:.1f} s: a speed-up of "
+              f"{plain[1] / plain[2]:.2f}x; Dask's {runs[1] / runs[2]:.2f}x is "
+              f"{100 * (runs[1] / runs[2]) / (plain[1] / plain[2]):.0f} % of it")
 
 
 if __name__ == "__main__":
