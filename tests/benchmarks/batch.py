@@ -2,8 +2,11 @@
 """`make bench`: mocaptk batch's scaling. 200 retarget trials (copies of real recordings
 and the sample) run in a plain loop of the library (in this process), then on a Dask
 LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the engine's
-per-trial overhead against the loop (single-threaded, as each worker is). Best of three
-interleaved runs each. ``--trials N`` for another count."""
+per-trial overhead against the loop (single-threaded, as each worker is). A new cluster
+first runs one trial per worker (each worker loads the compiled kernels then, once), timed
+apart as the cluster's start. Best of three interleaved runs each; then this machine's
+own ceiling (the same trials in 1 and 2 plain processes). ``--trials N`` for another
+count."""
 
 from __future__ import annotations
 
@@ -61,6 +64,7 @@ def ceiling(folders, out: Path, processes: int) -> float:
 def main(argv=()) -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--trials", type=int, default=200)
+    p.add_argument("--repeat", type=int, default=REPEAT)
     a = p.parse_args(argv)
     warnings.simplefilter("ignore")
     with tempfile.TemporaryDirectory() as d:
@@ -70,18 +74,27 @@ def main(argv=()) -> None:
             sub = d / "in" / f"S{k // len(FILES):03d}"
             sub.mkdir(parents=True, exist_ok=True)
             shutil.copy(src, sub / src.name)
+        for k in range(2):  # the warm-up trials: one per worker
+            (d / "warm" / f"W{k}").mkdir(parents=True)
+            shutil.copy(FILES[0], d / "warm" / f"W{k}" / FILES[0].name)
         print(f"mocaptk batch retarget, {a.trials} trials (copies of {len(FILES)} recordings), "
               "iCub")
         # best of REPEAT runs each, interleaved (loop, 1 worker, 2 workers, loop, ...): the
         # machine's neighbours shift a single run by 10 % either way
         runs, starts, info = {}, {}, {}
-        for rep in range(REPEAT):
+        for rep in range(a.repeat):
             for workers in (0, 1, 2):
                 out = d / "out" / f"{workers}-{rep}"
                 client = cluster = None
                 if workers:
+                    # a new cluster, then one trial per worker: each worker loads the
+                    # compiled kernels from the cache with its first trial (2-3 s, once
+                    # per worker, as the loop's process did before its best run)
                     t0 = time.perf_counter()
                     client, cluster = batch.local_cluster(workers)
+                    batch.run("retarget", [d / "warm" / f"W{k}" for k in range(workers)],
+                              d / "out" / f"warm{workers}-{rep}", progress=False,
+                              robot="icub", client=client)
                     start = time.perf_counter() - t0
                     starts[workers] = min(starts.get(workers, start), start)
                 t0 = time.perf_counter()
@@ -96,20 +109,21 @@ def main(argv=()) -> None:
                     info[workers] = (int((df["status"] == "ok").sum()), df["seconds"].sum())
         # the machine's own ceiling: the same trials in 1 and 2 plain processes
         folders = sorted(p for p in (d / "in").iterdir())
-        plain = {n: min(ceiling(folders, d / "out" / f"plain{n}-{r}", n) for r in range(REPEAT))
+        plain = {n: min(ceiling(folders, d / "out" / f"plain{n}-{r}", n) for r in range(a.repeat))
                  for n in (1, 2)}
         for workers, label in ((0, "loop (in-process)"), (1, "Dask, 1 worker"),
                                (2, "Dask, 2 workers")):
             ok, own = info[workers]
-            start = f", cluster start {starts[workers]:.1f} s" if workers else ""
+            start = (f", cluster start and each worker's first trial {starts[workers]:.1f} s"
+                     if workers else "")
             print(f"  {label:20s} {runs[workers]:7.1f} s  "
-                  f"{60 * a.trials / runs[workers]:7.1f} trials/min  (best of {REPEAT}; {ok} ok; "
+                  f"{60 * a.trials / runs[workers]:7.1f} trials/min  (best of {a.repeat}; {ok} ok; "
                   f"the trials' own time {own:.1f} s{start})")
         print(f"  speed-up 2 workers / 1 worker: {runs[1] / runs[2]:.2f}x (goal 1.8x); the "
               f"engine's overhead per trial against the loop: "
               f"{1e3 * (runs[1] - runs[0]) / a.trials:+.1f} ms = "
               f"{100 * (runs[1] / runs[0] - 1):+.1f} % (goal under 5 %), plus starting the "
-              f"cluster once ({starts[1]:.1f} s)")
+              f"cluster and loading the kernels once per worker ({starts[1]:.1f} s)")
         print(f"  the machine itself: the same trials in 1 and 2 plain processes (no Dask) "
               f"take {plain[1]:.1f} s and {plain[2]:.1f} s: a speed-up of "
               f"{plain[1] / plain[2]:.2f}x; Dask's {runs[1] / runs[2]:.2f}x is "
