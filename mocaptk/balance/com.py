@@ -109,10 +109,10 @@ class Body:
         return other, self.data.oMf[self.soles[anchor]].inverse() * \
             self.data.oMf[self.soles[other]]
 
-    def other_sole(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
-        """The other sole relative to ``anchor``'s: (the error of it lying flat on the
-        floor (3,): height, and the x and y of its normal; that error's Jacobian (3, n)),
-        after :meth:`update`."""
+    def _relative_motion(self, anchor: str):
+        """(the other side, its placement in ``anchor``'s sole frame, the Jacobians
+        (3, nv) of its origin's velocity and of its angular velocity relative to that
+        frame, in that frame's axes)."""
         other, rel = self._relative(anchor)
         Ma, Ja = self._frame(anchor)
         Mo, Jo = self._frame(other)
@@ -120,6 +120,13 @@ class Body:
         p = Mo.translation - Ma.translation
         Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew(p) @ Ja[3:])
         Jw = Ra.T @ (Jo[3:] - Ja[3:])
+        return other, rel, Jv, Jw
+
+    def other_sole(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
+        """The other sole relative to ``anchor``'s: (the error of it lying flat on the
+        floor (3,): height, and the x and y of its normal; that error's Jacobian (3, n)),
+        after :meth:`update`."""
+        _, rel, Jv, Jw = self._relative_motion(anchor)
         n = rel.rotation[:, 2]
         err = np.array([rel.translation[2], n[0], n[1]])
         J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
@@ -129,13 +136,7 @@ class Body:
         """The other sole's four corners' heights (4,) above ``anchor``'s sole plane (the
         floor), and their Jacobian (4, n), after :meth:`update`: a lifted foot must
         clear the floor with all of them, not only with its sole's origin."""
-        other, rel = self._relative(anchor)
-        Ma, Ja = self._frame(anchor)
-        Mo, Jo = self._frame(other)
-        Ra = Ma.rotation
-        p = Mo.translation - Ma.translation
-        Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew(p) @ Ja[3:])
-        Jw = Ra.T @ (Jo[3:] - Ja[3:])
+        other, rel, Jv, Jw = self._relative_motion(anchor)
         rc = np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T  # (4, 3)
         heights = rel.translation[2] + rc[:, 2]
         J = Jv[2][None, :] + rc[:, 1:2] * Jw[0][None, :] - rc[:, 0:1] * Jw[1][None, :]
