@@ -71,7 +71,14 @@ def options_key(command: str, args: argparse.Namespace) -> str:
 # samples the worker's threads every 10 ms, and MALLOC_TRIM_THRESHOLD_ turns off glibc's
 # dynamic mmap threshold, so every array over 128 kB is mapped and unmapped afresh
 WORKER_CONFIG = {"distributed.worker.profile.enabled": False,
-                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                 # the event loop's housekeeping wakes the worker's process every 20 ms (the
+                 # tick) and 100-500 ms (the monitors), each time taking the GIL from the
+                 # trial's thread: seconds are enough for trials of seconds
+                 "distributed.admin.tick.interval": "2s", "distributed.admin.tick.limit": "60s",
+                 "distributed.admin.system-monitor.interval": "10s",
+                 "distributed.admin.system-monitor.gil.enabled": False,
+                 "distributed.worker.memory.monitor-interval": "1s"}
 
 
 def local_cluster(workers: int | None = None):
