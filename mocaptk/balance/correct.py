@@ -262,18 +262,18 @@ def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: n
             h[i] = home[k]
     kw = dict(weights=weights, free=free, lower=lower, upper=upper)
 
-    def segment(a, b, support, other_down):
+    def segment(a, b, support):
         return _between(body, a, b, support, margin_m, step_deg, kw)
 
     def path(frame, s):
         """(poses, their supports) from home to ``frame``, without either."""
         if s == sp.BOTH:
-            poses = segment(h, frame, "both", False)
+            poses = segment(h, frame, "both")
             return poses, [sp.BOTH] * len(poses)
         name = sp.NAMES[int(s)]
         leaning, _ = lean(body, frame, name, **kw)
-        down = segment(h, leaning, "both", False) + [leaning]
-        up = segment(leaning, frame, name, False)
+        down = segment(h, leaning, "both") + [leaning]
+        up = segment(leaning, frame, name)
         return down + up, [sp.BOTH] * len(down) + [int(s)] * len(up)
 
     def as_rows(poses, frame):
@@ -302,23 +302,15 @@ def support_of(traj: JointTrajectory) -> np.ndarray:
     return np.where(left & right, sp.BOTH, np.where(left, sp.LEFT, sp.RIGHT)).astype(np.int8)
 
 
-def margins(traj: JointTrajectory, robot, supports: np.ndarray) -> np.ndarray:
-    """The centre of mass's margin [m] inside the support polygon at every sample (T,)."""
-    body = Body(robot)
-    out = np.empty(traj.n_frames)
-    for t, angles in enumerate(body.angles_of(traj)):
-        body.update(angles)
-        out[t] = body.com_margin(sp.NAMES[int(supports[t])])
-    return out
-
-
-def exported_margins(traj: JointTrajectory, robot) -> dict:
+def exported_margins(traj: JointTrajectory, robot, margins=None) -> dict:
     """The margins [mm] on the samples of a trajectory with support flags, of the centre
     of mass (min, 5th percentile, the share of samples at least :data:`MARGIN` (10 mm)
-    inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the share inside)."""
+    inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the share inside).
+    ``margins``: those two (T,) [m] when they are known already (:func:`.zmp.slow_down`
+    computes them on its result)."""
     from .zmp import zmp_margins
 
-    m, z = zmp_margins(traj, robot, support_of(traj))
+    m, z = margins if margins is not None else zmp_margins(traj, robot, support_of(traj))
     return {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
             "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
             "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),

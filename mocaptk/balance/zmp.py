@@ -112,12 +112,12 @@ def warp(traj: JointTrajectory, k: np.ndarray, rate: float) -> JointTrajectory:
 
 
 def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
-              target: float = 0.0) -> tuple[JointTrajectory, dict]:
+              target: float = 0.0) -> tuple[JointTrajectory, dict, tuple]:
     """``traj`` slowed down where its ZMP leaves the support polygon, until it is
     ``target`` [m] inside everywhere the centre of mass allows it (at most
     :data:`MAX_ROUNDS` rounds). ``supports_of(traj)`` gives the support of each sample.
-    Returns it and a report: rounds, the share of samples inside before and after, the
-    duration before and after."""
+    Returns it, a report (rounds, the share of samples inside before and after, the
+    duration before and after) and its :func:`zmp_margins`."""
     body = Body(robot)
     before = traj.time[-1] - traj.time[0]
     first = None
@@ -132,4 +132,4 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
     return traj, {"rounds": rounds, "inside_before": first,
                   "inside_after": float(np.mean(m_zmp >= target)),
                   "duration_before_s": float(before),
-                  "duration_after_s": float(traj.time[-1] - traj.time[0])}
+                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp)

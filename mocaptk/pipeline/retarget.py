@@ -216,13 +216,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         from ..balance.zmp import slow_down
 
         # where the moving robot's ZMP leaves the soles, slower
-        traj, balanced["zmp_timing"] = stage(
+        traj, balanced["zmp_timing"], margins = stage(
             "balance", slow_down, traj, rob, support_of,
             rate=rate or 1.0 / float(np.median(np.diff(traj.time))),
             target=c.balance.zmp_margin_mm / 1000.0)
-        if c.moves.home:
+        if c.moves.home:  # shifts the clock and marks the moves: the margins stay
             traj = _approach_flags(traj, kept["balanced"])
-        balanced["exported_margin_mm"] = exported_margins(traj, rob)
+        balanced["exported_margin_mm"] = exported_margins(traj, rob, margins)
     report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
     if balanced is not None:
         report["balance"] = balanced
@@ -233,12 +233,11 @@ def _supports(rebuilt, m, robot, c, tm):
     """The support legs per frame of the recording, for the balance; None where it
     cannot run (with ``[balance] enabled = "auto"``: a warning says why; ``"on"``: an
     error)."""
-    from ..balance import support_legs
-    from ..errors import MocaptkError, MocaptkWarning
+    from ..balance import BOTH, support_legs
 
     try:
         if c.ik.upper_body:  # the legs hold their standing pose: both feet down
-            return np.full(rebuilt.n_frames, 0, dtype=np.int8)
+            return np.full(rebuilt.n_frames, BOTH, dtype=np.int8)
         if tm.method != "toppra":
             raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
                               "legs move faster than the capture's clock allows")

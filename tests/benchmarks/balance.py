@@ -17,7 +17,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-from mocaptk.balance.correct import exported_margins  # noqa: E402
 from mocaptk.io import read_markers  # noqa: E402
 from mocaptk.pipeline import retarget  # noqa: E402
 from mocaptk.robot import load_robot  # noqa: E402
@@ -47,7 +46,7 @@ def main(argv=()) -> None:
                     best = (wall, res)
             out[mode] = best
         wall, res = out["on"]
-        e = exported_margins(res.final, nao)
+        e = res.fidelity["balance"]["exported_margin_mm"]
         bal = res.seconds.get("balance", 0.0)
         print(f"  {name:28s} {capture:5.1f} s captured: balanced {wall:6.2f} s = "
               f"{capture / wall:5.1f}x real time (balance stage {bal:5.2f} s, timing "
