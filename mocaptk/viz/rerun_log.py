@@ -182,19 +182,27 @@ class Recording(ClosesOnExit):
         self._scalars(self._capture_index(traj.time), ents, traj.positions)
 
     def _retimed(self, traj: JointTrajectory, ents: list[str]) -> None:
+        src = traj.source_time if traj.source_time is not None else traj.time
+        body = np.isfinite(src)
+        if self.rate is None and body.sum() > 1:
+            self.rate, self.t0 = 1.0 / float(np.median(np.diff(src[body]))), float(src[body][0])
+        self._played(traj, ents, traj.positions)
+
+    def _played(self, traj: JointTrajectory, ents: list[str], values: np.ndarray) -> None:
+        """``values`` (T, len(ents)) of a played trajectory's samples as ``Scalars``: on
+        the robot's clock, and on the capture's where a sample plays a capture frame (the
+        home moves on the robot's only)."""
         rr = self.rr
         src = traj.source_time if traj.source_time is not None else traj.time
         body = np.isfinite(src)
         t = traj.time
-        if self.rate is None and body.sum() > 1:
-            self.rate, self.t0 = 1.0 / float(np.median(np.diff(src[body]))), float(src[body][0])
-        if (~body).any():  # home moves: on the robot's clock only
+        if (~body).any():
             self._scalars([rr.TimeColumn("robot_time", duration=t[~body])], ents,
-                          traj.positions[~body])
+                          values[~body])
         if body.any():
             idx = self._capture_index(src[body], extra=[
                 rr.TimeColumn("robot_time", duration=t[body])])
-            self._scalars(idx, ents, traj.positions[body])
+            self._scalars(idx, ents, values[body])
 
     def limits(self, limits, names, time: np.ndarray) -> None:
         """Lower and upper limit lines of each joint over the capture span."""
@@ -258,13 +266,14 @@ class Recording(ClosesOnExit):
         """A balanced trajectory's support (+1 left, 0 both feet, -1 right) and the
         margins [mm] of its centre of mass and ZMP inside the support polygon, per
         sample, on the robot's clock (and the capture's, where it plays a frame)."""
+        from ..balance import LEFT, RIGHT
         from ..balance.correct import support_of
         from ..balance.zmp import zmp_margins
 
         rr = self.rr
         s = support_of(traj)
         m_com, m_zmp = zmp_margins(traj, robot, s)
-        support = np.select([s == 1, s == 2], [1.0, -1.0], 0.0)  # LEFT, RIGHT
+        support = np.select([s == LEFT, s == RIGHT], [1.0, -1.0], 0.0)
         ents = ["/balance/support", "/balance/margin/com", "/balance/margin/zmp",
                 "/balance/margin/required"]
         styles = [("support: +1 left, 0 both, -1 right", (200, 200, 200)),
@@ -273,14 +282,7 @@ class Recording(ClosesOnExit):
         self._static_each({e: [rr.SeriesLines(colors=[c], names=[n], widths=[1.5])]
                            for e, (n, c) in zip(ents, styles)})
         values = np.stack([support, 1e3 * m_com, 1e3 * m_zmp, np.full(len(s), 10.0)], 1)
-        src = traj.source_time if traj.source_time is not None else traj.time
-        body = np.isfinite(src)
-        if (~body).any():
-            self._scalars([rr.TimeColumn("robot_time", duration=traj.time[~body])], ents,
-                          values[~body])
-        if body.any():
-            self._scalars(self._capture_index(src[body], extra=[
-                rr.TimeColumn("robot_time", duration=traj.time[body])]), ents, values[body])
+        self._played(traj, ents, values)
         self.has_balance = True
 
     # ------------------------------------------------------------ reports, layout
