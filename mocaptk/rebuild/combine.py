@@ -32,8 +32,8 @@ METHODS = ("auto", "spline", "rigid", "lowrank", "linear")
 #: The candidates each ``method`` tries; a candidate's name before ":" is its family,
 #: the code written into ``filled_by``.
 _CANDIDATES = {
-    "auto": ("spline:smooth", "spline:quintic", "rigid:ends", "rigid:mean", "parallelogram",
-             "lowrank"),
+    "auto": ("spline:smooth", "spline:cubic", "spline:quintic", "rigid:ends", "rigid:mean",
+             "parallelogram", "lowrank", "kinematic", "body"),
     "spline": ("spline:smooth",), "rigid": ("rigid:ends", "parallelogram"),
     "lowrank": ("lowrank",), "linear": ("linear",),
 }
@@ -76,7 +76,7 @@ def resolve_markerset(markerset, labels) -> MarkerSet | None:
 
 def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
             max_gap="0.5s", max_donor_gap=None, degree: int = 3,
-            extrapolate: bool = False, constraints: bool = True, cv_windows: int = 2,
+            extrapolate: bool = False, constraints: bool = True, cv_windows: int = 4,
             rigidity_tolerance: float = 0.01) -> tuple[Markers, RebuildReport]:
     """Fill the gaps of ``markers``; the input is not modified.
 

@@ -10,7 +10,8 @@ from .detect import MarkerGaps, RigidityFlag
 
 #: Stable codes of ``Markers.filled_by``; 0 is a measured sample.
 FILL_CODES = {"measured": 0, "linear": 1, "spline": 2, "rigid": 3, "parallelogram": 4,
-              "lowrank": 5, "combined": 6, "causal": 7}
+              "lowrank": 5, "combined": 6, "causal": 7, "kinematic": 8,
+              "body": 9}
 
 
 @dataclass(frozen=True)

@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..gaps import gap_runs
-from .continuity import end_correction, fill_linear, fill_spline
+from .continuity import end_correction, fill_linear, fill_spline, noise_sd
+from .kinematic import fill_body, fill_kinematic, fit_body
 from .lowrank import fill_lowrank, fit_lowrank
 from .report import GapFill
 from .rigid import MAX_DONOR_SD, cluster_shape, donor_ranking, fill_parallelogram, fill_rigid
@@ -19,7 +20,28 @@ from .rigid import MAX_DONOR_SD, cluster_shape, donor_ranking, fill_parallelogra
 #: Typical error in [m] of each donor method, used to weigh candidates when no measured
 #: stretch of the marker can serve for cross-validation (continuity: 0.5 mm per frame).
 PRIOR_RMSE = {"rigid:ends": 0.002, "rigid:mean": 0.004, "parallelogram": 0.003,
-              "lowrank": 0.004}
+              "lowrank": 0.004, "body": 0.01, "kinematic": 0.01}
+#: Predictors of the whole-body fill, the most distance-stable first.
+BODY_PREDICTORS = 24
+#: Gaps shorter than this are not given the whole-body or kinematic fill (the splines
+#: and rigid fills are within the noise there).
+MIN_LIMB_GAP = 24
+#: From this length on they are tried even where a rigid fill from the marker's own
+#: cluster is complete.
+LONG_GAP = 60
+#: Markers, besides the first donors and cluster mates, whose absence during a gap is
+#: reproduced in its cross-validation: the most distance-stable ones.
+NEAR = 8
+#: Candidates whose cross-validated RMSE is more than this times the best one's are not
+#: weighed in.
+PRUNE = 2.0
+#: The most measured frames on either side of a gap that any candidate uses.
+MAX_CONTEXT = 60
+#: Shrinkage of the candidates' error covariance towards its diagonal (0: none; 1:
+#: inverse-variance weights, as if their errors were independent).
+SHRINK = 1.0
+#: Key of the cross-validation results holding each sample's stretch number.
+WINDOW = "_window"
 _SPLINES = (("spline:smooth", None, True), ("spline:cubic", 3, False),
             ("spline:quintic", 5, False))
 
@@ -81,6 +103,32 @@ class GapSolver:
             return fit_lowrank(self.pos, seen, m, ranking=self.ranking(m))
         return self._cached(("lowrank", m, part), make)
 
+    def situation(self, m, s, e, seen) -> tuple[tuple, tuple]:
+        """What the kinematic and whole-body fills of gap [s, e) of ``m`` are built from
+        under ``seen``: the reference frame's donors and the predictors, the first of
+        the markers measured throughout [s - 1, e] by distance stability."""
+        order = self.ranking(m)[0]
+        span = slice(max(s - 1, 0), min(e + 1, self.T))
+        visible = seen[span].all(axis=0)
+        preds = tuple(int(c) for c in order if visible[c])[:BODY_PREDICTORS]
+        return preds[:4], preds
+
+    def body(self, m, fd, preds, part):
+        """The whole-body model of ``m`` on ``preds`` in the frame of ``fd``, trained on
+        all frames or, for cross-validation (``part`` 0 or 1), on the other half."""
+        if len(preds) < 3:
+            return None
+        exclude = None if part is None else (
+            slice(None, self.half) if part == 0 else slice(self.half, None))
+        return self._cached(("body", m, preds, fd, part), lambda: fit_body(
+            self.pos, self.seen, m, preds, fd, exclude=exclude))
+
+    def near(self, m) -> set[int]:
+        """Markers whose absence during a gap of ``m`` its cross-validation reproduces:
+        :meth:`relevant` and the :data:`NEAR` most distance-stable others."""
+        return self._cached(("near", m), lambda: self.relevant(m) | {
+            int(c) for c in self.ranking(m)[0][:NEAR]})
+
     def relevant(self, m) -> set[int]:
         """Markers whose absence changes ``m``'s fills most: its first donors."""
         def make():
@@ -88,17 +136,20 @@ class GapSolver:
         return self._cached(("relevant", m), make)
 
     # ------------------------------------------------------------ candidates
-    def candidates(self, m, s, e, seen, *, part=None) -> tuple[dict, tuple]:
+    def candidates(self, m, s, e, seen, *, part=None, situation=None) -> tuple[dict, tuple]:
         """Candidate name -> fill (shape (e - s, 3), NaN rows where it cannot) of
         frames [s, e) of marker ``m`` under the visibility ``seen``; ``part`` selects
-        the cross-validation models."""
+        the cross-validation models, ``situation`` the :meth:`situation` to use (by
+        default this gap's own)."""
         pos, T, n, want = self.pos, self.T, e - s, self.wanted
         out, donors = {}, ()
         interior = s > 0 and e < T
         spline_ok = self.max_gap is None or n <= self.max_gap
         if spline_ok and (interior or self.extrapolate):
+            sides = min(context(seen[:, m], s, n)) if interior else 0
             for name, degree, smooth in _SPLINES:
-                if name in want:
+                # A quintic from a few samples on one side swings wide.
+                if name in want and (degree != 5 or sides >= 10 or not interior):
                     f = fill_spline(pos[:, m], seen[:, m], s, e, degree=degree or self.degree,
                                     smooth=smooth, extrapolate=self.extrapolate)
                     if f is not None:
@@ -140,6 +191,24 @@ class GapSolver:
             if f is not None:
                 out["parallelogram"] = f
                 donors = tuple(self.labels[c] for c in sum(diag, ()) if c != m)
+        rigid_full = any(k in out and np.isfinite(out[k]).all()
+                         for k in ("rigid:ends", "rigid:mean", "parallelogram"))
+        limb = n >= LONG_GAP or (n >= MIN_LIMB_GAP and not rigid_full)
+        if limb and interior and ("kinematic" in want or "body" in want):
+            fd, preds = situation or self.situation(m, s, e, seen)
+            if len(fd) >= 3 and "kinematic" in want:
+                f = fill_kinematic(pos, seen, m, fd, s, e)
+                if f is not None:
+                    out["kinematic"] = f
+                    donors = donors or tuple(self.labels[c] for c in fd)
+            if len(fd) >= 3 and "body" in want:
+                model = self.body(m, fd, preds, part)
+                if model is not None:
+                    f = self._meet(m, s, e, seen,
+                                   lambda a, b: fill_body(model, pos, seen, a, b))
+                    if f is not None:
+                        out["body"] = f
+                        donors = donors or tuple(self.labels[c] for c in model.predictors)
         if "lowrank" in want:
             model = self.lowrank(m, part)
             if model is not None:
@@ -197,7 +266,16 @@ class GapSolver:
             return GapFill(label, s, n, reason=self._why_not(s, e)), None
         names = sorted(cands)
         weights, rmse = self.weigh(m, s, e, names)
-        values = combine(cands, weights)
+        complete = sorted(k for k, v in cands.items() if np.isfinite(v).all())
+        backup = None
+        if complete and len(complete) < len(names):
+            # Where a fill stops part-way, the complete ones carry on: with the weights
+            # that are best for them alone.
+            backup, rmse_c = self.weigh(m, s, e, complete)
+            every = np.isfinite(np.stack(list(cands.values()))).all(axis=(0, 2)).mean()
+            if rmse is not None and rmse_c is not None:
+                rmse = float(np.sqrt(every * rmse ** 2 + (1 - every) * rmse_c ** 2))
+        values = combine(cands, weights, backup)
         unfilled = int(np.isnan(values).any(axis=1).sum())
         if unfilled == n:
             return GapFill(label, s, n, reason="too few donors in any frame"), None
@@ -226,15 +304,27 @@ class GapSolver:
             # One or two frames: the splines are within the noise; not worth a test.
             spl = [k for k in names if k.startswith("spline")]
             return {k: (1.0 / len(spl) if k in spl else 0.0) for k in names}, None
-        co = np.flatnonzero(~self.seen[s:e].all(axis=0))
-        co = tuple(int(c) for c in co if c in self.relevant(m))
-        key = (m, _bucket(n), co)
+        # This gap's own situation: its length, and every other marker missing during
+        # it, in the same frames.
+        near = self.near(m)
+        co = tuple(int(c) for c in np.flatnonzero(~self.seen[s:e].all(axis=0))
+                   if c != m and c in near)
         pattern = self.seen[s:e, list(co)]
-        cv = self._cached(("cv", key), lambda: self._cross_validate(m, n, co, pattern))
+        span = slice(max(s - 1, 0), min(e + 1, self.T))
+        visible = tuple(int(c) for c in np.flatnonzero(self.seen[span].all(axis=0))
+                        if c in near)
+        # (Below MIN_LIMB_GAP no candidate depends on more than the marker's own
+        # cluster and first donors, whose absence ``co`` holds.)
+        limb = n >= MIN_LIMB_GAP
+        sit = self.situation(m, s, e, self.seen) if limb else ((), ())
+        key = (m, s, n, co, pattern.tobytes(), visible if limb else (), sit)
+        cv = self._cached(("cv", key), lambda: self._cross_validate(m, s, n, co, pattern,
+                                                                    visible, sit))
         errors = None
         if cv is not None and all(k in cv for k in names):
             errors = np.stack([cv[k] for k in names], axis=1)
-            errors = errors[np.isfinite(errors).all(axis=1)]
+            ok = np.isfinite(errors).all(axis=1)
+            errors, win = errors[ok], cv[WINDOW][ok]
             errors = errors if errors.size else None
         if errors is None:
             if len(names) == 1:
@@ -242,44 +332,94 @@ class GapSolver:
             inv = {k: 1.0 / PRIOR_RMSE.get(k, 0.0005 * n) ** 2 for k in names}
             total = sum(inv.values())
             return {k: v / total for k, v in inv.items()}, None
-        w, mse = best_weights(errors)
-        return dict(zip(names, w)), float(np.sqrt(mse))
+        # A candidate far worse than the best on the hidden stretches is left out: its
+        # errors are heavy-tailed (a spline over a long gap), and a weight that its
+        # correlations earn on a few stretches is a gamble on the real gap.
+        rms = np.sqrt(np.mean(errors ** 2, axis=0))
+        keep = rms <= PRUNE * rms.min() + 1e-6
+        w = np.zeros(len(names))
+        w[keep], _ = best_weights(errors[:, keep])
+        return dict(zip(names, w)), self._expected(m, errors[:, keep], win)
 
-    def _cross_validate(self, m, n, co, pattern) -> dict | None:
+    def _expected(self, m, errors, win) -> float:
+        """The honest error of the weighted fill: each hidden stretch filled with the
+        weights learned on the others (3D RMSE, m), at least the marker's noise floor."""
+        ids = np.unique(win)
+        if ids.size >= 2:
+            # The typical stretch's RMSE (the geometric mean): a gap's error is one
+            # draw, and the pooled RMSE is dominated by the worst stretch.
+            logs = []
+            for j in ids:
+                wj, _ = best_weights(errors[win != j])
+                logs.append(0.5 * np.log(3 * np.mean((errors[win == j] @ wj) ** 2) + 1e-30))
+            rmse = float(np.exp(np.mean(logs)))
+        else:
+            rmse = float(np.sqrt(3 * best_weights(errors)[1]))
+        return max(rmse, np.sqrt(3) * self.noise(m))
+
+    def noise(self, m) -> float:
+        """The marker's measurement noise per coordinate [m] (second differences)."""
+        def make():
+            ok = np.flatnonzero(self.seen[:, m])
+            return noise_sd(self.pos[ok[:5000], m]) if ok.size >= 5 else 0.0
+        return self._cached(("noise", m), make)
+
+    def _cross_validate(self, m, s, n, co, pattern, visible, sit) -> dict | None:
         """Errors of every candidate on hidden stretches: name -> shape (samples,), NaN
         where that candidate had no value.
 
-        In each stretch the marker is hidden, and the relevant markers ``co`` that are
-        missing during the real gap are hidden in the same frames (``pattern``, shape
-        (n, len(co)), True where seen).
+        In each stretch the marker is hidden, and the markers ``co`` that are missing
+        during the real gap are hidden in the same frames (``pattern``, shape
+        (n, len(co)), True where seen). The stretches are chosen, where the trial has
+        them, where those markers and the ones ``visible`` throughout the real gap are
+        all measured, so that every candidate meets the gap's own situation; else where
+        the marker's first donors are, else anywhere the marker is measured. The
+        kinematic and whole-body fills are built from the real gap's ``sit`` (see
+        :meth:`situation`) where it is measured, else from the stretch's own.
         """
         errs: dict[str, list] = {}
         count = 0
-        # Stretches where the donors that are there during the real gap are there too.
+        seen0 = self.seen
+        prefs = [seen0[:, list(set(co) | set(visible) | set(sit[1]))].all(axis=1)]
         present = [c for c in self.relevant(m) if c not in co]
-        starts = windows(self.seen[:, m], n, self.cv_windows, self.half,
-                         also=self.seen[:, present].all(axis=1) if present else None)
+        if present:
+            prefs.append(seen0[:, present].all(axis=1))
+        k = self.cv_windows
+        starts = windows(seen0[:, m], n, k, self.half, also=prefs, gap=(s, s + n))
+        left, right = context(seen0[:, m], s, n)
         for w in starts:
-            seen = self.seen.copy()
+            seen = seen0.copy()
             seen[w:w + n, list(co)] &= pattern
             seen[w:w + n, m] = False
-            cands, _ = self.candidates(m, w, w + n, seen, part=0 if w < self.half else 1)
+            # As much of the marker's own trajectory around the stretch as around the gap.
+            if left < MAX_CONTEXT and w - left - 1 >= 0:
+                seen[w - left - 1, m] = False
+            if right < MAX_CONTEXT and w + n + right < self.T:
+                seen[w + n + right, m] = False
+            own = seen[max(w - 1, 0):w + n + 1, list(sit[1])].all() if sit[1] else False
+            cands, _ = self.candidates(m, w, w + n, seen, part=0 if w < self.half else 1,
+                                       situation=sit if own else None)
             truth = self.pos[w:w + n, m]
             for k in set(errs) | set(cands):
                 e = (cands[k] - truth).ravel() if k in cands else np.full(3 * n, np.nan)
                 errs.setdefault(k, [np.full(3 * n * count, np.nan)] if count else []).append(e)
             count += 1
-        return {k: np.concatenate(v) for k, v in errs.items()} if errs else None
+        if not errs:
+            return None
+        out = {k: np.concatenate(v) for k, v in errs.items()}
+        out[WINDOW] = np.repeat(np.arange(count), 3 * n)
+        return out
 
 
-def combine(cands: dict, weights: dict) -> np.ndarray:
+def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarray:
     """Weighted mean of the candidates, without steps where some of them stop.
 
     A candidate may be NaN in frames (a rigid fill where too few donors are seen). In
     the frames where every candidate has a value the weighted mean is used; elsewhere
-    the mean of the candidates complete over the whole gap, shifted linearly to meet
-    the first on each side, so the result stays continuous. NaN remains only in frames
-    that no candidate reaches (when none is complete).
+    the mean of the candidates complete over the whole gap (with the weights
+    ``backup``, by default ``weights``), shifted linearly to meet the first on each
+    side, so the result stays continuous. NaN remains only in frames that no candidate
+    reaches (when none is complete).
     """
     names = list(cands)
     stack = np.stack([cands[k] for k in names])  # (K, n, 3)
@@ -294,6 +434,8 @@ def combine(cands: dict, weights: dict) -> np.ndarray:
     if not full.any():
         out[~have.any(axis=0)] = np.nan
         return out
+    if backup is not None:
+        w = np.array([max(backup.get(k, 0.0), 1e-6) for k in names])
     wf = w * full
     backup = np.einsum("k,knc->nc", wf, np.nan_to_num(stack)) / wf.sum()
     out[~every] = np.nan
@@ -305,35 +447,61 @@ def combine(cands: dict, weights: dict) -> np.ndarray:
     return out
 
 
-def _bucket(n: int) -> int:
-    """Gap lengths within a factor of about 4 share their cross-validation."""
-    return int(round(np.log2(max(n, 1)) / 2))
+def context(seen_m: np.ndarray, s: int, n: int) -> tuple[int, int]:
+    """Measured frames next to gap [s, s + n) of a marker (``seen_m``, shape (T,)) on
+    each side, up to :data:`MAX_CONTEXT`: a trial's end or another gap stops them."""
+    before = seen_m[max(s - MAX_CONTEXT, 0):s][::-1]
+    after = seen_m[s + n:s + n + MAX_CONTEXT]
+    return tuple(int(np.argmin(x)) if not x.all() else int(x.size) for x in (before, after))
 
 
-def windows(seen_m: np.ndarray, n: int, k: int, half: int,
-            also: np.ndarray | None = None) -> np.ndarray:
-    """Up to ``k`` evenly spread starts of measured stretches of ``n`` frames, each with a
-    measured frame on both sides and entirely within one half of the trial; where
-    possible also within frames where ``also`` (shape (T,)) holds."""
+def windows(seen_m: np.ndarray, n: int, k: int, half: int, also=(),
+            gap: tuple[int, int] | None = None) -> np.ndarray:
+    """Up to ``k`` starts of measured stretches of ``n`` frames, each with a measured
+    frame on both sides and entirely within one half of the trial.
+
+    The stretches are also kept within the frames where the first of the masks
+    ``also`` (each shape (T,)) holds that leaves room for ``k`` separate stretches; if
+    none does, the one (or none) that leaves the most. Given the real ``gap`` (start,
+    stop), half of them are the nearest to it (the same phase of the movement) that
+    leave the gap's own context alone, the others spread evenly over the trial; none
+    overlap.
+    """
     T = seen_m.shape[0]
+    idx = np.arange(T)
 
     def starts_in(mask):
         ok = np.zeros(T, dtype=bool)
+        room = 0
         for _, a, length in gap_runs(mask[:, None]):
             lo, hi = a + 1, a + length - n - 1  # inclusive range of valid starts
             if hi >= lo:
                 ok[lo:hi + 1] = True
-        idx = np.arange(T)
-        return ok & ((idx + n <= half) | (idx >= half))
+                room += (length - 2) // n
+        return ok & ((idx + n <= half) | (idx >= half)), room
 
-    ok = starts_in(seen_m)
-    if also is not None and (ok & starts_in(seen_m & also)).any():
-        ok &= starts_in(seen_m & also)
+    options = [starts_in(seen_m & mask) for mask in also] + [starts_in(seen_m)]
+    ok = next((o for o, room in options if room >= k and o.any()), None)
+    if ok is None:
+        ok = max(options, key=lambda o: (o[1], o[0].any()))[0]
+    if gap is not None:
+        ctx = int(np.clip(n, 10, 60))  # the splines' context on each side
+        ok = ok & ((idx + n + ctx <= gap[0]) | (idx >= gap[1] + ctx))
     valid = np.flatnonzero(ok)
     if valid.size == 0:
         return valid
-    pick = np.linspace(0, valid.size - 1, min(k, valid.size) + 2)[1:-1]
-    return np.unique(valid[np.round(pick).astype(int)])
+    spread = valid[np.round(np.linspace(0, valid.size - 1, k + 2)[1:-1]).astype(int)]
+    order = list(spread)
+    if gap is not None:
+        nearest = valid[np.argsort(np.abs(valid - gap[0]), kind="stable")]
+        order = [v for pair in zip(nearest, spread) for v in pair] + list(nearest[len(spread):])
+    chosen: list[int] = []
+    for v in order:
+        if all(abs(int(v) - c) >= n for c in chosen):
+            chosen.append(int(v))
+            if len(chosen) == k:
+                break
+    return np.array(sorted(chosen), dtype=np.int64)
 
 
 def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
@@ -353,6 +521,8 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
 
     k = errors.shape[1]
     C = errors.T @ errors / errors.shape[0]
+    # Shrunk towards its diagonal: a few stretches estimate the correlations poorly.
+    C = (1 - SHRINK) * C + SHRINK * np.diag(np.diag(C))
     scale = np.trace(C) / k
     if not scale > 0:
         return np.full(k, 1.0 / k), 0.0
