@@ -37,6 +37,9 @@ NEAR = 8
 PRUNE = 2.0
 #: The most measured frames on either side of a gap that any candidate uses.
 MAX_CONTEXT = 60
+#: The families whose cross-validated errors are scaled by the motion's departure from
+#: a straight line (see :meth:`GapSolver._cross_validate`).
+INTERPOLATING = ("spline", "linear")
 #: Shrinkage of the candidates' error covariance towards its diagonal (0: none; 1:
 #: inverse-variance weights, as if their errors were independent).
 SHRINK = 1.0
@@ -384,9 +387,11 @@ class GapSolver:
         present = [c for c in self.relevant(m) if c not in co]
         if present:
             prefs.append(seen0[:, present].all(axis=1))
-        k = self.cv_windows
-        starts = windows(seen0[:, m], n, k, self.half, also=prefs, gap=(s, s + n))
+        starts = windows(seen0[:, m], n, self.cv_windows, self.half, also=prefs,
+                         gap=(s, s + n))
         left, right = context(seen0[:, m], s, n)
+        proxies = self._proxies(m, [s, *starts], n)
+        bend = self._bend(proxies, s, n) if proxies else None
         for w in starts:
             seen = seen0.copy()
             seen[w:w + n, list(co)] &= pattern
@@ -400,15 +405,42 @@ class GapSolver:
             cands, _ = self.candidates(m, w, w + n, seen, part=0 if w < self.half else 1,
                                        situation=sit if own else None)
             truth = self.pos[w:w + n, m]
-            for k in set(errs) | set(cands):
-                e = (cands[k] - truth).ravel() if k in cands else np.full(3 * n, np.nan)
-                errs.setdefault(k, [np.full(3 * n * count, np.nan)] if count else []).append(e)
+            # An interpolation's error grows with how far the motion departs from a
+            # straight line over the stretch: measured on visible neighbours, in the
+            # stretch and in the real gap, and the ratio applied.
+            scale = 1.0
+            if bend is not None:
+                scale = float(np.clip(bend / max(self._bend(proxies, w, n), 1e-6), 0.2, 5.0))
+            for name in set(errs) | set(cands):
+                e = (cands[name] - truth).ravel() if name in cands else np.full(3 * n, np.nan)
+                # The others (rigid, low-rank, body) depend on the motion less: skin
+                # and joint centres move more when the limb does; half the exponent.
+                e = e * (scale if name.split(":")[0] in INTERPOLATING else np.sqrt(scale))
+                errs.setdefault(name, [np.full(3 * n * count, np.nan)] if count else []).append(e)
             count += 1
         if not errs:
             return None
         out = {k: np.concatenate(v) for k, v in errs.items()}
         out[WINDOW] = np.repeat(np.arange(count), 3 * n)
         return out
+
+
+    def _proxies(self, m, starts, n, count: int = 3) -> list[int]:
+        """The first ``count`` markers (by distance stability to ``m``) measured
+        throughout every one of the stretches of ``n`` frames at ``starts``."""
+        ok = np.ones(self.M, dtype=bool)
+        for a in starts:
+            ok &= self.seen[max(a - 1, 0):min(a + n + 1, self.T)].all(axis=0)
+        return [int(c) for c in self.ranking(m)[0] if ok[c]][:count]
+
+    def _bend(self, cols, a, n) -> float:
+        """RMS departure [m] of the markers ``cols`` from the straight line between
+        their samples just before and just after frames [a, a + n)."""
+        lo, hi = max(a - 1, 0), min(a + n, self.T - 1)
+        x = self.pos[lo:hi + 1][:, cols]
+        lam = np.linspace(0.0, 1.0, x.shape[0])[:, None, None]
+        line = (1 - lam) * x[0] + lam * x[-1]
+        return float(np.sqrt(np.mean(np.sum((x - line) ** 2, axis=-1))))
 
 
 def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarray:

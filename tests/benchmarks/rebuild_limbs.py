@@ -163,6 +163,10 @@ def main(argv=None) -> None:
     print(f"\nexpected error, all {r.size} gaps: {np.mean((r >= 0.5) & (r <= 2)):.0%} "
           f"within 0.5-2x (goal >= 80 %), {np.mean(r > 3):.0%} more than 3x above "
           f"(goal 0), worst {r.max():.1f}x; median actual/expected {np.median(r):.2f}")
+    edges = [0, 0.25, 0.5, 1, 2, 3, 5, np.inf]
+    counts = np.histogram(r, bins=edges)[0]
+    print("  actual/expected: " + "  ".join(
+        f"{a:g}-{b:g}: {c}" for a, b, c in zip(edges[:-1], edges[1:], counts)))
     print(f"accuracy goals met: {sum(met)} of {len(met)}; {time.perf_counter() - t_all:.0f} s")
 
 
