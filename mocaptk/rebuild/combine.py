@@ -1,15 +1,16 @@
 """The combined rebuilder: every gap filled by the methods its length and donors allow.
 
-For each gap the candidates are the continuity spline (gaps up to ``max_gap``, from
+For each gap the candidates are the continuity splines (gaps up to ``max_gap``, from
 both sides), the rigid fill from cluster donors (or the parallelogram rule when the
-cluster's shape cannot be learned) and the low-rank fill from correlated neighbours.
-Each candidate is made to meet the measured samples beside the gap, so nothing steps.
-They are then averaged with weights learned on the trial itself (in the spirit of Tits
-et al. 2018): stretches of the same marker, of the same length, where it was measured
-are hidden (together with the markers that are missing during the real gap), every
-candidate fills them, and the non-negative weights that minimise the error on those
-stretches are used for the real gap. That error is also reported as the fill's
-expected accuracy.
+cluster's shape cannot be learned), the low-rank fill from correlated neighbours, and,
+for gaps of 24 frames or more where the marker's own cluster cannot place it (a whole
+limb occluded) and for every gap of 60 frames or more, the kinematic and whole-body fills of
+:mod:`.kinematic`. Each candidate is made to meet the measured samples beside the gap,
+so nothing steps. They are then averaged with weights learned on the trial itself, per
+gap (in the spirit of Tits et al. 2018): stretches of the same marker and length, where
+it was measured, are hidden in that gap's situation, every candidate fills them, and
+their errors there give the weights and the fill's expected accuracy
+(:mod:`.solver`).
 """
 
 from __future__ import annotations
@@ -95,7 +96,8 @@ def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
         degree: Spline degree, 3 or 5.
         extrapolate: Let the spline extend the trajectory at the trial's ends.
         constraints: Apply the marker set's distance constraints to filled samples.
-        cv_windows: Measured stretches hidden per gap to weigh the methods.
+        cv_windows: Measured stretches hidden per gap to weigh the methods and
+            estimate the expected error (at most 2 for a single ``method``).
         rigidity_tolerance: Allowed change of a rigid cluster's distances, in [m].
 
     Returns:
@@ -112,7 +114,8 @@ def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
     solver = GapSolver(markers, ms, wanted=_CANDIDATES[method], degree=degree,
                      extrapolate=extrapolate, max_gap=frames_of(max_gap, markers.rate),
                      max_donor_gap=frames_of(max_donor_gap, markers.rate),
-                     cv_windows=cv_windows)
+                     # One family alone needs them only for its expected error.
+                     cv_windows=cv_windows if method == "auto" else min(cv_windows, 2))
     out = markers.positions.copy()
     codes, table = _initial_codes(markers)
     fills = []

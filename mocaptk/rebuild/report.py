@@ -24,9 +24,12 @@ class GapFill:
         length: Missing frames.
         method: What filled it (a key of :data:`FILL_CODES`), or ``""`` if left missing.
         weights: Method -> weight in a combined fill (sums to 1).
-        expected_rmse: Cross-validated error of the fill in [m], measured by hiding
-            stretches of the same length where the marker was seen; None when there
-            was no such stretch.
+        expected_rmse: Cross-validated error of the fill in [m]: the RMS distance
+            (3D) to the truth on stretches of the same length where the marker was
+            seen, hidden in the gap's own situation (see :mod:`.solver`), each filled
+            with the weights learned on the others; the geometric mean over the
+            stretches, at least the marker's noise floor. None when there was no such
+            stretch (or for gaps of one or two frames).
         donors: Labels of the markers the fill was built from.
         unfilled: Frames of the gap left missing (donors too few in those frames).
         reason: Why the gap, or part of it, was left missing (empty when filled).
@@ -101,7 +104,7 @@ class RebuildReport:
                 lines.append(f"  {name:<24}{gaps:>6}{n:>9}")
         rm = self.expected_errors()
         if rm:
-            lines.append(f"expected error of the fills (cross-validated RMSE): median "
+            lines.append(f"expected error of the fills (cross-validated 3D RMSE): median "
                          f"{1000 * rm[len(rm) // 2]:.1f} mm, worst {1000 * rm[-1]:.1f} mm")
         for marker, n in self.distance_adjusted.items():
             lines.append(f"distance constraint moved {n} filled samples of {marker}")

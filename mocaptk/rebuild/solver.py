@@ -1,9 +1,19 @@
 """Per-gap logic of the combined rebuilder (see :mod:`mocaptk.rebuild.combine`).
 
 One :class:`GapSolver` per recording holds what every gap reuses: donor rankings, the
-low-rank models, cluster shapes and the cross-validation results. Cross-validation
-hides measured stretches of the marker; the low-rank models it uses were learned on the
-other half of the trial, so a hidden stretch never took part in training its filler.
+low-rank and whole-body models, cluster shapes.
+
+Each gap's weights and expected error come from its own cross-validation: measured
+stretches of the same marker and the same length are hidden in the gap's situation (the
+near markers missing during the gap hidden in the same frames, as much measured
+context on each side), half of them the nearest to the gap, half spread over the trial.
+Every candidate fills them; the models they use were learned on the other half of the
+trial, so a hidden stretch never took part in training its filler. An interpolation's
+error is scaled by how far the motion departs from a straight line during the gap
+against during the stretch (on visible neighbours). Candidates more than
+:data:`PRUNE` times worse than the best are left out, the others are weighted by the
+inverse of their error variance, and the expected error is what those weights, learned
+on the other stretches, reach on each one.
 """
 
 from __future__ import annotations
@@ -459,7 +469,8 @@ def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarra
     have = np.isfinite(stack).all(axis=2)  # (K, n)
     every = have.all(axis=0)
     out = np.einsum("k,knc->nc", w, np.where(have[..., None], stack, 0.0))
-    out /= np.where(have, w[:, None], 0.0).sum(axis=0)[:, None]
+    with np.errstate(invalid="ignore"):  # frames no candidate reaches: NaN, set below
+        out /= np.where(have, w[:, None], 0.0).sum(axis=0)[:, None]
     if every.all():
         return out
     full = have.all(axis=1)

@@ -5,7 +5,9 @@ Reading C3D: mocaptk's reader (numpy decoder) against ezc3d's own read of the sa
 on a generated 60,000-frame x 40-marker file and on the largest real file in
 ../shared/data. Parquet write and read of markers, in samples per second. Gap
 rebuilding: the combined rebuilder on 4,000 frames x 44 markers with 5 % missing, and
-the causal filler per frame; then the accuracy benchmark (rebuild_accuracy.py); then
+the causal filler per frame (the sample's 23 markers, cmu_135_02's 41); then the
+accuracy benchmarks (rebuild_accuracy.py, and rebuild_limbs.py: limb occlusions on the
+complete full-body recordings, with the calibration of the expected error); then
 the IK figures (ik.py: analytic and numerical arm IK speed, Pepper against Table II);
 then the retarget pipeline per stage (pipeline.py); then the retarget fidelity per mode on real
 recordings (fidelity.py); then what Rerun logging adds (viz.py); then the real-time step
@@ -125,7 +127,24 @@ def bench_rebuild() -> None:
         per = best(run) / len(data)
         print(f"  causal filler: {1e6 * per:6.1f} us per frame ({M} markers, {what}, "
               f"plug-in gait clusters)")
+    cmu = read_markers(ROOT.parent / "shared" / "data" / "c3d" / "cmu_135_02.c3d")
+    frames = cmu.positions.copy()
+    frames[rng.random(frames.shape[:2]) < 0.05] = np.nan
+    filler = CausalFiller(cmu.labels, cmu.rate)
+    filler.warm()
+
+    def run_cmu(filler=filler, data=frames):
+        filler.reset()
+        for f in data:
+            filler.step(f)
+
+    per = best(run_cmu) / len(frames)
+    print(f"  causal filler: {1e6 * per:6.1f} us per frame ({cmu.n_markers} markers of "
+          f"cmu_135_02, 5 % missing at random, cmu_41 clusters; goal 50 us)")
     rebuild_accuracy.main(sys.argv[1:])
+    import rebuild_limbs
+    print()
+    rebuild_limbs.main(sys.argv[1:])
 
 
 if __name__ == "__main__":
