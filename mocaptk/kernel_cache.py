@@ -20,7 +20,7 @@ from pathlib import Path
 
 #: the files that define compiled kernels, relative to the package
 SOURCES = ("ik/kernels/*.py", "ik/branch.py", "adapt/kernels.py", "rebuild/kernels.py",
-           "timing/kernels.py")
+           "rebuild/polar.py", "timing/kernels.py")
 
 
 def _user_cache() -> Path:

@@ -66,8 +66,13 @@ def fit_lowrank(pos: np.ndarray, seen: np.ndarray, target: int, *, neighbours: i
     pick = full[np.linspace(0, full.size - 1, min(full.size, max_frames)).astype(int)]
     X = pos[pick][:, cols].reshape(pick.size, -1)
     mean = X.mean(axis=0)
-    _, s, Vt = np.linalg.svd(X - mean, full_matrices=False)
-    var = s ** 2
+    # The principal directions from the (3 K x 3 K) scatter matrix: the same as an SVD
+    # of the (frames x 3 K) data, at a fraction of the cost.
+    Xc = X - mean
+    ev, V = np.linalg.eigh(Xc.T @ Xc)
+    order = np.argsort(ev)[::-1]
+    var = np.maximum(ev[order], 0.0)
+    s, Vt = np.sqrt(var), V[:, order].T
     r = int(np.searchsorted(np.cumsum(var) / max(var.sum(), 1e-300), energy) + 1)
     r = min(r, Vt.shape[0], 3 * (len(cols) - 1) - 1)
     sv = s[:r] / np.sqrt(max(pick.size - 1, 1))

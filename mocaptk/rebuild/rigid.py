@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import MocaptkError
+from .polar import kabsch_frames
 
 #: Donors whose distance to the target varies more than this (standard deviation, m)
 #: are not used.
@@ -27,6 +28,9 @@ def kabsch(ref: np.ndarray, cur: np.ndarray,
            weights: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Best rotation and translation taking ``ref`` onto ``cur`` (least squares).
 
+    Kabsch's solution, frame by frame, by the compiled kernel
+    :func:`.polar.kabsch_frames`.
+
     Args:
         ref: Reference points, shape (n, 3) or (T, n, 3), metres.
         cur: Current points, shape (T, n, 3).
@@ -36,25 +40,16 @@ def kabsch(ref: np.ndarray, cur: np.ndarray,
     Returns:
         ``R`` shape (T, 3, 3) and ``t`` shape (T, 3) with ``cur ≈ ref @ R.T + t``.
     """
-    if weights is not None and (weights > 0).all():
-        weights = None
-    if weights is None:
-        ref = np.broadcast_to(ref, cur.shape)
-        rc, cc = ref.mean(axis=-2), cur.mean(axis=-2)
-        A, B = ref - rc[..., None, :], cur - cc[..., None, :]
-    else:
-        w = weights[..., None] / np.maximum(weights.sum(axis=-1), 1e-300)[..., None, None]
-        use = w > 0
-        ref, cur = np.where(use, ref, 0.0), np.where(use, cur, 0.0)
-        rc, cc = (w * ref).sum(axis=-2), (w * cur).sum(axis=-2)
-        A, B = w * (ref - rc[..., None, :]), cur - cc[..., None, :]
-    H = np.swapaxes(A, -1, -2) @ B
-    U, _, Vt = np.linalg.svd(H)
-    V = np.swapaxes(Vt, -1, -2)
-    d = np.sign(np.linalg.det(V @ np.swapaxes(U, -1, -2)))
-    V[..., :, 2] *= d[..., None]
-    R = V @ np.swapaxes(U, -1, -2)
-    t = cc - np.einsum("tij,tj->ti", R, rc)
+    cur = np.ascontiguousarray(cur, dtype=np.float64)
+    T, n = cur.shape[0], cur.shape[1]
+    ref = np.ascontiguousarray(ref, dtype=np.float64)
+    if ref.ndim == 2:
+        ref = ref[None]
+    w = (np.ones((T, n)) if weights is None
+         else np.ascontiguousarray(np.broadcast_to(weights, (T, n)), dtype=np.float64))
+    R, t = np.empty((T, 3, 3)), np.empty((T, 3))
+    if T:
+        kabsch_frames(ref, cur, w, R, t)
     return R, t
 
 
