@@ -48,9 +48,19 @@ def noise_sd(y: np.ndarray) -> float:
     """
     if y.shape[0] < 5:
         return 0.0
-    d2 = np.diff(y, 2, axis=0)
-    mad = np.median(np.abs(d2 - np.median(d2, axis=0)), axis=0)
+    d2 = y[2:] - 2 * y[1:-1] + y[:-2]
+    mad = _median(np.abs(d2 - _median(d2)))
     return float(np.mean(1.4826 * mad) / np.sqrt(6.0))
+
+
+def _median(x: np.ndarray) -> np.ndarray:
+    """Median along the first axis (``np.median``'s result, with less overhead)."""
+    n = x.shape[0]
+    k = n // 2
+    if n % 2:
+        return np.partition(x, k, axis=0)[k]
+    p = np.partition(x, (k - 1, k), axis=0)
+    return 0.5 * (p[k - 1] + p[k])
 
 
 def fill_spline(pos: np.ndarray, seen: np.ndarray, start: int, stop: int, *,

@@ -361,10 +361,22 @@ class GapSolver:
         if ids.size >= 2:
             # The typical stretch's RMSE (the geometric mean): a gap's error is one
             # draw, and the pooled RMSE is dominated by the worst stretch.
-            logs = []
-            for j in ids:
-                wj, _ = best_weights(errors[win != j])
-                logs.append(0.5 * np.log(3 * np.mean((errors[win == j] @ wj) ** 2) + 1e-30))
+            if SHRINK == 1.0:  # inverse-variance weights: all the stretches at once
+                onehot = win[None, :] == ids[:, None]  # (stretches, samples)
+                sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
+                count = onehot.sum(axis=1)
+                var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
+                inv = 1.0 / np.maximum(var, 1e-300)
+                w = inv / inv.sum(axis=1, keepdims=True)
+                mse = np.array([np.mean((errors[onehot[j]] @ w[j]) ** 2)
+                                for j in range(ids.size)])
+                logs = 0.5 * np.log(3 * mse + 1e-30)
+            else:
+                logs = []
+                for j in ids:
+                    wj, _ = best_weights(errors[win != j])
+                    logs.append(0.5 * np.log(3 * np.mean((errors[win == j] @ wj) ** 2)
+                                             + 1e-30))
             rmse = float(np.exp(np.mean(logs)))
         else:
             rmse = float(np.sqrt(3 * best_weights(errors)[1]))
@@ -563,6 +575,13 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
     from scipy.optimize import nnls
 
     k = errors.shape[1]
+    if SHRINK == 1.0:  # a diagonal covariance: the inverse-variance weights
+        var = np.mean(errors ** 2, axis=0)
+        if not (var > 0).all():
+            w = (var <= 0) / max(int((var <= 0).sum()), 1)
+            return w, 0.0
+        w = (1.0 / var) / np.sum(1.0 / var)
+        return w, float(np.sum(w ** 2 * var))
     C = errors.T @ errors / errors.shape[0]
     # Shrunk towards its diagonal: a few stretches estimate the correlations poorly.
     C = (1 - SHRINK) * C + SHRINK * np.diag(np.diag(C))
