@@ -45,14 +45,20 @@ NEAR = 8
 #: Candidates whose cross-validated RMSE is more than this times the best one's are not
 #: weighed in.
 PRUNE = 2.0
+#: Shrinkages of the candidates' error covariance towards its diagonal tried per gap (0:
+#: none; 1: inverse-variance weights, as if their errors were independent); the one
+#: with the least leave-one-stretch-out error wins, a shrinkage below 1 only when that
+#: error is at most TRUST times the inverse-variance weights'. Only 1 by default: on
+#: noisy data the correlations learned on four stretches fit the noise (a noisy rigid
+#: head: 1.8 mm against 1.3), though on the smoothed CMU/HDM05 trials they pay (limb
+#: occlusions of 40 frames on hdm05: 9.5 mm against 13.9).
+SHRINKS = (1.0,)
+TRUST = 0.85
 #: The most measured frames on either side of a gap that any candidate uses.
 MAX_CONTEXT = 60
 #: The families whose cross-validated errors are scaled by the motion's departure from
 #: a straight line (see :meth:`GapSolver._cross_validate`).
 INTERPOLATING = ("spline", "linear")
-#: Shrinkage of the candidates' error covariance towards its diagonal (0: none; 1:
-#: inverse-variance weights, as if their errors were independent).
-SHRINK = 1.0
 #: Key of the cross-validation results holding each sample's stretch number.
 WINDOW = "_window"
 _SPLINES = (("spline:smooth", None, True), ("spline:cubic", 3, False),
@@ -350,37 +356,40 @@ class GapSolver:
         # correlations earn on a few stretches is a gamble on the real gap.
         rms = np.sqrt(np.mean(errors ** 2, axis=0))
         keep = rms <= PRUNE * rms.min() + 1e-6
-        w = np.zeros(len(names))
-        w[keep], _ = best_weights(errors[:, keep])
-        return dict(zip(names, w)), self._expected(m, errors[:, keep], win)
-
-    def _expected(self, m, errors, win) -> float:
-        """The honest error of the weighted fill: each hidden stretch filled with the
-        weights learned on the others (3D RMSE, m), at least the marker's noise floor."""
+        errors = errors[:, keep]
+        # How far to trust the candidates' error correlations is chosen per gap, by the
+        # error each choice reaches on a stretch when learned on the others.
         ids = np.unique(win)
         if ids.size >= 2:
-            # The typical stretch's RMSE (the geometric mean): a gap's error is one
-            # draw, and the pooled RMSE is dominated by the worst stretch.
-            if SHRINK == 1.0:  # inverse-variance weights: all the stretches at once
-                onehot = win[None, :] == ids[:, None]  # (stretches, samples)
-                sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
-                count = onehot.sum(axis=1)
-                var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
-                inv = 1.0 / np.maximum(var, 1e-300)
-                w = inv / inv.sum(axis=1, keepdims=True)
-                mse = np.array([np.mean((errors[onehot[j]] @ w[j]) ** 2)
-                                for j in range(ids.size)])
-                logs = 0.5 * np.log(3 * mse + 1e-30)
-            else:
-                logs = []
-                for j in ids:
-                    wj, _ = best_weights(errors[win != j])
-                    logs.append(0.5 * np.log(3 * np.mean((errors[win == j] @ wj) ** 2)
-                                             + 1e-30))
-            rmse = float(np.exp(np.mean(logs)))
+            loo = {sh: self._loo(errors, win, ids, sh) for sh in SHRINKS}
+            # Trusting the correlations must pay clearly: inverse-variance weights
+            # average the noise of a few stretches out.
+            shrink = min(loo, key=lambda sh: loo[sh] / (1.0 if sh == 1.0 else TRUST))
+            rmse = loo[shrink]
         else:
-            rmse = float(np.sqrt(3 * best_weights(errors)[1]))
-        return max(rmse, np.sqrt(3) * self.noise(m))
+            shrink = SHRINKS[-1]
+            rmse = float(np.sqrt(3 * best_weights(errors, shrink)[1]))
+        w = np.zeros(len(names))
+        w[keep], _ = best_weights(errors, shrink)
+        return dict(zip(names, w)), max(rmse, np.sqrt(3) * self.noise(m))
+
+    @staticmethod
+    def _loo(errors, win, ids, shrink) -> float:
+        """The typical error (3D RMSE, m) of the weighted fill on a hidden stretch, the
+        weights learned on the others: the geometric mean over the stretches (a gap's
+        error is one draw; the pooled RMSE is dominated by the worst stretch)."""
+        onehot = win[None, :] == ids[:, None]  # (stretches, samples)
+        if shrink == 1.0:  # inverse-variance weights: all the stretches at once
+            sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
+            count = onehot.sum(axis=1)
+            var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
+            inv = 1.0 / np.maximum(var, 1e-300)
+            w = inv / inv.sum(axis=1, keepdims=True)
+        else:
+            w = np.stack([best_weights(errors[~onehot[j]], shrink)[0]
+                          for j in range(ids.size)])
+        mse = np.array([np.mean((errors[onehot[j]] @ w[j]) ** 2) for j in range(ids.size)])
+        return float(np.exp(np.mean(0.5 * np.log(3 * mse + 1e-30))))
 
     def noise(self, m) -> float:
         """The marker's measurement noise per coordinate [m] (second differences)."""
@@ -559,7 +568,7 @@ def windows(seen_m: np.ndarray, n: int, k: int, half: int, also=(),
     return np.array(sorted(chosen), dtype=np.int64)
 
 
-def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
+def best_weights(errors: np.ndarray, shrink: float = 0.0) -> tuple[np.ndarray, float]:
     """Non-negative weights summing to one that minimise the mean squared combined error.
 
     Solved as non-negative least squares (``scipy.optimize.nnls``) on the Cholesky
@@ -568,6 +577,9 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
 
     Args:
         errors: Shape (samples, candidates).
+        shrink: The covariance is shrunk this far towards its diagonal (a few stretches
+            estimate the correlations poorly): 0 none, 1 the inverse-variance weights
+            (as if the candidates' errors were independent).
 
     Returns:
         The weights and the mean squared error they reach on ``errors``.
@@ -575,7 +587,7 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
     from scipy.optimize import nnls
 
     k = errors.shape[1]
-    if SHRINK == 1.0:  # a diagonal covariance: the inverse-variance weights
+    if shrink == 1.0:  # a diagonal covariance: the inverse-variance weights
         var = np.mean(errors ** 2, axis=0)
         if not (var > 0).all():
             w = (var <= 0) / max(int((var <= 0).sum()), 1)
@@ -583,8 +595,7 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
         w = (1.0 / var) / np.sum(1.0 / var)
         return w, float(np.sum(w ** 2 * var))
     C = errors.T @ errors / errors.shape[0]
-    # Shrunk towards its diagonal: a few stretches estimate the correlations poorly.
-    C = (1 - SHRINK) * C + SHRINK * np.diag(np.diag(C))
+    C = (1 - shrink) * C + shrink * np.diag(np.diag(C))
     scale = np.trace(C) / k
     if not scale > 0:
         return np.full(k, 1.0 / k), 0.0

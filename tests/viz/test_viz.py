@@ -263,3 +263,12 @@ def test_an_exported_trajectory_alone_plays_on_its_clock_without_a_markers_panel
     assert seen["markers"] is False
     timeline, fps = seen["panel"]
     assert timeline == "robot_time" and abs(fps - 30.0) < 0.5  # the output's own rate
+
+
+def test_every_fill_method_has_a_colour():
+    """A filled sample of any method is drawn: no code maps to the transparent default."""
+    from mocaptk.rebuild import FILL_CODES
+    from mocaptk.viz.rerun_log import METHOD_COLOURS
+
+    assert {c for c in FILL_CODES.values() if c} <= set(METHOD_COLOURS)
+    assert len(set(METHOD_COLOURS.values())) == len(METHOD_COLOURS)
