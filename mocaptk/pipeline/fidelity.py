@@ -86,8 +86,8 @@ def segment_report(errors: dict, reachable: np.ndarray) -> dict:
     return out
 
 
-def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=None
-             ) -> dict:
+def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=None,
+             series: dict | None = None) -> dict:
     """The report as a JSON-ready dict (angles in degrees).
 
     Args:
@@ -95,6 +95,8 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
             ``{segment: {"ik", "clamped_ik", "final"} -> (T,) deg, "reachable" -> (T,)}``
             for the kept IK frames (the robot's and the input's own forward kinematics;
             see :func:`~mocaptk.pipeline.pose_error.segment_errors`).
+        series: Optional dict filled with the per-frame pose errors behind the report:
+            ``{segment: {"time": capture instants [s], "ik": deg, "final": deg}}``.
     """
     idx = [ik.joint_names.index(n) for n in final.joint_names]
     _, qf, keep = on_capture_clock(ik, final)
@@ -126,6 +128,8 @@ def fidelity(ik: JointTrajectory, final: JointTrajectory, limits, *, segments=No
         for name, e in segments(keep, ik.positions[keep], qf, final.joint_names).items():
             seg[name] = segment_report({k: e[k] for k in ("ik", "clamped_ik", "final")},
                                        e["reachable"])
+            if series is not None:
+                series[name] = {"time": ik.time[keep], "ik": e["ik"], "final": e["final"]}
     st, tt = final.source_time[body], final.time[body]
     span, capture = float(tt[-1] - tt[0]), float(st[-1] - st[0])
     ds, dt = np.diff(st), np.diff(tt)

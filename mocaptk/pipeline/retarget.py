@@ -42,6 +42,8 @@ class RetargetResult:
         limits: The robot's limits the run used (the profiles the configuration chose).
         rebuild_report: The gap rebuild's :class:`~mocaptk.rebuild.RebuildReport`, or
             None when nothing was rebuilt.
+        pose_errors: Per arm segment, the pose error per capture frame behind the
+            fidelity report: ``{segment: {"time", "ik", "final"}}`` ([s], [deg]).
     """
 
     final: JointTrajectory
@@ -52,6 +54,7 @@ class RetargetResult:
     rebuilt: Markers | None = None
     limits: object = None
     rebuild_report: object = None
+    pose_errors: dict = field(default_factory=dict)
 
 
 def _holes(traj: JointTrajectory) -> JointTrajectory:
@@ -223,10 +226,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         if c.moves.home:  # shifts the clock and marks the moves: the margins stay
             traj = _approach_flags(traj, kept["balanced"])
         balanced["exported_margin_mm"] = exported_margins(traj, rob, margins)
-    report = stage("fidelity", fidelity, ik, traj, limits, segments=segs)
+    series: dict = {}
+    report = stage("fidelity", fidelity, ik, traj, limits, segments=segs, series=series)
     if balanced is not None:
         report["balance"] = balanced
-    return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps)
+    return RetargetResult(traj, ik, report, seconds, kept, rebuilt, limits, gaps, series)
 
 
 def _supports(rebuilt, m, robot, c, tm):

@@ -10,7 +10,8 @@ from .rerun_log import STAGES, ClosesOnExit, Recording
 def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto",
                  limits=None) -> object:
     """Log a whole ``retarget`` run: markers raw and rebuilt, skeleton, every stage's
-    joints, the limits, the robot animated, the fidelity and the gap reports."""
+    joints, the limits, the robot animated, the pose error per arm segment, the fidelity
+    and the gap reports."""
     from ..pipeline import fidelity_table
     from ..rebuild.combine import resolve_markerset
 
@@ -25,6 +26,7 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
         rec.robot(robot, result.final)
         if "support_left" in result.final.flags:
             rec.balance(result.final, robot)
+        rec.pose_errors(getattr(result, "pose_errors", {}) or {})
         rec.report("fidelity", fidelity_table(result.fidelity))
         rec.report("gaps", _gap_text(raw, result.rebuild_report))
     return rec.path

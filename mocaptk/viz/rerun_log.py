@@ -11,6 +11,8 @@ Entity tree (stable; tests and the default blueprint rely on it):
                                ``scaled``, ``saturated``, ``filtered``, ``retimed``
                                (those that ran)
 ``/joints/limits/<joint>``     the joint's lower and upper limit (two series)
+``/pose_error/<segment>/...``  per arm segment, the angle [deg] between robot (FK) and
+                               person: ``ik`` and ``final`` (the exported angles)
 ``/robot/<joint>/<child>/...`` the robot as a tree of link frames: each joint entity holds
                                its transform from the parent joint (model placement times
                                the joint's motion), a point, and a segment to each child;
@@ -106,6 +108,7 @@ class Recording(ClosesOnExit):
         self.has_robot = False
         self.has_markers = False
         self.has_balance = False
+        self.segments: list[str] = []
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
@@ -286,6 +289,35 @@ class Recording(ClosesOnExit):
         self._played(traj, ents, values)
         self.has_balance = True
 
+    # ------------------------------------------------------------ pose error
+    def pose_errors(self, series: dict) -> None:
+        """Per arm segment, the angle [deg] between the robot's segment (forward
+        kinematics) and the person's, per capture frame: of the IK and of the exported
+        angles (``RetargetResult.pose_errors``), under ``/pose_error/<segment>``. The
+        segments share the capture instants: one Arrow batch for all."""
+        rr = self.rr
+        series = {k: e for k, e in series.items() if len(e["time"])}
+        if not series:
+            return
+        time = np.asarray(next(iter(series.values()))["time"])
+        ents, cols, styles = [], [], {}
+        for name, e in series.items():
+            if len(e["time"]) != len(time):
+                continue
+            ik, final = f"/pose_error/{name}/ik", f"/pose_error/{name}/final"
+            styles[ik] = [rr.SeriesLines(colors=[STAGE_COLOURS["ik"]], names=["ik"],
+                                         widths=[1.0])]
+            styles[final] = [rr.SeriesLines(colors=[STAGE_COLOURS["retimed"]],
+                                            names=["exported"], widths=[1.5])]
+            ents += [ik, final]
+            cols += [e["ik"], e["final"]]
+            if name not in self.segments:
+                self.segments.append(name)
+        self._static_each(styles)
+        if self.rate is None:
+            self.rate, self.t0 = 1.0 / float(np.median(np.diff(time))), float(time[0])
+        self._scalars(self._capture_index(time), ents, np.stack(cols, axis=1))
+
     # ------------------------------------------------------------ reports, layout
     def report(self, title: str, text: str) -> None:
         """A text report under ``/report/<title>``."""
@@ -317,9 +349,14 @@ class Recording(ClosesOnExit):
             rrb.TimeSeriesView(origin="/balance/margin", name="centre of mass and ZMP, mm "
                                "inside the support"), column_shares=[1.0, 2.0]) \
             if self.has_balance else None
-        parts = [x for x in (top, balance, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
+        pose = rrb.Grid(*[rrb.TimeSeriesView(
+            origin=f"/pose_error/{seg}", name=pose_panel(seg),
+            plot_legend=rrb.PlotLegend(visible=False))
+            for seg in self.segments], grid_columns=4, name="pose error per arm segment, "
+            "deg: white the IK, red the exported angles") if self.segments else None
+        parts = [x for x in (top, balance, pose, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
                                    if series else None) if x is not None]
-        shares = {id(top): 3.0, id(balance): 1.5}
+        shares = {id(top): 3.0, id(balance): 1.5, id(pose): 1.5}
         body = rrb.Vertical(*parts, row_shares=[shares.get(id(x), 4.0) for x in parts]) \
             if len(parts) > 1 else parts[0]
         timeline, fps = self.panel
@@ -332,7 +369,10 @@ class Recording(ClosesOnExit):
         if self.stages:
             self.report("colours", "joint panels, one colour per stage:\n" + "\n".join(
                 f"  {stage:10s} rgb{STAGE_COLOURS.get(stage, (255, 255, 255))}"
-                for stage in self.stages) + f"\n  {'limits':10s} rgb{LIMIT_COLOUR}, dots")
+                for stage in self.stages) + f"\n  {'limits':10s} rgb{LIMIT_COLOUR}, dots"
+                + ("\npose error panels (robot segment against the person's, deg): the IK "
+                   f"rgb{STAGE_COLOURS['ik']}, the exported angles "
+                   f"rgb{STAGE_COLOURS['retimed']}" if self.segments else ""))
         self.rec.send_blueprint(self.layout or self.blueprint(), make_active=True,
                                 make_default=True)
         self.rec.flush()
@@ -351,6 +391,14 @@ class Recording(ClosesOnExit):
         self.rec.disconnect()
         if self.tmp and self.tmp.exists():
             self.tmp.unlink()
+
+
+def pose_panel(segment: str) -> str:
+    """A pose-error panel's title, short enough for a quarter of the view:
+    ``left_upper_arm`` -> ``L upper arm, deg``."""
+    side, _, rest = segment.partition("_")
+    side = {"left": "L", "right": "R"}.get(side, side)
+    return f"{side} {rest.replace('_', ' ')}, deg"
 
 
 def _edges(markerset, names) -> list[tuple[int, int]]:

@@ -188,13 +188,17 @@ from mocaptk.viz.headless import screenshot, unavailable  # noqa: E402
 
 @pytest.mark.skipif(unavailable() is not None, reason=str(unavailable()))
 def test_headless_viewer_renders_the_blueprint(wave_run, tmp_path):
+    from mocaptk.viz.rerun_log import pose_panel
+
     _, result, path = wave_run
     shot = tmp_path / "shot.png"
     state = screenshot(path, shot, size=(1280, 720), at=500, settle=5.0)["state"]
     assert shot.exists() and shot.stat().st_size > 50_000
     kinds = {(v.view_class, v.name) for v in state.views}
     assert ("3D", "markers") in kinds and ("3D", "robot") in kinds
-    assert {n for c, n in kinds if c == "TimeSeries"} == set(result.ik.joint_names)
+    pose = {pose_panel(seg) for seg in result.pose_errors}
+    assert "L upper arm, deg" in pose
+    assert {n for c, n in kinds if c == "TimeSeries"} == set(result.ik.joint_names) | pose
     problems = [r for v in state.views for r in v.reports]
     assert problems == [], problems  # no visualiser errors or warnings in any view
 
@@ -272,3 +276,21 @@ def test_every_fill_method_has_a_colour():
 
     assert {c for c in FILL_CODES.values() if c} <= set(METHOD_COLOURS)
     assert len(set(METHOD_COLOURS.values())) == len(METHOD_COLOURS)
+
+
+def test_pose_error_per_segment_is_logged_as_the_report_measured_it(wave_run):
+    """The per-frame pose error behind the fidelity report is in the recording, on the
+    capture clock, and its median is the report's."""
+    _, result, path = wave_run
+    rows, static = chunks(path)
+    segs = result.fidelity["segments"]
+    assert set(result.pose_errors) == set(segs) and len(segs) == 6  # 3 per arm
+    for name, e in result.pose_errors.items():
+        for kind, key in (("ik", "ik"), ("final", "final")):
+            ent = f"/pose_error/{name}/{kind}"
+            logged = np.array([v[0] for v in column(rows[ent], "Scalars:scalars")])
+            np.testing.assert_allclose(logged, e[key])
+            assert np.median(logged) == pytest.approx(segs[name][key]["median_deg"])
+            assert ent in static  # its line style
+        t = column(rows[f"/pose_error/{name}/final"], "time")
+        assert len(t) == len(e["time"])
