@@ -107,6 +107,22 @@ def arm_chain(robot, side: str, *, limits=None) -> ArmChain:
     return dataclasses.replace(chain, lower=lim.lower.copy(), upper_limit=lim.upper.copy())
 
 
+def shoulder_centre(robot, side: str) -> np.ndarray:
+    """The ``side`` arm's shoulder centre at the neutral pose, root axes [m]: the point
+    nearest the axes of its first two joints (``retarget.toml``'s ``[arms]``)."""
+    import pinocchio as pin
+
+    from .model import joint_axis
+
+    joints = robot.retarget["arms"][side]["joints"][:2]
+    m = robot.pin_model
+    d = m.createData()
+    pin.forwardKinematics(m, d, pin.neutral(m))
+    ids = [m.getJointId(j) for j in joints]
+    return _meet(np.array([d.oMi[i].translation for i in ids]),
+                 np.array([joint_axis(m, d, i) for i in ids]))
+
+
 def _arm_chain(robot, side: str) -> ArmChain:
     import pinocchio as pin
 

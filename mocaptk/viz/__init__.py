@@ -24,6 +24,7 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
         lim = limits or result.limits or robot.limits()
         rec.limits(lim, result.ik.joint_names, result.ik.time)
         rec.robot(robot, result.final)
+        rec.place(result.rebuilt if result.rebuilt is not None else raw, robot)
         if "support_left" in result.final.flags:
             rec.balance(result.final, robot)
         rec.pose_errors(getattr(result, "pose_errors", {}) or {})

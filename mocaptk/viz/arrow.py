@@ -76,14 +76,15 @@ def static_columns(items: dict) -> tuple[list, list]:
 
 
 def transform_columns(rr, idx, poses: dict) -> tuple[list, list]:
-    """Per entity, rows of (translation (n, 3), quaternion xyzw (n, 4)) as
-    ``Transform3D`` columns with the time columns ``idx``: (fields, arrays)."""
+    """Per entity, rows of (translation (n, 3), quaternion xyzw (n, 4)[, scale (n, 3)])
+    as ``Transform3D`` columns with the time columns ``idx``: (fields, arrays)."""
     descr = {b.component_descriptor().component: b.component_descriptor()
              for b in rr.Transform3D(translation=[0, 0, 0], quaternion=rr.Quaternion(
-                 xyzw=[0, 0, 0, 1])).as_component_batches()}
+                 xyzw=[0, 0, 0, 1]), scale=[1, 1, 1]).as_component_batches()}
     fields, arrays = index_columns(idx)
-    for ent, (t, quat) in poses.items():
-        for name, v in (("Transform3D:translation", t), ("Transform3D:quaternion", quat)):
+    for ent, pose in poses.items():
+        names = ("Transform3D:translation", "Transform3D:quaternion", "Transform3D:scale")
+        for name, v in zip(names, pose):
             values = vectors(v)
             fields.append(data_field(ent, descr[name], values.type))
             arrays.append(values)

@@ -13,6 +13,8 @@ Entity tree (stable; tests and the default blueprint rely on it):
 ``/joints/limits/<joint>``     the joint's lower and upper limit (two series)
 ``/pose_error/<segment>/...``  per arm segment, the angle [deg] between robot (FK) and
                                person: ``ik`` and ``final`` (the exported angles)
+``/robot``                     where the robot stands beside the person (:mod:`.scene`), per
+                               pose: rotation, translation and scale
 ``/robot/<joint>/<child>/...`` the robot as a tree of link frames: each joint entity holds
                                its transform from the parent joint (model placement times
                                the joint's motion), a point, and a segment to each child;
@@ -109,6 +111,8 @@ class Recording(ClosesOnExit):
         self.has_markers = False
         self.has_balance = False
         self.segments: list[str] = []
+        self.scene = None
+        self._robot_capture = None
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
@@ -251,6 +255,8 @@ class Recording(ClosesOnExit):
         capture, played, driven, Q = poses(traj, links)
         if len(capture) == 0:
             return
+        self._robot_capture = capture if self._robot_capture is None else np.r_[
+            self._robot_capture, capture]
         if first:
             self._static_each(link_styling(rr, links, {link.name for _, link in driven}))
             self._links = links
@@ -264,6 +270,26 @@ class Recording(ClosesOnExit):
         if len(arrays[0]):
             send(self.rec, fields, arrays)
         self.has_robot = True
+
+    def place(self, markers, robot) -> None:
+        """Stand the robot beside the person (:func:`.scene.placement`): the transform of
+        ``/robot`` at each of the robot's poses, so that one 3D view shows both at a
+        comparable size, facing the same way. Nothing when the recording has no
+        shoulders to place it by (or no robot was logged)."""
+        import pinocchio as pin
+
+        from .scene import placement
+
+        where = placement(markers, robot, self._robot_capture)
+        if where is None:
+            return
+        q = np.array([pin.Quaternion(R).coeffs() for R in where.rotation])  # xyzw
+        scale = np.full((len(where.time), 3), where.scale)
+        fields, arrays = transform_columns(
+            self.rr, self._capture_index(where.time), {"/robot": (where.translation, q,
+                                                                  scale)})
+        send(self.rec, fields, arrays)
+        self.scene = where
 
     # ------------------------------------------------------------ balance
     def balance(self, traj: JointTrajectory, robot) -> None:
@@ -330,7 +356,13 @@ class Recording(ClosesOnExit):
 
         spatial = [rrb.Spatial3DView(origin="/", contents=["/markers/**", "/skeleton/**"],
                                      name="markers")] if self.has_markers else []
-        if self.has_robot:
+        if self.has_markers and self.has_robot and self.scene is not None:
+            spatial = [rrb.Spatial3DView(
+                origin="/", contents=["/markers/**", "/skeleton/**", "/robot/**"],
+                name="person and robot", eye_controls=rrb.EyeControls3D(
+                    position=self.scene.eye, look_target=self.scene.target,
+                    eye_up=self.scene.up))]
+        elif self.has_robot:
             eye, target = self.robot_eye
             spatial.append(rrb.Spatial3DView(origin="/robot", name="robot",
                                              eye_controls=rrb.EyeControls3D(
@@ -356,7 +388,8 @@ class Recording(ClosesOnExit):
             "deg: white the IK, red the exported angles") if self.segments else None
         parts = [x for x in (top, balance, pose, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
                                    if series else None) if x is not None]
-        shares = {id(top): 3.0, id(balance): 1.5, id(pose): 1.5}
+        shares = {id(top): 5.0 if self.scene is not None else 3.0, id(balance): 1.5,
+                  id(pose): 1.5}
         body = rrb.Vertical(*parts, row_shares=[shares.get(id(x), 4.0) for x in parts]) \
             if len(parts) > 1 else parts[0]
         timeline, fps = self.panel

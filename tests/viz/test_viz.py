@@ -195,7 +195,7 @@ def test_headless_viewer_renders_the_blueprint(wave_run, tmp_path):
     state = screenshot(path, shot, size=(1280, 720), at=500, settle=5.0)["state"]
     assert shot.exists() and shot.stat().st_size > 50_000
     kinds = {(v.view_class, v.name) for v in state.views}
-    assert ("3D", "markers") in kinds and ("3D", "robot") in kinds
+    assert ("3D", "person and robot") in kinds  # one scene: the robot beside the person
     pose = {pose_panel(seg) for seg in result.pose_errors}
     assert "L upper arm, deg" in pose
     assert {n for c, n in kinds if c == "TimeSeries"} == set(result.ik.joint_names) | pose
@@ -294,3 +294,42 @@ def test_pose_error_per_segment_is_logged_as_the_report_measured_it(wave_run):
             assert ent in static  # its line style
         t = column(rows[f"/pose_error/{name}/final"], "time")
         assert len(t) == len(e["time"])
+
+
+def test_the_robot_stands_beside_the_person_facing_the_same_way(wave_run):
+    """The logged /robot transform, composed with the model's shoulder centres, puts the
+    robot's shoulders level with the person's, as wide apart as theirs at the start, to
+    their right, its left shoulder on their left, at every logged instant."""
+    from scipy.spatial.transform import Rotation
+
+    from mocaptk.robot.arm_chain import shoulder_centre
+    from mocaptk.viz.scene import SIDE_STEP
+
+    raw, _, path = wave_run
+    rows, _ = chunks(path)
+    icub = load_robot("icub")
+    when = column(rows["/robot"], "time")
+    when = np.array([w.total_seconds() if hasattr(w, "total_seconds") else w / 1e9
+                     for w in when])
+    tr = np.array(column(rows["/robot"], "Transform3D:translation"))[:, 0]
+    q = np.array(column(rows["/robot"], "Transform3D:quaternion"))[:, 0]
+    sc = np.array(column(rows["/robot"], "Transform3D:scale"))[:, 0, 0]
+    assert len(when) > 100 and np.ptp(sc) == 0
+    sh = {s: shoulder_centre(icub, s) for s in ("left", "right")}
+    L, R = raw.marker("LSHO"), raw.marker("RSHO")
+    ok = np.isfinite(L).all(1) & np.isfinite(R).all(1)
+    width0 = np.linalg.norm(np.median(L[ok][:50], 0) - np.median(R[ok][:50], 0))
+    for k in (0, len(when) // 2, len(when) - 1):
+        rot = Rotation.from_quat(q[k]).as_matrix()
+        placed = {s: sc[k] * rot @ sh[s] + tr[k] for s in sh}
+        person = {s: np.array([np.interp(when[k], raw.time[ok], X[ok, i]) for i in range(3)])
+                  for s, X in (("left", L), ("right", R))}
+        across = person["left"] - person["right"]
+        left = across - across[2] * np.array([0, 0, 1.0])
+        left /= np.linalg.norm(left)
+        robot_across = placed["left"] - placed["right"]
+        assert np.linalg.norm(robot_across) == pytest.approx(width0, rel=1e-3)
+        assert robot_across @ left > 0.99 * np.linalg.norm(robot_across)  # same facing
+        mid_p = 0.5 * (person["left"] + person["right"])
+        mid_r = 0.5 * (placed["left"] + placed["right"])
+        np.testing.assert_allclose(mid_r, mid_p - SIDE_STEP * width0 * left, atol=2e-3)

@@ -1,0 +1,97 @@
+"""One scene to compare the person and the robot: where the robot stands beside them.
+
+The robot stands next to the person and follows them: at each instant turned to face the
+way they face, its shoulders level with theirs and :data:`SIDE_STEP` shoulder widths to
+their right, scaled so that its shoulders are as wide apart as theirs at their starting
+pose (the median of the first half second, as the IK's template). Its facing comes from the same
+human-to-robot axes the IK uses (``retarget.toml``'s ``[thorax]`` or ``[body]``), so a
+pose that matches reads the same on both.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+#: How far to the person's right the robot stands, in the person's shoulder widths.
+SIDE_STEP = 2.5
+#: Labels of the left and right shoulders in the marker sets mocaptk knows.
+SHOULDERS = (("LSHO", "RSHO"), ("left_shoulder", "right_shoulder"))
+
+
+class Placement(NamedTuple):
+    """The robot's root in the scene at instants ``time``:
+    ``x_scene = scale * rotation[k] @ x_robot + translation[k]``; and a camera in front."""
+
+    time: np.ndarray  # (n,) capture instants [s]
+    rotation: np.ndarray  # (n, 3, 3)
+    translation: np.ndarray  # (n, 3)
+    scale: float
+    eye: list
+    target: list
+    up: list
+
+
+def placement(markers, robot, times) -> Placement | None:
+    """Where to draw ``robot`` beside the person of ``markers`` at the capture instants
+    ``times`` [s]: it follows them (their shoulders at each instant, linearly
+    interpolated over missing frames), at the scale of their starting pose. None when the
+    recording has no shoulders to stand beside (or the robot no arms to measure)."""
+    from ..ik.frames import initial_pose
+    from ..robot.arm_chain import axes_matrix, shoulder_centre
+
+    if markers is None or markers.space not in ("lab", "world") or not len(times):
+        return None
+    pair = next((p for p in SHOULDERS if all(s in markers.labels for s in p)), None)
+    arms = robot.retarget.get("arms", {})
+    if pair is None or not all(side in arms for side in ("left", "right")):
+        return None
+    L, Rs = markers.marker(pair[0]), markers.marker(pair[1])
+    try:
+        width = float(np.linalg.norm(initial_pose(L, markers.rate)
+                                     - initial_pose(Rs, markers.rate)))
+    except Exception:  # noqa: BLE001 - no frame has them: no scene, not an error
+        return None
+    ok = np.isfinite(L).all(1) & np.isfinite(Rs).all(1)
+    if width < 1e-6 or ok.sum() < 2:
+        return None
+    times = np.asarray(times, dtype=float)
+    at = lambda x: np.stack([np.interp(times, markers.time[ok], x[ok, k])  # noqa: E731
+                             for k in range(3)], axis=1)
+    left_sh, right_sh = at(L), at(Rs)
+    up = np.array([0.0, 0.0, 1.0]) if markers.space == "lab" else np.array([0.0, -1.0, 0.0])
+    across = left_sh - right_sh
+    left = across - (across @ up)[:, None] * up
+    norm = np.linalg.norm(left, axis=1, keepdims=True)
+    if not (norm > 1e-6).all():
+        return None
+    left /= norm
+    forward = np.cross(left, up)
+    ups = np.broadcast_to(up, left.shape)
+    if "thorax" in robot.retarget:  # x left, y back, z up (the IK's thorax frame)
+        human = np.stack([left, -forward, ups], axis=-1)
+        M = axes_matrix(robot.retarget["thorax"].get("axes", {}), "[thorax] axes")
+    else:  # x forward, y left, z up (the body frame of NAO and Pepper)
+        human = np.stack([forward, left, ups], axis=-1)
+        M = axes_matrix(robot.retarget.get("body", {}).get("axes", {"x": "+x", "y": "+y",
+                                                                     "z": "+z"}),
+                        "[body] axes")
+    R = human @ M.T  # scene from robot: robot axes -> human axes -> scene
+    sh = {side: shoulder_centre(robot, side) for side in ("left", "right")}
+    robot_width = float(np.linalg.norm(sh["left"] - sh["right"]))
+    if robot_width < 1e-6:
+        return None
+    scale = width / robot_width
+    mid_h = 0.5 * (left_sh + right_sh)
+    stand = mid_h - SIDE_STEP * width * left  # the robot's mid-shoulder in the scene
+    t = stand - scale * R @ (0.5 * (sh["left"] + sh["right"]))
+    # One camera for the whole take: in front of where both are on average, back far
+    # enough for the two of them and some of the ground they cover.
+    centre = 0.5 * (mid_h + stand).mean(axis=0) - 0.8 * width * up
+    travel = float(np.ptp(np.vstack([mid_h, stand]), axis=0).max())
+    span = (SIDE_STEP + 2.0) * width + 0.4 * travel
+    ahead = forward.mean(axis=0)
+    ahead = ahead / max(float(np.linalg.norm(ahead)), 1e-9)
+    eye = centre + 1.3 * span * ahead + 0.3 * span * up
+    return Placement(times, R, t, scale, eye.tolist(), centre.tolist(), up.tolist())
