@@ -276,14 +276,14 @@ class Recording(ClosesOnExit):
         ``/robot`` at each of the robot's poses, so that one 3D view shows both at a
         comparable size, facing the same way. Nothing when the recording has no
         shoulders to place it by (or no robot was logged)."""
-        import pinocchio as pin
+        from scipy.spatial.transform import Rotation
 
         from .scene import placement
 
         where = placement(markers, robot, self._robot_capture)
         if where is None:
             return
-        q = np.array([pin.Quaternion(R).coeffs() for R in where.rotation])  # xyzw
+        q = Rotation.from_matrix(where.rotation).as_quat()  # xyzw
         scale = np.full((len(where.time), 3), where.scale)
         fields, arrays = transform_columns(
             self.rr, self._capture_index(where.time), {"/robot": (where.translation, q,
