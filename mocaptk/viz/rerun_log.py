@@ -40,6 +40,7 @@ from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .arrow import point_columns, scalar_columns, send, static_columns, transform_columns
 from .robot_view import ROBOT_RATE, eye, link_styling, poses, robot_links
+from .robot_view import size as robot_size
 
 STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
 LIMIT_COLOUR, LIMIT_DOTS = (120, 120, 120), 120  # the limits: grey dots along the span
@@ -258,7 +259,8 @@ class Recording(ClosesOnExit):
         self._robot_capture = capture if self._robot_capture is None else np.r_[
             self._robot_capture, capture]
         if first:
-            self._static_each(link_styling(rr, links, {link.name for _, link in driven}))
+            self._static_each(link_styling(rr, links, {link.name for _, link in driven},
+                                           robot_size(robot.pin_model)))
             self._links = links
             self.robot_eye = eye(robot.pin_model)
         if self.rate is None:

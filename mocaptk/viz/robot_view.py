@@ -12,6 +12,7 @@ import numpy as np
 ROBOT_RATE = 30.0  # [Hz] robot poses per second of capture (the viewer needs no more)
 ROBOT_JOINT_COLOUR = (230, 230, 230)
 ROBOT_LINK_COLOUR = (255, 160, 40)
+LINK_RADIUS = 0.025  # a link's capsule radius, in the robot's size (its joints' extent)
 
 
 class Link(NamedTuple):
@@ -72,6 +73,25 @@ def eye(model) -> tuple[list, list]:
     return (centre + size * np.array([1.6, 0.9, 0.5])).tolist(), centre.tolist()
 
 
+def size(model) -> float:
+    """The robot's size [m]: the largest extent of its joints at the neutral pose."""
+    import pinocchio as pin
+
+    d = model.createData()
+    pin.forwardKinematics(model, d, pin.neutral(model))
+    pts = np.array([M.translation for M in d.oMi.tolist()])
+    return max(float(np.ptp(pts, axis=0).max()), 0.1)
+
+
+def _z_to(v: np.ndarray) -> list:
+    """The xyzw quaternion of the shortest rotation taking +z onto the unit vector ``v``."""
+    x, y, z = v
+    if z < -1 + 1e-9:  # straight down: half a turn about x
+        return [1.0, 0.0, 0.0, 0.0]
+    q = np.array([-y, x, 0.0, 1.0 + z])  # (z cross v, 1 + z . v), normalised
+    return (q / np.linalg.norm(q)).tolist()
+
+
 def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton product of xyzw quaternions (broadcast)."""
     ax, ay, az, aw = np.moveaxis(np.broadcast_to(a, np.broadcast_shapes(a.shape, b.shape)), -1, 0)
@@ -105,17 +125,24 @@ def poses(traj, links: dict):
     return capture[pose], None if played is None else played[pose], driven, Q[pose]
 
 
-def link_styling(rr, links: dict, moving: set) -> dict:
-    """Static archetypes per link entity: a point at the joint, a segment to each child,
-    and for a joint no trajectory drives, its neutral placement."""
+def link_styling(rr, links: dict, moving: set, size: float = 0.5) -> dict:
+    """Static archetypes per link entity: a sphere at the joint, a solid capsule to each
+    child (radius :data:`LINK_RADIUS` of the robot's ``size`` [m]), and for a joint no
+    trajectory drives, its neutral placement."""
     static = {}
+    radius = LINK_RADIUS * size
     for link in links.values():
-        static[link.path] = [rr.Points3D([[0.0, 0.0, 0.0]], labels=[link.name], radii=[0.012],
-                                         colors=[ROBOT_JOINT_COLOUR], show_labels=False)]
-        if link.children:
-            static[link.path].append(rr.LineStrips3D(
-                [[[0.0, 0.0, 0.0], c] for c in link.children], radii=[0.006],
-                colors=[ROBOT_LINK_COLOUR]))
+        static[link.path] = [rr.Points3D([[0.0, 0.0, 0.0]], labels=[link.name],
+                                         radii=[1.3 * radius], colors=[ROBOT_JOINT_COLOUR],
+                                         show_labels=False)]
+        bones = [c for c in link.children if np.linalg.norm(c) > 1e-3]
+        if bones:
+            lengths = [float(np.linalg.norm(c)) for c in bones]
+            static[link.path].append(rr.Capsules3D(
+                lengths=lengths, radii=[radius] * len(bones),
+                translations=[[0.0, 0.0, 0.0]] * len(bones),
+                quaternions=[_z_to(c / n) for c, n in zip(bones, lengths)],
+                colors=[ROBOT_LINK_COLOUR], fill_mode=rr.components.FillMode.Solid))
         if link.name not in moving:  # held at the model's neutral pose
             static[link.path].append(rr.Transform3D(translation=link.translation,
                                                     quaternion=link.quaternion))
