@@ -1,6 +1,10 @@
 #!/usr/bin/env python3
-"""Make sample_data/viewer.png: the Rerun viewer on a real recording (pycgm_Movement_trial retargeted to
-iCub), rendered by the headless viewer with the recording's own blueprint.
+"""Make the README's pictures of the Rerun viewer, rendered by the headless viewer with
+each recording's own blueprint, at a mid-motion frame:
+
+- ``sample_data/viewer.png``: pycgm_Movement_trial retargeted to iCub, frame 150;
+- ``sample_data/viewer_nao.png``: cmu_135_02 retargeted to NAO (balanced), frame 400;
+- ``sample_data/viewer_pepper.png``: the MediaPipe sample retargeted to Pepper, frame 150.
 
 Needs a Vulkan driver (Debian: ``apt-get install mesa-vulkan-drivers``). Run from the
 repository: ``.venv/bin/python sample_data/make_screenshot.py``.
@@ -22,24 +26,31 @@ from mocaptk.robot import load_robot  # noqa: E402
 from mocaptk.viz import log_retarget  # noqa: E402
 from mocaptk.viz.headless import screenshot, unavailable  # noqa: E402
 
-SOURCE = ROOT.parent / "shared" / "data" / "c3d" / "pycgm_Movement_trial.c3d"
+DATA = ROOT.parent / "shared" / "data"
+PICTURES = (
+    ("viewer.png", DATA / "c3d" / "pycgm_Movement_trial.c3d", "icub", 150, 12.0),
+    ("viewer_nao.png", DATA / "c3d" / "cmu_135_02.c3d", "nao", 400, 25.0),
+    ("viewer_pepper.png", ROOT / "sample_data" / "arm_head_exercise.mediapipe.json", "pepper",
+     150, 12.0),
+)
 
 
 def main() -> None:
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        raw = read_markers(SOURCE)
-    icub = load_robot("icub")
-    result = retarget(raw, icub)
-    out = ROOT / "sample_data" / "viewer.png"
     why = unavailable()
     if why:
         sys.exit(f"cannot render here: {why}")
-    with tempfile.TemporaryDirectory() as d:
-        rrd = log_retarget(result, icub, raw, path=Path(d) / "run.rrd")
-        state = screenshot(rrd, out, size=(1600, 900), at=150)["state"]
-    print(f"wrote {out}: {len(state.views)} views, "
-          f"{sum(len(v.reports) for v in state.views)} visualiser reports")
+    for name, source, robot_name, frame, settle in PICTURES:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            raw = read_markers(source)
+            robot = load_robot(robot_name)
+            result = retarget(raw, robot)
+        out = ROOT / "sample_data" / name
+        with tempfile.TemporaryDirectory() as d:
+            rrd = log_retarget(result, robot, raw, path=Path(d) / "run.rrd")
+            state = screenshot(rrd, out, size=(1600, 900), at=frame, settle=settle)["state"]
+        print(f"wrote {out}: {len(state.views)} views, "
+              f"{sum(len(v.reports) for v in state.views)} visualiser reports")
 
 
 if __name__ == "__main__":

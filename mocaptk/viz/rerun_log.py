@@ -390,7 +390,7 @@ class Recording(ClosesOnExit):
             "deg: white the IK, red the exported angles") if self.segments else None
         parts = [x for x in (top, balance, pose, rrb.Grid(*series, grid_columns=GRID_COLUMNS)
                                    if series else None) if x is not None]
-        shares = {id(top): 5.0 if self.scene is not None else 3.0, id(balance): 1.5,
+        shares = {id(top): 6.0 if self.scene is not None else 3.0, id(balance): 1.5,
                   id(pose): 1.5}
         body = rrb.Vertical(*parts, row_shares=[shares.get(id(x), 4.0) for x in parts]) \
             if len(parts) > 1 else parts[0]

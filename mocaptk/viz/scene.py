@@ -90,8 +90,8 @@ def placement(markers, robot, times) -> Placement | None:
     # enough for the two of them and some of the ground they cover.
     centre = 0.5 * (mid_h + stand).mean(axis=0) - 0.8 * width * up
     travel = float(np.ptp(np.vstack([mid_h, stand]), axis=0).max())
-    span = (SIDE_STEP + 2.0) * width + 0.4 * travel
+    span = (SIDE_STEP + 2.0) * width + 0.2 * travel
     ahead = forward.mean(axis=0)
     ahead = ahead / max(float(np.linalg.norm(ahead)), 1e-9)
-    eye = centre + 1.3 * span * ahead + 0.3 * span * up
+    eye = centre + 1.1 * span * ahead + 0.25 * span * up
     return Placement(times, R, t, scale, eye.tolist(), centre.tolist(), up.tolist())
