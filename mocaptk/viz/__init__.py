@@ -18,7 +18,7 @@ def log_retarget(result, robot, raw, *, path=None, spawn=False, markerset="auto"
     with Recording(path, spawn=spawn) as rec:
         if raw.space in ("lab", "world"):
             ms = _markerset(raw, markerset, resolve_markerset)
-            rec.markers(raw, result.rebuilt, ms)
+            rec.markers(raw, result.rebuilt, ms, robot=robot)
         for stage, traj in result.stages.items():
             rec.joints_stage(traj, stage)
         lim = limits or result.limits or robot.limits()

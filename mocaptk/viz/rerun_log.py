@@ -7,6 +7,7 @@ Entity tree (stable; tests and the default blueprint rely on it):
 ``/markers/raw``               measured samples only (missing ones left out frame by frame)
 ``/markers/rebuilt``           filled samples only, coloured by the method that filled them
 ``/skeleton``                  every marker of the cleaned set, with the marker set's edges
+``/drive``                     the markers and edges of the segments that drive the robot
 ``/joints/<stage>/<joint>``    joint angles [rad] of a stage: ``ik``, ``smoothed``,
                                ``scaled``, ``saturated``, ``filtered``, ``retimed``
                                (those that ran)
@@ -53,6 +54,13 @@ METHOD_COLOURS = {1: (255, 210, 0), 2: (0, 200, 255), 3: (255, 90, 200), 4: (160
                   5: (120, 255, 120), 6: (255, 130, 40), 7: (255, 255, 255),
                   8: (0, 255, 190), 9: (255, 70, 70)}
 RAW_COLOUR = (200, 200, 200)
+DRIVE_COLOUR = (60, 200, 255)  # the segments that drive the robot, on both
+#: Marker labels (parts, case-insensitive) of the segments that drive a robot's arms and
+#: legs: Plug-in Gait, CMU/HDM05 and MediaPipe names.
+DRIVING = {"arms": ("SHO", "ELB", "WRA", "WRB", "FIN", "UPA", "FRM", "shoulder", "elbow",
+                    "wrist", "index", "pinky", "thumb"),
+           "legs": ("ASI", "FWT", "THI", "KNE", "TIB", "SHN", "ANK", "HEE", "TOE", "MT5",
+                    "hip", "knee", "ankle", "heel", "foot_index")}
 
 
 def viewer_executable() -> str:
@@ -114,6 +122,7 @@ class Recording(ClosesOnExit):
         self.segments: list[str] = []
         self.scene = None
         self._robot_capture = None
+        self.has_drive = False
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
@@ -130,18 +139,26 @@ class Recording(ClosesOnExit):
         return [rr.TimeColumn("frame", sequence=frames), rr.TimeColumn("time", duration=time),
                 *extra]
 
-    def markers(self, raw: Markers, rebuilt: Markers | None = None, markerset=None) -> None:
-        """Raw (measured only), rebuilt (filled only, by method) and the skeleton."""
+    def markers(self, raw: Markers, rebuilt: Markers | None = None, markerset=None,
+                robot=None) -> None:
+        """Raw (measured only), rebuilt (filled only, by method) and the skeleton; with
+        ``robot``, the segments that drive it under ``/drive`` (:meth:`drivers`), whose
+        edges the skeleton then leaves to it."""
         rr = self.rr
         self.rate, self.t0 = raw.rate, float(raw.time[0])
         self.has_markers = True
         idx = self._capture_index(raw.time, raw.rate)
         names = list(raw.labels)
         edges = _edges(markerset, names)
+        cols = _driving(names, robot) if robot is not None else []
+        drive = set(cols)
+        # The skeleton (and the markers, whose keypoints draw it too) keep the other
+        # edges: the driving ones are drawn once, in their own colour.
         ctx = rr.AnnotationContext([rr.ClassDescription(
             info=rr.AnnotationInfo(id=0, label="marker"),
             keypoint_annotations=[rr.AnnotationInfo(id=i, label=s) for i, s in enumerate(names)],
-            keypoint_connections=edges)])
+            keypoint_connections=[(a, b) for a, b in edges
+                                  if not (a in drive and b in drive)])])
         self.rec.log("/skeleton", ctx, static=True)
         self.rec.log("/markers", ctx, static=True)
         raw_keep = ~raw.missing
@@ -164,6 +181,26 @@ class Recording(ClosesOnExit):
                                                   "colors": colours, "radii": 0.012}
         points["/skeleton"] = {"pos": full.positions, "keep": full_keep, "class_ids": True}
         self._points(idx, points)
+        if cols:
+            self.drivers(idx, names, edges, cols, full.positions, full_keep)
+
+    def drivers(self, idx, names, edges, cols, pos, keep) -> None:
+        """The person's segments that drive the robot (markers ``cols`` and the
+        ``edges`` between them), drawn in :data:`DRIVE_COLOUR` under ``/drive``; the
+        robot's driven links get the same colour (:meth:`robot`)."""
+        rr = self.rr
+        sub = {c: k for k, c in enumerate(cols)}
+        links = [(sub[a], sub[b]) for a, b in edges if a in sub and b in sub]
+        self.rec.log("/drive", rr.AnnotationContext([rr.ClassDescription(
+            info=rr.AnnotationInfo(id=0, label="drives the robot", color=DRIVE_COLOUR),
+            keypoint_annotations=[rr.AnnotationInfo(id=k, label=names[c])
+                                  for k, c in enumerate(cols)],
+            keypoint_connections=links)]), static=True)
+        self.rec.log("/drive", rr.Points3D.from_fields(colors=[DRIVE_COLOUR], radii=[0.011],
+                                                       show_labels=False), static=True)
+        self._points(idx, {"/drive": {"pos": pos[:, cols], "keep": keep[:, cols],
+                                      "class_ids": True}})
+        self.has_drive = True
 
     def _points(self, idx, points: dict) -> None:
         """Points3D rows of several entities in one Arrow batch (:func:`.arrow.point_columns`)."""
@@ -259,8 +296,12 @@ class Recording(ClosesOnExit):
         self._robot_capture = capture if self._robot_capture is None else np.r_[
             self._robot_capture, capture]
         if first:
+            parts = ("arms", "legs") if robot.retarget.get("legs") else ("arms",)
+            drive = {j for part in parts for spec in robot.retarget.get(part, {}).values()
+                     for j in spec.get("joints", ())}
             self._static_each(link_styling(rr, links, {link.name for _, link in driven},
-                                           robot_size(robot.pin_model)))
+                                           robot_size(robot.pin_model), drive=drive,
+                                           drive_colour=DRIVE_COLOUR))
             self._links = links
             self.robot_eye = eye(robot.pin_model)
         if self.rate is None:
@@ -360,7 +401,8 @@ class Recording(ClosesOnExit):
                                      name="markers")] if self.has_markers else []
         if self.has_markers and self.has_robot and self.scene is not None:
             spatial = [rrb.Spatial3DView(
-                origin="/", contents=["/markers/**", "/skeleton/**", "/robot/**"],
+                origin="/", contents=["/markers/**", "/skeleton/**", "/drive/**",
+                                      "/robot/**"],
                 name="person and robot", eye_controls=rrb.EyeControls3D(
                     position=self.scene.eye, look_target=self.scene.target,
                     eye_up=self.scene.up))]
@@ -426,6 +468,14 @@ class Recording(ClosesOnExit):
         self.rec.disconnect()
         if self.tmp and self.tmp.exists():
             self.tmp.unlink()
+
+
+def _driving(names, robot) -> list[int]:
+    """Columns of the markers on the segments that drive ``robot``: its arms, and its
+    legs when ``retarget.toml`` maps any (:data:`DRIVING`)."""
+    parts = ("arms", "legs") if robot.retarget.get("legs") else ("arms",)
+    keys = [k.upper() for part in parts for k in DRIVING[part]]
+    return [i for i, s in enumerate(names) if any(k in s.upper() for k in keys)]
 
 
 def pose_panel(segment: str) -> str:

@@ -125,9 +125,11 @@ def poses(traj, links: dict):
     return capture[pose], None if played is None else played[pose], driven, Q[pose]
 
 
-def link_styling(rr, links: dict, moving: set, size: float = 0.5) -> dict:
+def link_styling(rr, links: dict, moving: set, size: float = 0.5, *, drive=(),
+                 drive_colour=ROBOT_LINK_COLOUR) -> dict:
     """Static archetypes per link entity: a sphere at the joint, a solid capsule to each
-    child (radius :data:`LINK_RADIUS` of the robot's ``size`` [m]), and for a joint no
+    child (radius :data:`LINK_RADIUS` of the robot's ``size`` [m]; ``drive_colour`` for
+    the joints in ``drive``, the ones the person's segments drive), and for a joint no
     trajectory drives, its neutral placement."""
     static = {}
     radius = LINK_RADIUS * size
@@ -142,7 +144,8 @@ def link_styling(rr, links: dict, moving: set, size: float = 0.5) -> dict:
                 lengths=lengths, radii=[radius] * len(bones),
                 translations=[[0.0, 0.0, 0.0]] * len(bones),
                 quaternions=[_z_to(c / n) for c, n in zip(bones, lengths)],
-                colors=[ROBOT_LINK_COLOUR], fill_mode=rr.components.FillMode.Solid))
+                colors=[drive_colour if link.name in drive else ROBOT_LINK_COLOUR],
+                fill_mode=rr.components.FillMode.Solid))
         if link.name not in moving:  # held at the model's neutral pose
             static[link.path].append(rr.Transform3D(translation=link.translation,
                                                     quaternion=link.quaternion))

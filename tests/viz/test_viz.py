@@ -333,3 +333,30 @@ def test_the_robot_stands_beside_the_person_facing_the_same_way(wave_run):
         mid_p = 0.5 * (person["left"] + person["right"])
         mid_r = 0.5 * (placed["left"] + placed["right"])
         np.testing.assert_allclose(mid_r, mid_p - SIDE_STEP * width0 * left, atol=2e-3)
+
+
+def test_the_segments_that_drive_the_robot_are_highlighted_on_both(wave_run):
+    """/drive holds exactly the arm markers of the Plug-in Gait set, with the skeleton's
+    edges between them; the robot's arm links share its colour, the others do not."""
+    from mocaptk.viz.rerun_log import DRIVE_COLOUR
+
+    raw, _, path = wave_run
+    rows, static = chunks(path)
+    ids = column(rows["/drive"], "Points3D:keypoint_ids")
+    names = column(static["/drive"], "AnnotationContext:context")[0][0][0]["class_description"]
+    labels = [k["label"] for k in names["keypoint_annotations"]]
+    arm = {"LSHO", "LUPA", "LELB", "LFRM", "LWRA", "LWRB", "LFIN",
+           "RSHO", "RUPA", "RELB", "RFRM", "RWRA", "RWRB", "RFIN"}
+    assert set(labels) == arm
+    assert max(max(f) for f in ids if f) < len(labels)
+    links = {tuple(sorted((labels[c["keypoint0"]], labels[c["keypoint1"]])))
+             for c in names["keypoint_connections"]}
+    assert ("LELB", "LWRA") in links or ("LELB", "LWRB") in links or ("LELB", "LFRM") in links
+    assert all(a in arm and b in arm for a, b in links)
+    rgba = (DRIVE_COLOUR[0] << 24) | (DRIVE_COLOUR[1] << 16) | (DRIVE_COLOUR[2] << 8) | 0xFF
+    colour = {e: column(b, "Capsules3D:colors") for e, b in static.items()
+              if e.startswith("/robot/") and column(b, "Capsules3D:colors")}
+    elbow = next(e for e in colour if e.endswith("/l_elbow"))
+    torso = [e for e in colour if e.split("/")[-1].startswith("torso")]
+    assert colour[elbow][0][0] == rgba
+    assert torso and all(colour[e][0][0] != rgba for e in torso)
