@@ -93,6 +93,20 @@ def main() -> None:
         print(f"  read  {1e3 * r:8.1f} ms   {n / r / 1e6:6.2f} M samples/s")
 
 
+def causal_time(markers, data) -> float:
+    """Seconds per frame of the causal filler over ``data`` (T, M, 3), compiled (or
+    loaded from the cache) before the clock starts."""
+    filler = CausalFiller(markers.labels, markers.rate)
+    filler.warm()
+
+    def run():
+        filler.reset()
+        for f in data:
+            filler.step(f)
+
+    return best(run) / len(data)
+
+
 def bench_rebuild() -> None:
     sys.path.insert(0, str(Path(__file__).parent))
     import rebuild_accuracy
@@ -110,37 +124,17 @@ def bench_rebuild() -> None:
         print(f"  {method:<7} {1e3 * t:8.0f} ms   {len(report.fills)} gaps   "
               f"filled {ok.sum() / hole.sum():6.1%}   RMSE {1e3 * np.sqrt(np.mean(err ** 2)):6.2f} mm")
     sample = read_markers(ROOT / "sample_data" / "wave_figure8.c3d")
-    M = sample.n_markers
     rng = np.random.default_rng(0)
-    frames = sample.positions.copy()
-    frames[rng.random(frames.shape[:2]) < 0.05] = np.nan
-    for what, data in (("the sample's own gaps", sample.positions),
-                       ("5 % missing at random", frames)):
-        filler = CausalFiller(sample.labels, sample.rate)
-        filler.warm()  # compiled, or loaded from the cache, before the clock starts
-
-        def run(filler=filler, data=data):
-            filler.reset()
-            for f in data:
-                filler.step(f)
-
-        per = best(run) / len(data)
-        print(f"  causal filler: {1e6 * per:6.1f} us per frame ({M} markers, {what}, "
-              f"plug-in gait clusters)")
     cmu = read_markers(ROOT.parent / "shared" / "data" / "c3d" / "cmu_135_02.c3d")
-    frames = cmu.positions.copy()
-    frames[rng.random(frames.shape[:2]) < 0.05] = np.nan
-    filler = CausalFiller(cmu.labels, cmu.rate)
-    filler.warm()
-
-    def run_cmu(filler=filler, data=frames):
-        filler.reset()
-        for f in data:
-            filler.step(f)
-
-    per = best(run_cmu) / len(frames)
-    print(f"  causal filler: {1e6 * per:6.1f} us per frame ({cmu.n_markers} markers of "
-          f"cmu_135_02, 5 % missing at random, cmu_41 clusters; goal 50 us)")
+    for m, what in ((sample, "the sample's own gaps"), (sample, "5 % missing at random"),
+                    (cmu, "5 % missing at random")):
+        data = m.positions.copy()
+        if what.startswith("5 %"):
+            data[rng.random(data.shape[:2]) < 0.05] = np.nan
+        per = causal_time(m, data)
+        where = "plug-in gait clusters" if m is sample else "cmu_135_02, cmu_41 clusters"
+        print(f"  causal filler: {1e6 * per:6.1f} us per frame ({m.n_markers} markers, "
+              f"{what}, {where}; goal 50 us for 40)")
     rebuild_accuracy.main(sys.argv[1:])
     import rebuild_limbs
     print()
