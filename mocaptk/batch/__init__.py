@@ -16,6 +16,7 @@ of a lost worker, ``retries`` more on failure); a trial whose input is bad is a
 from __future__ import annotations
 
 import argparse
+import functools
 import hashlib
 import json
 import os
@@ -59,11 +60,32 @@ def command_args(command: str, argv=(), **options) -> argparse.Namespace:
 
 def options_key(command: str, args: argparse.Namespace) -> str:
     """A hash of the command and every option that changes a trial's result (and of the
-    configuration files' contents)."""
+    configuration files' contents, and of the code that computes it: a ``--resume`` after
+    an upgrade redoes the trials rather than mixing two versions' results)."""
     d = {k: v for k, v in sorted(vars(args).items()) if k not in IGNORED}
     for f in d.get("config") or []:
         d[f"config:{f}"] = Path(f).read_text() if Path(f).exists() else ""
+    d["code"] = code_version()
     return hashlib.sha256(json.dumps([command, d], default=str).encode()).hexdigest()[:16]
+
+
+@functools.lru_cache(maxsize=1)
+def code_version() -> str:
+    """A hash of mocaptk's sources and its ``formats/`` and ``robots/`` definitions."""
+    from ..resources import data_dir
+
+    h = hashlib.sha256()
+    root = Path(__file__).resolve().parents[1]
+    files = sorted(root.rglob("*.py"))
+    for name in ("formats", "robots"):
+        try:
+            files += sorted(p for p in data_dir(name).rglob("*") if p.is_file())
+        except MocaptkError:
+            pass
+    for p in files:
+        h.update(p.name.encode())
+        h.update(p.read_bytes())
+    return h.hexdigest()[:16]
 
 
 # Dask's defaults that cost a CPU-bound trial time (measured: a retarget took 102 ms in a

@@ -152,7 +152,7 @@ def test_killing_a_worker_mid_batch_loses_no_trial(tmp_path, cluster):
         assert len(part) == row.frames * 14 and np.isfinite(part["position"]).all()
 
 
-def test_resume_redoes_only_the_unfinished_trials(tmp_path):
+def test_resume_redoes_only_the_unfinished_trials(tmp_path, monkeypatch):
     root, _ = _inputs(tmp_path, copies=1)
     out = tmp_path / "out"
     first = batch.run("ik", [root], out, workers=0, progress=False, robot="icub")
@@ -171,6 +171,13 @@ def test_resume_redoes_only_the_unfinished_trials(tmp_path):
             assert a.loc[t, "seconds"] == f.loc[t, "seconds"]  # kept as it was
     assert list(a.loc[gone, "status"]) == ["ok", "ok"]
     assert (a["status"] == "skipped").sum() == (f["status"] == "ok").sum() - 2
+    # another version of mocaptk is another result too: nothing is skipped
+    with monkeypatch.context() as mp:
+        mp.setattr(batch, "code_version", lambda: "an upgrade")
+        upgraded = batch.run("ik", [root], out, workers=0, progress=False, robot="icub",
+                             resume=True)
+    assert not (upgraded["status"] == "skipped").any()
+    a = upgraded.set_index("trial")
     # other options are another result: nothing is skipped
     third = batch.run("ik", [root], out, workers=0, progress=False, robot="icub",
                       resume=True, arm="left")
