@@ -12,7 +12,7 @@ trial, so a hidden stretch never took part in training its filler. An interpolat
 error is scaled by how far the motion departs from a straight line during the gap
 against during the stretch (on visible neighbours). Candidates more than
 :data:`PRUNE` times worse than the best are left out, the others are weighted by the
-inverse of their error variance, and the expected error is what those weights, learned
+inverse of their error variance (:func:`best_weights`), and the expected error is what those weights, learned
 on the other stretches, reach on each one.
 """
 
@@ -45,15 +45,6 @@ NEAR = 8
 #: Candidates whose cross-validated RMSE is more than this times the best one's are not
 #: weighed in.
 PRUNE = 2.0
-#: Shrinkages of the candidates' error covariance towards its diagonal tried per gap (0:
-#: none; 1: inverse-variance weights, as if their errors were independent); the one
-#: with the least leave-one-stretch-out error wins, a shrinkage below 1 only when that
-#: error is at most TRUST times the inverse-variance weights'. Only 1 by default: on
-#: noisy data the correlations learned on four stretches fit the noise (a noisy rigid
-#: head: 1.8 mm against 1.3), though on the smoothed CMU/HDM05 trials they pay (limb
-#: occlusions of 40 frames on hdm05: 9.5 mm against 13.9).
-SHRINKS = (1.0,)
-TRUST = 0.85
 #: The most measured frames on either side of a gap that any candidate uses.
 MAX_CONTEXT = 60
 #: The families whose cross-validated errors are scaled by the motion's departure from
@@ -357,37 +348,25 @@ class GapSolver:
         rms = np.sqrt(np.mean(errors ** 2, axis=0))
         keep = rms <= PRUNE * rms.min() + 1e-6
         errors = errors[:, keep]
-        # How far to trust the candidates' error correlations is chosen per gap, by the
-        # error each choice reaches on a stretch when learned on the others.
+        w_keep, mse = best_weights(errors)
         ids = np.unique(win)
-        if ids.size >= 2:
-            loo = {sh: self._loo(errors, win, ids, sh) for sh in SHRINKS}
-            # Trusting the correlations must pay clearly: inverse-variance weights
-            # average the noise of a few stretches out.
-            shrink = min(loo, key=lambda sh: loo[sh] / (1.0 if sh == 1.0 else TRUST))
-            rmse = loo[shrink]
-        else:
-            shrink = SHRINKS[-1]
-            rmse = float(np.sqrt(3 * best_weights(errors, shrink)[1]))
+        rmse = self._loo(errors, win, ids) if ids.size >= 2 else float(np.sqrt(3 * mse))
         w = np.zeros(len(names))
-        w[keep], _ = best_weights(errors, shrink)
+        w[keep] = w_keep
         return dict(zip(names, w)), max(rmse, np.sqrt(3) * self.noise(m))
 
     @staticmethod
-    def _loo(errors, win, ids, shrink) -> float:
+    def _loo(errors, win, ids) -> float:
         """The typical error (3D RMSE, m) of the weighted fill on a hidden stretch, the
-        weights learned on the others: the geometric mean over the stretches (a gap's
-        error is one draw; the pooled RMSE is dominated by the worst stretch)."""
+        weights learned on the others (all the stretches at once): the geometric mean
+        over the stretches (a gap's error is one draw; the pooled RMSE is dominated by
+        the worst stretch)."""
         onehot = win[None, :] == ids[:, None]  # (stretches, samples)
-        if shrink == 1.0:  # inverse-variance weights: all the stretches at once
-            sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
-            count = onehot.sum(axis=1)
-            var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
-            inv = 1.0 / np.maximum(var, 1e-300)
-            w = inv / inv.sum(axis=1, keepdims=True)
-        else:
-            w = np.stack([best_weights(errors[~onehot[j]], shrink)[0]
-                          for j in range(ids.size)])
+        sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
+        count = onehot.sum(axis=1)
+        var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
+        inv = 1.0 / np.maximum(var, 1e-300)
+        w = inv / inv.sum(axis=1, keepdims=True)
         mse = np.array([np.mean((errors[onehot[j]] @ w[j]) ** 2) for j in range(ids.size)])
         return float(np.exp(np.mean(0.5 * np.log(3 * mse + 1e-30))))
 
@@ -455,7 +434,6 @@ class GapSolver:
         out[WINDOW] = np.repeat(np.arange(count), 3 * n)
         return out
 
-
     def _proxies(self, m, starts, n, count: int = 3) -> list[int]:
         """The first ``count`` markers (by distance stability to ``m``) measured
         throughout every one of the stretches of ``n`` frames at ``starts``."""
@@ -501,13 +479,13 @@ def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarra
     if backup is not None:
         w = np.array([max(backup.get(k, 0.0), 1e-6) for k in names])
     wf = w * full
-    backup = np.einsum("k,knc->nc", wf, np.nan_to_num(stack)) / wf.sum()
+    carry = np.einsum("k,knc->nc", wf, np.nan_to_num(stack)) / wf.sum()
     out[~every] = np.nan
     last = every.size - 1
     for _, a, length in gap_runs(~every[:, None]):
         b = a + length
-        ends = backup[[max(a - 1, 0), min(b, last)]]
-        out[a:b] = backup[a:b] + end_correction(out, every, a, b, ends)
+        ends = carry[[max(a - 1, 0), min(b, last)]]
+        out[a:b] = carry[a:b] + end_correction(out, every, a, b, ends)
     return out
 
 
@@ -568,40 +546,19 @@ def windows(seen_m: np.ndarray, n: int, k: int, half: int, also=(),
     return np.array(sorted(chosen), dtype=np.int64)
 
 
-def best_weights(errors: np.ndarray, shrink: float = 0.0) -> tuple[np.ndarray, float]:
-    """Non-negative weights summing to one that minimise the mean squared combined error.
+def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
+    """Inverse-variance weights (summing to one) of candidates with errors ``errors``,
+    shape (samples, candidates), and the mean squared error they would reach were the
+    candidates' errors independent.
 
-    Solved as non-negative least squares (``scipy.optimize.nnls``) on the Cholesky
-    factor of the error covariance, with the sum-to-one condition as a heavily
-    weighted extra row.
-
-    Args:
-        errors: Shape (samples, candidates).
-        shrink: The covariance is shrunk this far towards its diagonal (a few stretches
-            estimate the correlations poorly): 0 none, 1 the inverse-variance weights
-            (as if the candidates' errors were independent).
-
-    Returns:
-        The weights and the mean squared error they reach on ``errors``.
+    The candidates' error correlations are left out on purpose: learned on four
+    stretches, they fit the noise (NNLS on the full covariance: a noisy rigid head 1.8 mm
+    against 1.3), though on the smoothed CMU/HDM05 trials they would pay (limb
+    occlusions of 40 frames on hdm05: 9.5 mm against 13.9).
     """
-    from scipy.optimize import nnls
-
-    k = errors.shape[1]
-    if shrink == 1.0:  # a diagonal covariance: the inverse-variance weights
-        var = np.mean(errors ** 2, axis=0)
-        if not (var > 0).all():
-            w = (var <= 0) / max(int((var <= 0).sum()), 1)
-            return w, 0.0
-        w = (1.0 / var) / np.sum(1.0 / var)
-        return w, float(np.sum(w ** 2 * var))
-    C = errors.T @ errors / errors.shape[0]
-    C = (1 - shrink) * C + shrink * np.diag(np.diag(C))
-    scale = np.trace(C) / k
-    if not scale > 0:
-        return np.full(k, 1.0 / k), 0.0
-    L = np.linalg.cholesky(C / scale + 1e-9 * np.eye(k))
-    A = np.vstack([L.T, 1e3 * np.ones((1, k))])
-    b = np.r_[np.zeros(k), 1e3]
-    w, _ = nnls(A, b)
-    w = w / w.sum() if w.sum() > 0 else np.eye(k)[int(np.argmin(np.diag(C)))]
-    return w, float(w @ C @ w)
+    var = np.mean(errors ** 2, axis=0)
+    if not (var > 0).all():  # an exact candidate takes it all
+        w = (var <= 0) / max(int((var <= 0).sum()), 1)
+        return w, 0.0
+    w = (1.0 / var) / np.sum(1.0 / var)
+    return w, float(np.sum(w ** 2 * var))
