@@ -30,15 +30,6 @@ from .rigid import MIN_SPREAD, kabsch, spread
 CONTEXT = 60
 
 
-def frame_donors(order, seen: np.ndarray, start: int, stop: int, count: int = 4) -> list[int]:
-    """The first ``count`` columns of ``order`` measured in every frame of the gap and in
-    the frame on each side (a reference frame needs three)."""
-    T = seen.shape[0]
-    span = slice(max(start - 1, 0), min(stop + 1, T))
-    ok = seen[span].all(axis=0)
-    return [int(c) for c in order if ok[c]][:count]
-
-
 def to_local(pos: np.ndarray, donors, ref: np.ndarray, frames: np.ndarray):
     """Rotation and translation (shapes (F, 3, 3), (F, 3)) of the reference frame at
     ``frames``: the donors' reference shape ``ref`` fitted onto their positions."""
@@ -74,7 +65,7 @@ def fill_kinematic(pos: np.ndarray, seen: np.ndarray, target: int, donors, start
         return None
     R, t = to_local(pos, donors, ref, frames[ok])
     local = np.full((hi - lo, 3), np.nan)
-    local[ok] = np.einsum("fji,fj->fi", R, pos[frames[ok], target] - t)
+    local[ok] = _local(pos[frames[ok], target][:, None], R, t)[:, 0]
     have = ok & seen[lo:hi, target]
     f = fill_spline(local, have, start - lo, stop - lo, degree=3, smooth=True)
     if f is None:
@@ -87,10 +78,8 @@ def fill_kinematic(pos: np.ndarray, seen: np.ndarray, target: int, donors, start
     v = f - anchor
     norm = np.linalg.norm(v, axis=1, keepdims=True)
     f = np.where(norm > 1e-9, anchor + v / np.maximum(norm, 1e-12) * length[:, None], f)
-    gap_rows = np.flatnonzero(ok)  # rows of R, t for the frames in ok
-    pick = np.searchsorted(gap_rows, np.arange(start - lo, stop - lo))
-    Rg, tg = R[pick], t[pick]
-    return np.einsum("fij,fj->fi", Rg, f) + tg
+    pick = np.searchsorted(np.flatnonzero(ok), np.arange(start - lo, stop - lo))
+    return _scene(f, R[pick], t[pick])  # rows of R, t for the gap's frames
 
 
 @dataclass(frozen=True)
@@ -164,12 +153,17 @@ def predict(model: BodyModel, pos: np.ndarray, frames: np.ndarray) -> np.ndarray
     R, t = to_local(pos, model.donors, model.ref, frames)
     X = _local(pos[frames][:, list(model.predictors)], R, t).reshape(frames.size, -1)
     y = (X - model.x_mean) @ model.coef + model.y_mean
-    return np.einsum("fij,fj->fi", R, y) + t
+    return _scene(y, R, t)
 
 
 def _local(points: np.ndarray, R: np.ndarray, t: np.ndarray) -> np.ndarray:
     """Points (F, K, 3) in the frames (R, t) of each row."""
     return np.einsum("fji,fkj->fki", R, points - t[:, None, :])
+
+
+def _scene(points: np.ndarray, R: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Points (F, 3) given in the frames (R, t) of each row, back in the scene."""
+    return np.einsum("fij,fj->fi", R, points) + t
 
 
 def ridge_gcv(X: np.ndarray, Y: np.ndarray, grid: int = 25) -> np.ndarray:
