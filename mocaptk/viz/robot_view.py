@@ -60,27 +60,27 @@ def robot_links(model) -> dict[str, Link]:
     return links
 
 
-def eye(model) -> tuple[list, list]:
-    """A camera in front of the robot (+x, REP 103) and a little above, framing its joints
-    at the neutral pose (Pinocchio FK)."""
+def _neutral_joints(model) -> np.ndarray:
+    """The positions (n, 3) of a model's joints at its neutral pose (Pinocchio FK)."""
     import pinocchio as pin
 
     d = model.createData()
     pin.forwardKinematics(model, d, pin.neutral(model))
-    pts = np.array([M.translation for M in d.oMi.tolist()])
+    return np.array([M.translation for M in d.oMi.tolist()])
+
+
+def eye(model) -> tuple[list, list]:
+    """A camera in front of the robot (+x, REP 103) and a little above, framing its joints
+    at the neutral pose."""
+    pts = _neutral_joints(model)
     centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
-    size = max(float(np.ptp(pts, axis=0).max()), 0.3)
-    return (centre + size * np.array([1.6, 0.9, 0.5])).tolist(), centre.tolist()
+    reach = max(float(np.ptp(pts, axis=0).max()), 0.3)
+    return (centre + reach * np.array([1.6, 0.9, 0.5])).tolist(), centre.tolist()
 
 
 def size(model) -> float:
     """The robot's size [m]: the largest extent of its joints at the neutral pose."""
-    import pinocchio as pin
-
-    d = model.createData()
-    pin.forwardKinematics(model, d, pin.neutral(model))
-    pts = np.array([M.translation for M in d.oMi.tolist()])
-    return max(float(np.ptp(pts, axis=0).max()), 0.1)
+    return max(float(np.ptp(_neutral_joints(model), axis=0).max()), 0.1)
 
 
 def _z_to(v: np.ndarray) -> list:
