@@ -296,9 +296,8 @@ class Recording(ClosesOnExit):
         self._robot_capture = capture if self._robot_capture is None else np.r_[
             self._robot_capture, capture]
         if first:
-            parts = ("arms", "legs") if robot.retarget.get("legs") else ("arms",)
-            drive = {j for part in parts for spec in robot.retarget.get(part, {}).values()
-                     for j in spec.get("joints", ())}
+            drive = {j for part in _driven_parts(robot)
+                     for spec in robot.retarget[part].values() for j in spec.get("joints", ())}
             self._static_each(link_styling(rr, links, {link.name for _, link in driven},
                                            robot_size(robot.pin_model), drive=drive,
                                            drive_colour=DRIVE_COLOUR))
@@ -470,11 +469,16 @@ class Recording(ClosesOnExit):
             self.tmp.unlink()
 
 
+def _driven_parts(robot) -> tuple[str, ...]:
+    """The limbs ``robot``'s ``retarget.toml`` maps: ``arms``, and ``legs`` when it has
+    any."""
+    return tuple(part for part in ("arms", "legs") if robot.retarget.get(part))
+
+
 def _driving(names, robot) -> list[int]:
     """Columns of the markers on the segments that drive ``robot``: its arms, and its
     legs when ``retarget.toml`` maps any (:data:`DRIVING`)."""
-    parts = ("arms", "legs") if robot.retarget.get("legs") else ("arms",)
-    keys = [k.upper() for part in parts for k in DRIVING[part]]
+    keys = [k.upper() for part in _driven_parts(robot) for k in DRIVING[part]]
     return [i for i, s in enumerate(names) if any(k in s.upper() for k in keys)]
 
 
