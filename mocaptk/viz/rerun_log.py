@@ -122,7 +122,6 @@ class Recording(ClosesOnExit):
         self.segments: list[str] = []
         self.scene = None
         self._robot_capture = None
-        self.has_drive = False
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
         self._links = None  # the robot's link tree, once logged
@@ -200,7 +199,6 @@ class Recording(ClosesOnExit):
                                                        show_labels=False), static=True)
         self._points(idx, {"/drive": {"pos": pos[:, cols], "keep": keep[:, cols],
                                       "class_ids": True}})
-        self.has_drive = True
 
     def _points(self, idx, points: dict) -> None:
         """Points3D rows of several entities in one Arrow batch (:func:`.arrow.point_columns`)."""
