@@ -22,6 +22,11 @@
       <mass value="0.60533"/>
       <inertia ixx="0.000957766" ixy="8.78814e-06" ixz="5.33702e-06" iyy="0.000816836" iyz="-2.99579e-05" izz="0.000984976"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0.06" rpy="0 0 0"/>
+      <geometry><sphere radius="0.06"/></geometry>
+      <material name="mocaptk_body"><color rgba="0.82 0.84 0.88 1"/></material>
+    </visual>
   </link>
   <joint name="HeadPitch" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -64,6 +69,21 @@
       <mass value="0.38968"/>
       <inertia ixx="0.000509844" ixy="2.11296e-06" ixz="5.64129e-05" iyy="0.000465358" iyz="-7.91029e-06" izz="0.000301098"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.05" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LHipPitch" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -78,6 +98,21 @@
       <mass value="0.30142"/>
       <inertia ixx="0.000446171" ixy="3.70584e-06" ixz="-3.09008e-05" iyy="0.000388084" iyz="6.01953e-06" izz="0.000185516"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.05145" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1029"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1029" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LKneePitch" type="revolute">
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
@@ -106,6 +141,21 @@
       <mass value="0.17184"/>
       <inertia ixx="8.72911e-05" ixy="8.71925e-06" ixz="-2.10563e-06" iyy="0.000353024" iyz="3.73459e-07" izz="0.000412846"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.022555" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.04511"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.04511" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LAnkleRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -114,7 +164,13 @@
     <axis xyz="1 0 0"/>
     <limit lower="-0.397761" upper="0.768992" velocity="3.29291" effort="3.348"/>
   </joint>
-  <link name="l_sole"/>
+  <link name="l_sole">
+    <visual>
+      <origin xyz="0.0315 0.006 0.0075" rpy="0 0 0"/>
+      <geometry><box size="0.157 0.088 0.015"/></geometry>
+      <material name="mocaptk_body"><color rgba="0.82 0.84 0.88 1"/></material>
+    </visual>
+  </link>
   <joint name="LLeg_effector_fixedjoint" type="fixed">
     <origin xyz="0 0 -0.04511" rpy="0 0 0"/>
     <parent link="l_ankle"/>
@@ -154,6 +210,21 @@
       <mass value="0.38968"/>
       <inertia ixx="0.000510607" ixy="-2.02799e-06" ixz="5.69893e-05" iyy="0.0004665" iyz="7.09563e-06" izz="0.000301333"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.05" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RHipPitch" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -168,6 +239,21 @@
       <mass value="0.30142"/>
       <inertia ixx="0.000446921" ixy="-3.96872e-06" ixz="-3.94009e-05" iyy="0.000387711" iyz="-5.00034e-06" izz="0.000183741"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.05145" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1029"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.1029" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RKneePitch" type="revolute">
     <origin xyz="0 0 -0.1" rpy="0 0 0"/>
@@ -196,6 +282,21 @@
       <mass value="0.17184"/>
       <inertia ixx="8.71513e-05" ixy="-8.53992e-06" ixz="-2.35184e-06" iyy="0.000352156" iyz="-4.81708e-07" izz="0.000412125"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.022555" rpy="3.14159265359 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.04511"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 -0.04511" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RAnkleRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -204,7 +305,13 @@
     <axis xyz="1 0 0"/>
     <limit lower="-0.768992" upper="0.397761" velocity="3.29291" effort="3.348"/>
   </joint>
-  <link name="r_sole"/>
+  <link name="r_sole">
+    <visual>
+      <origin xyz="0.0315 -0.006 0.0075" rpy="0 0 0"/>
+      <geometry><box size="0.157 0.088 0.015"/></geometry>
+      <material name="mocaptk_body"><color rgba="0.82 0.84 0.88 1"/></material>
+    </visual>
+  </link>
   <joint name="RLeg_effector_fixedjoint" type="fixed">
     <origin xyz="0 0 -0.04511" rpy="0 0 0"/>
     <parent link="r_ankle"/>
@@ -216,6 +323,66 @@
       <mass value="1.04956"/>
       <inertia ixx="0.00308361" ixy="1.43116e-05" ixz="-3.30211e-05" iyy="0.0028835" iyz="-2.70793e-05" izz="0.0015924"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.06325" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.1265"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0 0.1265" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.025 -0.0425" rpy="-2.60986858633 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.0986154146166"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.05 -0.085" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.025 -0.0425" rpy="2.60986858633 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.0986154146166"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.05 -0.085" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.049 0.05" rpy="-0.775297496812 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.140014284985"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 0.098 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.049 0.05" rpy="0.775297496812 0 0"/>
+      <geometry><cylinder radius="0.02" length="0.140014284985"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0 -0.098 0.1" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="-0.01 0 0.02" rpy="0 0 0"/>
+      <geometry><box size="0.09 0.12 0.19"/></geometry>
+      <material name="mocaptk_body"><color rgba="0.82 0.84 0.88 1"/></material>
+    </visual>
   </link>
   <joint name="base_link_fixedjoint" type="fixed">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -242,6 +409,21 @@
       <mass value="0.15777"/>
       <inertia ixx="8.7181e-05" ixy="-2.53381e-05" ixz="-1.4213e-05" iyy="0.000274712" iyz="4.71439e-07" izz="0.000241812"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0525 0.0075 0" rpy="-1.57079632679 1.42889927219 -1.42889927219"/>
+      <geometry><cylinder radius="0.02" length="0.106066017178"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.105 0.015 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LShoulderRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -270,6 +452,21 @@
       <mass value="0.07761"/>
       <inertia ixx="2.46746e-05" ixy="3.23152e-06" ixz="1.58221e-06" iyy="3.83837e-05" iyz="1.39194e-07" izz="3.59708e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.027975 0 0" rpy="0 1.57079632679 0"/>
+      <geometry><cylinder radius="0.02" length="0.05595"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.05595 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LElbowRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -284,6 +481,21 @@
       <mass value="0.18533"/>
       <inertia ixx="6.86477e-05" ixy="1.15465e-07" ixz="-2.87254e-06" iyy="0.000135756" iyz="2.67539e-06" izz="0.000133228"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.028875 0 -0.006155" rpy="3.14159265359 1.36077936849 3.14159265359"/>
+      <geometry><cylinder radius="0.02" length="0.0590474267009"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.05775 0 -0.01231" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="LWristYaw" type="revolute">
     <origin xyz="0.05595 0 0" rpy="0 0 0"/>
@@ -326,6 +538,21 @@
       <mass value="0.15777"/>
       <inertia ixx="0.000103401" ixy="5.48849e-05" ixz="-1.32643e-05" iyy="0.00027077" iyz="9.16707e-06" izz="0.000254529"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.0525 -0.0075 0" rpy="1.57079632679 1.42889927219 1.42889927219"/>
+      <geometry><cylinder radius="0.02" length="0.106066017178"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.105 -0.015 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RShoulderRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -354,6 +581,21 @@
       <mass value="0.07761"/>
       <inertia ixx="2.47331e-05" ixy="-3.2418e-06" ixz="9.06451e-07" iyy="3.84719e-05" iyz="-1.38804e-07" izz="3.59319e-05"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.027975 0 0" rpy="0 1.57079632679 0"/>
+      <geometry><cylinder radius="0.02" length="0.05595"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.05595 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RElbowRoll" type="revolute">
     <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -368,6 +610,21 @@
       <mass value="0.18533"/>
       <inertia ixx="6.86477e-05" ixy="1.13165e-05" ixz="-2.87254e-06" iyy="0.000135756" iyz="3.68003e-06" izz="0.000133228"/>
     </inertial>
+    <visual>
+      <origin xyz="0 0 0" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.028875 0 -0.006065" rpy="3.14159265359 1.36376267135 3.14159265359"/>
+      <geometry><cylinder radius="0.02" length="0.0590101635314"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
+    <visual>
+      <origin xyz="0.05775 0 -0.01213" rpy="0 0 0"/>
+      <geometry><sphere radius="0.02"/></geometry>
+      <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
+    </visual>
   </link>
   <joint name="RWristYaw" type="revolute">
     <origin xyz="0.05595 0 0" rpy="0 0 0"/>

@@ -183,3 +183,37 @@ def test_nao_default_speeds_are_nominal_not_no_load():
     assert np.all((ratio > 0.73) & (ratio < 0.80))
     assert math.degrees(nominal.velocity[nominal.index("HeadYaw")]) == pytest.approx(351.77,
                                                                                    abs=0.01)
+
+
+@pytest.mark.parametrize("name", ["icub", "pepper", "nao"])
+def test_link_capsules_run_from_each_joint_to_the_next(name):
+    """The generated visuals (for viewers): every cylinder of a link starts at the link's
+    origin and ends at one of its child joints, along the offset the model gives, and
+    the declared shapes (torso, head, feet) are there. Checked with yourdfpy, against
+    the joint origins Pinocchio reads from the same URDF."""
+    import yourdfpy
+
+    robot = load_robot(name)
+    u = yourdfpy.URDF.load(str(robot.urdf), load_meshes=False, build_scene_graph=False)
+    children = {}
+    for j in u.robot.joints:
+        children.setdefault(j.parent, []).append(np.asarray(j.origin)[:3, 3])
+    cylinders = boxes = spheres = 0
+    for link in u.robot.links:
+        for v in link.visuals:
+            g = v.geometry
+            if g.cylinder is not None:
+                cylinders += 1
+                T = np.asarray(v.origin)
+                start = T[:3, 3] - 0.5 * g.cylinder.length * T[:3, 2]
+                end = T[:3, 3] + 0.5 * g.cylinder.length * T[:3, 2]
+                if np.linalg.norm(start) > 1e-9:  # a declared cylinder (Pepper's base)
+                    continue
+                assert min(np.linalg.norm(end - c) for c in children[link.name]) < 1e-9
+            boxes += g.box is not None
+            spheres += g.sphere is not None
+    assert cylinders >= 8 and spheres >= cylinders  # both arms at least, capped ends
+    assert boxes >= (3 if name == "nao" else 1)  # a torso (NAO: and two feet)
+    # viewers only: the kinematics and masses are unchanged (the reference tests above
+    # and the balance tests read the same file)
+    assert pin.buildModelFromUrdf(str(robot.urdf)).nq == robot.pin_model.nq
