@@ -91,6 +91,27 @@ def transform_columns(rr, idx, poses: dict) -> tuple[list, list]:
     return fields, arrays
 
 
+def frame_transform_columns(rr, idx, transforms: dict) -> tuple[list, list]:
+    """Per entity, rows of (translation (n, 3), quaternion xyzw (n, 4), parent frame,
+    child frame): ``Transform3D`` columns between two named frames, with the time
+    columns ``idx``: (fields, arrays)."""
+    import pyarrow as pa
+
+    descr = {b.component_descriptor().component: b.component_descriptor()
+             for b in rr.Transform3D(translation=[0, 0, 0], quaternion=rr.Quaternion(
+                 xyzw=[0, 0, 0, 1]), parent_frame="a", child_frame="b").as_component_batches()}
+    fields, arrays = index_columns(idx)
+    for ent, (t, q, parent, child) in transforms.items():
+        n = len(t)
+        for name, values in (("translation", vectors(t)), ("quaternion", vectors(q)),
+                             ("parent_frame", pa.array([parent] * n, pa.utf8())),
+                             ("child_frame", pa.array([child] * n, pa.utf8()))):
+            d = descr[f"Transform3D:{name}"]
+            fields.append(data_field(ent, d, values.type))
+            arrays.append(values)
+    return fields, arrays
+
+
 def point_columns(rr, idx, points: dict) -> tuple[list, list]:
     """Points3D rows, one per frame, of several entities: (fields, arrays). Per
     entity: ``pos`` (T, M, 3), ``keep`` (T, M) the samples to show (their marker index

@@ -16,18 +16,20 @@ Entity tree (stable; tests and the default blueprint rely on it):
                                person: ``ik`` and ``final`` (the exported angles)
 ``/robot``                     where the robot stands beside the person (:mod:`.scene`), per
                                pose: rotation, translation and scale
-``/robot/<joint>/<child>/...`` the robot as a tree of link frames: each joint entity holds
-                               its transform from the parent joint (model placement times
-                               the joint's motion), a point, and a segment to each child;
-                               the viewer composes them into the forward kinematics
+``/robot/<name>/...``          the robot's URDF through Rerun's URDF support: each
+                               link's visual geometry, in its link's named frame (static)
+``/robot/tf_static``           every joint's transform at zero, between named frames
+``/robot/root``                the URDF's root link hung from ``/robot``
+``/robot/joints/<joint>``      a driven joint's transform per pose, parent link to child
+                               link; the viewer composes them into the forward kinematics
 ``/report``                    the fidelity and gap reports (text)
 =============================  ==============================================================
 
 Timelines: ``frame`` (capture frame index) and ``time`` (capture seconds) for everything
 on the capture clock; the retimed trajectory and the robot carry ``robot_time`` (the
 robot's own clock) and, where they play a capture instant, ``time`` too. Bulk data goes
-in as Arrow record batches (:mod:`.arrow`); styling is logged once as static; log time is disabled, so two runs on
-the same input give the same recording.
+in as Arrow record batches (:mod:`.arrow`); styling is logged once as static; log time
+is disabled, so two runs on the same input give the same recording.
 """
 
 from __future__ import annotations
@@ -39,9 +41,11 @@ import numpy as np
 
 from ..markers import Markers
 from ..trajectory import JointTrajectory
-from .arrow import point_columns, scalar_columns, send, static_columns, transform_columns
-from .robot_view import ROBOT_RATE, eye, link_styling, poses, robot_links
-from .robot_view import size as robot_size
+from .arrow import (frame_transform_columns, point_columns, scalar_columns, send, static_columns,
+                    transform_columns)
+from .meshes import robot_meshes
+from .robot_view import (JOINTS, ROBOT_RATE, eye, joint_transforms, log_model, moving_joints,
+                         poses, urdf_tree)
 
 STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
 LIMIT_COLOUR, LIMIT_DOTS = (120, 120, 120), 120  # the limits: grey dots along the span
@@ -124,7 +128,7 @@ class Recording(ClosesOnExit):
         self._robot_capture = None
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
-        self._links = None  # the robot's link tree, once logged
+        self._urdf = None  # the robot's URDF tree, once logged
         self.layout = None  # a blueprint that replaces :meth:`blueprint` (other views)
         self.rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
 
@@ -281,14 +285,16 @@ class Recording(ClosesOnExit):
 
     # ------------------------------------------------------------ robot
     def robot(self, robot, traj: JointTrajectory) -> None:
-        """The robot animated as a tree of link frames (:mod:`.robot_view`), ROBOT_RATE
-        poses per second of capture. A re-timed trajectory is logged on both ``time``
-        and ``robot_time``. Calling it again with a later part of a trajectory appends
-        its poses (a stream); the links are drawn once."""
+        """The robot from its URDF through Rerun's own URDF support (:mod:`.robot_view`),
+        ROBOT_RATE poses per second of capture. A re-timed trajectory is logged on both
+        ``time`` and ``robot_time``. Calling it again with a later part of a trajectory
+        appends its poses (a stream); the model is logged once."""
         rr = self.rr
-        first = self._links is None  # the links are drawn with the first poses
-        links = robot_links(robot.pin_model) if first else self._links
-        capture, played, driven, Q = poses(traj, links)
+        first = self._urdf is None  # the model is logged with the first poses
+        meshes = robot_meshes(robot) if first else ()
+        tree = urdf_tree(robot, meshes) if first else self._urdf
+        moving = moving_joints(tree)
+        capture, played, driven, Q = poses(traj, moving)
         if len(capture) == 0:
             return
         self._robot_capture = capture if self._robot_capture is None else np.r_[
@@ -296,17 +302,16 @@ class Recording(ClosesOnExit):
         if first:
             drive = {j for part in _driven_parts(robot)
                      for spec in robot.retarget[part].values() for j in spec.get("joints", ())}
-            self._static_each(link_styling(rr, links, {link.name for _, link in driven},
-                                           robot_size(robot.pin_model), drive=drive,
-                                           drive_colour=DRIVE_COLOUR))
-            self._links = links
+            log_model(rr, self.rec, tree, drive & moving, DRIVE_COLOUR, meshes)
+            self._urdf = tree
             self.robot_eye = eye(robot.pin_model)
         if self.rate is None:
             self.rate, self.t0 = ROBOT_RATE, float(capture[0])
         idx = self._capture_index(capture, extra=[rr.TimeColumn("robot_time", duration=played)]
                                   if played is not None else ())
-        fields, arrays = transform_columns(rr, idx, {link.path: link.at(Q[:, k])
-                                                     for k, (_, link) in enumerate(driven)})
+        moves = joint_transforms(tree, [name for _, name in driven], Q)
+        fields, arrays = frame_transform_columns(
+            rr, idx, {f"{JOINTS}/{name}": m for name, m in moves.items()})
         if len(arrays[0]):
             send(self.rec, fields, arrays)
         self.has_robot = True

@@ -1,63 +1,150 @@
-"""The robot in the viewer: a Pinocchio model as a tree of link frames under ``/robot``
-(each joint entity holds its transform from the parent joint, a point and a segment to
-each child; the viewer composes them into the forward kinematics), its poses sampled
-from a trajectory, and a camera that frames it."""
+"""The robot in the viewer, through Rerun's own URDF support (:mod:`rerun.urdf`).
+
+The model is logged once, static: its links' visual geometry under ``/robot/<name>/``
+(each in its link's named transform frame), and every joint's transform at zero in
+``/robot/tf_static``. The root link's frame hangs from ``/robot``, whose own transform
+stands the robot beside the person (:mod:`.scene`). Each joint a trajectory drives gets
+its transform per pose in ``/robot/joints/<joint>``, computed by Rerun from the angles
+(:meth:`UrdfTree.compute_joint_transform_batches`), sent in columns.
+"""
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from pathlib import Path
 
 import numpy as np
 
 ROBOT_RATE = 30.0  # [Hz] robot poses per second of capture (the viewer needs no more)
-ROBOT_JOINT_COLOUR = (230, 230, 230)
-ROBOT_LINK_COLOUR = (255, 160, 40)
-LINK_RADIUS = 0.025  # a link's capsule radius, in the robot's size (its joints' extent)
+ROOT = "/robot"
+TF_STATIC = "/robot/tf_static"
+JOINTS = "/robot/joints"
+MOVING = ("revolute", "continuous", "prismatic")
+#: Archetypes the URDF loader draws a link's geometry with, and which take a fill mode.
+GEOMETRY = ("Boxes3D", "Cylinders3D", "Ellipsoids3D", "Capsules3D", "Mesh3D", "Asset3D")
+SOLID = ("Boxes3D", "Cylinders3D", "Ellipsoids3D", "Capsules3D")
+_MESH_BATCHES: dict = {}  # the last robot's meshes as static columns (they never change)
 
 
-class Link(NamedTuple):
-    """One joint of a robot model as an entity of ``/robot``: its transform from the parent
-    joint at the neutral pose, its motion axis and the origins of its children."""
-
-    name: str
-    path: str
-    translation: np.ndarray  # (3,) parent-from-joint at the neutral pose
-    quaternion: np.ndarray  # (4,) xyzw
-    rotation: np.ndarray  # (3, 3) the same rotation as a matrix
-    angular: np.ndarray  # (3,) rotation axis in the joint frame (revolute), else 0
-    linear: np.ndarray  # (3,) sliding axis in the joint frame (prismatic), else 0
-    children: list
-
-    def at(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Translations (n, 3) and quaternions (n, 4) of the joint at angles ``q`` (n,):
-        the neutral placement times the joint's motion (exp of its axis times ``q``)."""
-        t = self.translation + (q[:, None] * self.linear) @ self.rotation.T
-        half = 0.5 * q[:, None]
-        motion = np.concatenate([np.sin(half) * self.angular, np.cos(half)], axis=1)
-        return t, _quat_mul(self.quaternion, motion)
+LINK_RADIUS = 0.025  # capsules drawn for a URDF without visuals, in the robot's size
 
 
-def robot_links(model) -> dict[str, Link]:
-    """The joints of a Pinocchio model as ``/robot`` entities (by joint name). Joints of one
-    degree of freedom (revolute, prismatic; unaligned axes included) move; any other joint
-    keeps its neutral pose."""
-    import pinocchio as pin
+def viewer_urdf(robot, meshes) -> str:
+    """The URDF text the viewer loads: ``robot``'s, without collision geometry; without
+    its visuals when ``meshes`` replace them (:mod:`.meshes`), and without its mesh
+    visuals in any case (Rerun cannot read Collada, nor resolve ``package://``); with
+    capsules along its links (drawn as :mod:`mocaptk.robot.describe` draws them) when no
+    visual is left and there are no meshes."""
+    import xml.etree.ElementTree as ET
 
-    d = model.createData()
-    pin.forwardKinematics(model, d, pin.neutral(model))
-    paths = {0: "/robot"}
-    links = {}
-    for i in range(1, model.njoints):
-        name = model.names[i]
-        paths[i] = f"{paths[int(model.parents[i])]}/{name}"
-        M = d.liMi[i]
-        S = np.array(d.joints[i].S).reshape(6, -1) if model.joints[i].nv == 1 else np.zeros((6, 1))
-        children = [np.array(d.liMi[c].translation) for c in range(1, model.njoints)
-                    if int(model.parents[c]) == i]
-        links[name] = Link(name, paths[i], np.array(M.translation),
-                           np.array(pin.Quaternion(M.rotation).coeffs()), np.array(M.rotation),
-                           S[3:, 0], S[:3, 0], children)
-    return links
+    from ..robot.describe import _visuals
+
+    root = ET.fromstring(Path(robot.urdf).read_bytes())
+    links = root.findall("link")
+    for link in links:
+        for el in link.findall("collision"):
+            link.remove(el)
+        for el in link.findall("visual"):  # meshes only through trimesh (:mod:`.meshes`)
+            if meshes or el.find("geometry/mesh") is not None:
+                link.remove(el)
+    if not meshes and not any(link.find("visual") is not None for link in links):
+        bones: dict[str, list] = {}
+        for joint in root.findall("joint"):
+            origin = joint.find("origin")
+            xyz = origin.get("xyz", "0 0 0") if origin is not None else "0 0 0"
+            bones.setdefault(joint.find("parent").get("link"), []).append(
+                np.array([float(v) for v in xyz.split()]))
+        radius = LINK_RADIUS * size(robot.pin_model)
+        for link in links:
+            for text in _visuals(link.get("name"), bones.get(link.get("name"), []),
+                                 {"radius": radius}):
+                link.append(ET.fromstring(text))
+    return ET.tostring(root, encoding="unicode")
+
+
+def urdf_tree(robot, meshes=()):
+    """``robot``'s URDF as Rerun's :class:`~rerun.urdf.UrdfTree` (:func:`viewer_urdf`),
+    its geometry under ``/robot`` and its static transforms in :data:`TF_STATIC`."""
+    import tempfile
+
+    from rerun.urdf import UrdfTree
+
+    with tempfile.TemporaryDirectory(prefix="mocaptk-urdf-") as d:
+        path = Path(d) / Path(robot.urdf).name  # beside nothing: no mesh to resolve
+        path.write_text(viewer_urdf(robot, meshes))
+        return UrdfTree.from_file_path(str(path), entity_path_prefix=ROOT.strip("/"),
+                                       static_transform_entity_path=TF_STATIC)
+
+
+def moving_joints(tree) -> set[str]:
+    """Names of the joints of ``tree`` that move (revolute, continuous, prismatic)."""
+    return {j.name for j in tree.joints() if j.joint_type in MOVING}
+
+
+def log_model(rr, rec, tree, drive: set[str], drive_colour, meshes=()) -> None:
+    """Log ``tree`` (geometry and static transforms) once, static; hang its root link
+    from ``/robot``; draw its primitives solid, and the links moved by the joints in
+    ``drive`` (the ones the person's segments drive) in ``drive_colour``; and
+    ``meshes`` (:mod:`.meshes`), if any, which :func:`urdf_tree` then left out of the
+    tree."""
+    from .arrow import send, static_columns
+    from .meshes import MESH_RGB
+
+    chunks = tree.stream().to_chunks()
+    rec.send_chunks(chunks)
+    rec.log(f"{ROOT}/root", rr.Transform3D(parent_frame=f"tf#{ROOT}",
+                                           child_frame=tree.root_link().name), static=True)
+    driven_links, driven = set(), set()
+    for name in drive:
+        joint = tree.get_joint_by_name(name)
+        if joint is not None:
+            link = tree.get_joint_child(joint)
+            driven_links.add(link.name)
+            driven.update(tree.get_visual_geometry_paths(link))
+    if meshes:
+        key = (id(meshes), frozenset(driven_links), tuple(drive_colour))
+        if key not in _MESH_BATCHES:  # the same meshes and colours: the same columns
+            _MESH_BATCHES.clear()
+            _MESH_BATCHES[key] = static_columns({f"{ROOT}/meshes/{m.name}": [
+                rr.Mesh3D(vertex_positions=m.vertices, triangle_indices=m.triangles,
+                          vertex_normals=m.normals, albedo_factor=drive_colour
+                          if m.frame in driven_links else MESH_RGB),
+                rr.CoordinateFrame(m.frame)] for m in meshes})
+        send(rec, *_MESH_BATCHES[key], static=True)
+    kind = {}
+    for ch in chunks:
+        names = " ".join(ch.to_record_batch().schema.names)
+        found = next((a for a in GEOMETRY if f"{a}:" in names), None)
+        if found:
+            kind[ch.entity_path] = found
+    for path, archetype in kind.items():
+        fields = {}
+        if archetype in SOLID:
+            fields["fill_mode"] = rr.components.FillMode.Solid
+        if path in driven and archetype != "Asset3D":
+            fields["albedo_factor" if archetype == "Mesh3D" else "colors"] = [drive_colour]
+        if fields:
+            rec.log(path, getattr(rr, archetype).from_fields(**fields), static=True)
+
+
+def joint_transforms(tree, names: list[str], Q: np.ndarray) -> dict:
+    """Per joint of ``names``, its transform at the angles ``Q[:, k]`` (n, k), as Rerun
+    computes it: ``{joint: (translation (n, 3), quaternion xyzw (n, 4), parent frame,
+    child frame)}``."""
+    import pyarrow as pa
+
+    n, k = Q.shape
+    if n == 0 or k == 0:
+        return {}
+    offsets = pa.array(np.arange(0, n * k + 1, k, dtype=np.int32))
+    out = tree.compute_joint_transform_batches(
+        pa.ListArray.from_arrays(offsets, pa.array(np.tile(np.array(names, dtype=object), n))),
+        pa.ListArray.from_arrays(offsets, pa.array(np.ascontiguousarray(Q, float).ravel())),
+        clamp=False).flatten()
+    t = out.field("translation").flatten().to_numpy().reshape(n, k, 3)
+    q = out.field("quaternion").flatten().to_numpy().reshape(n, k, 4)
+    parent, child = out.field("parent_frame"), out.field("child_frame")
+    return {name: (t[:, j], q[:, j], parent[j].as_py(), child[j].as_py())
+            for j, name in enumerate(names)}
 
 
 def _neutral_joints(model) -> np.ndarray:
@@ -83,30 +170,12 @@ def size(model) -> float:
     return max(float(np.ptp(_neutral_joints(model), axis=0).max()), 0.1)
 
 
-def _z_to(v: np.ndarray) -> list:
-    """The xyzw quaternion of the shortest rotation taking +z onto the unit vector ``v``."""
-    x, y, z = v
-    if z < -1 + 1e-9:  # straight down: half a turn about x
-        return [1.0, 0.0, 0.0, 0.0]
-    q = np.array([-y, x, 0.0, 1.0 + z])  # (z cross v, 1 + z . v), normalised
-    return (q / np.linalg.norm(q)).tolist()
-
-
-def _quat_mul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton product of xyzw quaternions (broadcast)."""
-    ax, ay, az, aw = np.moveaxis(np.broadcast_to(a, np.broadcast_shapes(a.shape, b.shape)), -1, 0)
-    bx, by, bz, bw = np.moveaxis(np.broadcast_to(b, np.broadcast_shapes(a.shape, b.shape)), -1, 0)
-    return np.stack([aw * bx + ax * bw + ay * bz - az * by,
-                     aw * by - ax * bz + ay * bw + az * bx,
-                     aw * bz + ax * by - ay * bx + az * bw,
-                     aw * bw - ax * bx - ay * by - az * bz], axis=-1)
-
-
-def poses(traj, links: dict):
+def poses(traj, moving: set[str]):
     """The robot's poses to log from a joint trajectory, ROBOT_RATE a second of capture:
     (capture instants (n,), the robot's own clock at them or None, the driven joints
-    [(column in traj, Link)], their angles (n, k)). A re-timed trajectory is sampled at
-    capture instants through its ``source_time``; frames without angles are left out."""
+    [(column in traj, joint name)] of those in ``moving``, their angles (n, k)). A
+    re-timed trajectory is sampled at capture instants through its ``source_time``;
+    frames without angles are left out."""
     src = traj.source_time
     body = np.isfinite(src) if src is not None else np.ones(traj.n_frames, bool)
     if src is not None and body.sum() > 1:
@@ -116,37 +185,10 @@ def poses(traj, links: dict):
     else:
         capture = np.arange(traj.time[0], traj.time[-1], 1.0 / ROBOT_RATE)
         played = None
-    driven = [(j, links[n]) for j, n in enumerate(traj.joint_names) if n in links]
+    driven = [(j, n) for j, n in enumerate(traj.joint_names) if n in moving]
     when = played if played is not None else capture
     if len(when) == 0 or not driven:
         return capture[:0], None, driven, np.zeros((0, len(driven)))
     Q = np.stack([np.interp(when, traj.time, traj.positions[:, j]) for j, _ in driven], 1)
     pose = np.isfinite(Q).all(axis=1)  # frames without angles show no robot
     return capture[pose], None if played is None else played[pose], driven, Q[pose]
-
-
-def link_styling(rr, links: dict, moving: set, size: float = 0.5, *, drive=(),
-                 drive_colour=ROBOT_LINK_COLOUR) -> dict:
-    """Static archetypes per link entity: a sphere at the joint, a solid capsule to each
-    child (radius :data:`LINK_RADIUS` of the robot's ``size`` [m]; ``drive_colour`` for
-    the joints in ``drive``, the ones the person's segments drive), and for a joint no
-    trajectory drives, its neutral placement."""
-    static = {}
-    radius = LINK_RADIUS * size
-    for link in links.values():
-        static[link.path] = [rr.Points3D([[0.0, 0.0, 0.0]], labels=[link.name],
-                                         radii=[1.3 * radius], colors=[ROBOT_JOINT_COLOUR],
-                                         show_labels=False)]
-        bones = [c for c in link.children if np.linalg.norm(c) > 1e-3]
-        if bones:
-            lengths = [float(np.linalg.norm(c)) for c in bones]
-            static[link.path].append(rr.Capsules3D(
-                lengths=lengths, radii=[radius] * len(bones),
-                translations=[[0.0, 0.0, 0.0]] * len(bones),
-                quaternions=[_z_to(c / n) for c, n in zip(bones, lengths)],
-                colors=[drive_colour if link.name in drive else ROBOT_LINK_COLOUR],
-                fill_mode=rr.components.FillMode.Solid))
-        if link.name not in moving:  # held at the model's neutral pose
-            static[link.path].append(rr.Transform3D(translation=link.translation,
-                                                    quaternion=link.quaternion))
-    return static

@@ -64,6 +64,11 @@
       <geometry><sphere radius="0.035"/></geometry>
       <material name="mocaptk_limb"><color rgba="1 0.63 0.16 1"/></material>
     </visual>
+    <visual>
+      <origin xyz="0 0 -0.134" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.09" length="0.268"/></geometry>
+      <material name="mocaptk_body"><color rgba="0.82 0.84 0.88 1"/></material>
+    </visual>
   </link>
   <joint name="HipPitch" type="revolute">
     <origin xyz="0 0 -0.079" rpy="0 0 0"/>

@@ -34,14 +34,14 @@ def payload(raw, result, robot) -> int:
     f = result.final
     src = f.source_time[np.isfinite(f.source_time)]
     frames = int(np.ceil((src[-1] - src[0]) * ROBOT_RATE))
-    n += frames * (robot.pin_model.njoints - 1) * 7  # translation + quaternion per joint
+    n += frames * len(f.joint_names) * 7  # translation + quaternion per driven joint
     return 4 * n
 
 
 def floor(raw, result, robot, path) -> float:
     """Rerun's own floor for the same data [s]: one ``send_columns`` per entity of the
-    same arrays (markers raw and skeleton, every stage's joints, the link transforms, the
-    pose errors) into a recording file, with no mocaptk code between."""
+    same arrays (markers raw and skeleton, every stage's joints, the driven joints'
+    transforms, the pose errors) into a recording file, with no mocaptk code between."""
     import rerun as rr
 
     t0 = time.perf_counter()
@@ -64,10 +64,11 @@ def floor(raw, result, robot, path) -> float:
     n = int(np.ceil((src[-1] - src[0]) * ROBOT_RATE))
     t = [rr.TimeColumn("time", duration=np.arange(n) / ROBOT_RATE)]
     quat = np.tile([0.0, 0.0, 0.0, 1.0], (n, 1))
-    for i in range(1, robot.pin_model.njoints):
-        rec.send_columns(f"/robot/{robot.pin_model.names[i]}", indexes=t,
-                         columns=rr.Transform3D.columns(translation=np.zeros((n, 3)),
-                                                        quaternion=quat))
+    for name in f.joint_names:  # the driven joints, between named frames
+        rec.send_columns(f"/robot/joints/{name}", indexes=t,
+                         columns=rr.Transform3D.columns(
+                             translation=np.zeros((n, 3)), quaternion=quat,
+                             parent_frame=["parent"] * n, child_frame=["child"] * n))
     for seg, e in result.pose_errors.items():
         t = [rr.TimeColumn("time", duration=e["time"])]
         for kind in ("ik", "final"):

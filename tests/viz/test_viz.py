@@ -9,6 +9,7 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from conftest import SAMPLES
 
@@ -58,9 +59,12 @@ def test_every_stage_is_logged_with_its_rows(wave_run):
     for ent in ("/markers/raw", "/markers/rebuilt", "/skeleton"):
         assert ent in rows, ent
     icub = load_robot("icub").pin_model
-    for i in range(1, icub.njoints):  # every joint of the model has its frame in the tree
-        assert any(e.endswith("/" + icub.names[i]) and e.startswith("/robot/") for e in
-                   set(rows) | set(static)), icub.names[i]
+    # every link of the model has its named frame, and every driven joint its rows
+    frames = {c[0] for c in column(static["/robot/tf_static"], "Transform3D:child_frame")}
+    links = {f.name for f in icub.frames if f.type == pin.FrameType.BODY}
+    assert links - frames == {"root_link"}
+    for j in result.final.joint_names:
+        assert f"/robot/joints/{j}" in rows, j
     assert "/report/fidelity" in static
     gaps = column(static["/report/gaps"], "TextDocument:text")[0][0]
     n_gaps = len(result.rebuild_report.fills)
@@ -111,41 +115,68 @@ def test_missing_markers_are_absent_from_raw_exactly_where_missing(wave_run):
     np.testing.assert_array_equal(filled, raw.missing & ~result_missing(wave_run))
 
 
-def test_robot_frames_compose_to_pinocchio_forward_kinematics(wave_run):
-    """The viewer composes the logged link transforms down the /robot tree: at any logged
-    instant that must put every joint where Pinocchio's FK of the commanded angles does."""
-    import pinocchio as pin
+def named_frames(rows, static, when):
+    """Every named frame's pose (R, p) in ``/robot``'s frame at the robot instant
+    ``when``, composed from the logged transforms as the viewer does: the static ones
+    (``/robot/tf_static``, ``/robot/root``), each overridden at ``when`` by a driven
+    joint's row (``/robot/joints/<joint>``)."""
+    edges = {}  # child frame -> (parent frame, R, p)
 
+    def add(batches, at):
+        child = column(batches, "Transform3D:child_frame")
+        parent = column(batches, "Transform3D:parent_frame")
+        tr = column(batches, "Transform3D:translation")
+        quat = column(batches, "Transform3D:quaternion")
+        for k in at if at is not None else range(len(child)):
+            x, y, z, w = quat[k][0] if quat else (0.0, 0.0, 0.0, 1.0)  # none: identity
+            edges[child[k][0]] = (parent[k][0], pin.Quaternion(w, x, y, z).toRotationMatrix(),
+                                  np.array(tr[k][0]) if tr else np.zeros(3))
+
+    add(static["/robot/tf_static"], None)
+    add(static["/robot/root"], None)
+    for ent, batches in rows.items():
+        if ent.startswith("/robot/joints/"):
+            add(batches, [column(batches, "robot_time").index(when)])
+    out = {"tf#/robot": (np.eye(3), np.zeros(3))}
+
+    def pose(frame):
+        if frame not in out:
+            parent, R, p = edges[frame]
+            Rp, pp = pose(parent)
+            out[frame] = (Rp @ R, pp + Rp @ p)
+        return out[frame]
+
+    for frame in edges:
+        pose(frame)
+    return out
+
+
+def test_robot_frames_compose_to_pinocchio_forward_kinematics(wave_run):
+    """Rerun's URDF support logs the model's static transforms between named link frames
+    and mocaptk each driven joint's transform per pose: composed as the viewer does, at
+    any logged instant they must put every link where Pinocchio's FK of the commanded
+    angles does."""
     _, result, path = wave_run
     rows, static = chunks(path)
     m = load_robot("icub").pin_model
     d = m.createData()
     final = result.final
-    paths = {0: "/robot"}
-    for i in range(1, m.njoints):
-        paths[i] = f"{paths[int(m.parents[i])]}/{m.names[i]}"
-    driven = paths[m.getJointId("l_elbow")]
-    when = column(rows[driven], "robot_time")
+    when = column(rows["/robot/joints/l_elbow"], "robot_time")
     for k in (0, len(when) // 3, len(when) - 1):
         t = when[k].total_seconds() if hasattr(when[k], "total_seconds") else when[k] / 1e9
         q = pin.neutral(m)
         for name in final.joint_names:
-            if m.existJointName(name):
-                q[m.joints[m.getJointId(name)].idx_q] = np.interp(t, final.time,
-                                                                  final.joint(name))
-        pin.forwardKinematics(m, d, q)
-        R, p = {0: np.eye(3)}, {0: np.zeros(3)}
-        for i in range(1, m.njoints):
-            ent = paths[i]
-            src = rows if ent in rows else static
-            at = column(src[ent], "robot_time").index(when[k]) if ent in rows else 0
-            tr = np.array(column(src[ent], "Transform3D:translation")[at][0])
-            x, y, z, w = column(src[ent], "Transform3D:quaternion")[at][0]
-            Ri = pin.Quaternion(w, x, y, z).toRotationMatrix()
-            parent = int(m.parents[i])
-            R[i], p[i] = R[parent] @ Ri, p[parent] + R[parent] @ tr
-            np.testing.assert_allclose(p[i], d.oMi[i].translation, atol=1e-5)  # float32
-            np.testing.assert_allclose(R[i], d.oMi[i].rotation, atol=1e-5)
+            q[m.joints[m.getJointId(name)].idx_q] = np.interp(t, final.time, final.joint(name))
+        pin.framesForwardKinematics(m, d, q)
+        poses = named_frames(rows, static, when[k])
+        checked = 0
+        for i, f in enumerate(m.frames):
+            if f.type == pin.FrameType.BODY:
+                R, p = poses[f.name]
+                np.testing.assert_allclose(p, d.oMf[i].translation, atol=1e-5)  # float32
+                np.testing.assert_allclose(R, d.oMf[i].rotation, atol=1e-5)
+                checked += 1
+        assert checked == 24  # root, torso, both arms with their DH frames
 
 
 def result_missing(run):
@@ -170,8 +201,28 @@ def test_cli_rrd_options_and_view(tmp_path):
     out, rrd = tmp_path / "p.csv", tmp_path / "p.rrd"
     assert main(["retarget", str(src), "--robot", "pepper", "-o", str(out), "--rrd",
                  str(rrd)]) == 0
-    rows, _ = chunks(rrd)
+    rows, static = chunks(rrd)
     assert any(e.startswith("/robot/") for e in rows) and "/joints/retimed/HeadYaw" in rows
+    # Pepper is drawn with its URDF's own generated geometry, solid, the arms highlighted
+    from mocaptk.viz.rerun_log import DRIVE_COLOUR
+
+    rgba = (DRIVE_COLOUR[0] << 24) | (DRIVE_COLOUR[1] << 16) | (DRIVE_COLOUR[2] << 8) | 0xFF
+    geometry = {e: b for e, b in static.items() if "/visual_geometries/" in e}
+    link = {e: e.split("/visual_geometries/")[1].split("/")[0] for e in geometry}
+
+    def colour(e):
+        found = [c for a in ("Boxes3D", "Cylinders3D", "Ellipsoids3D")
+                 for c in column(geometry[e], f"{a}:colors")]
+        return found[-1][0]
+
+    def solid(e):
+        return any(column(geometry[e], f"{a}:fill_mode")
+                   for a in ("Boxes3D", "Cylinders3D", "Ellipsoids3D"))
+
+    assert {"torso", "Head", "LBicep", "LForeArm", "RBicep", "Tibia"} <= set(link.values())
+    assert all(solid(e) for e in geometry)
+    assert all(colour(e) == rgba for e in geometry if link[e] in ("LBicep", "LForeArm"))
+    assert all(colour(e) != rgba for e in geometry if link[e] in ("torso", "Head", "Tibia"))
     view = tmp_path / "v.rrd"
     assert main(["view", str(out), "--rrd", str(view)]) == 0
     rows, _ = chunks(view)
@@ -354,9 +405,15 @@ def test_the_segments_that_drive_the_robot_are_highlighted_on_both(wave_run):
     assert ("LELB", "LWRA") in links or ("LELB", "LWRB") in links or ("LELB", "LFRM") in links
     assert all(a in arm and b in arm for a, b in links)
     rgba = (DRIVE_COLOUR[0] << 24) | (DRIVE_COLOUR[1] << 16) | (DRIVE_COLOUR[2] << 8) | 0xFF
-    colour = {e: column(b, "Capsules3D:colors") for e, b in static.items()
-              if e.startswith("/robot/") and column(b, "Capsules3D:colors")}
-    elbow = next(e for e in colour if e.endswith("/l_elbow"))
-    torso = [e for e in colour if e.split("/")[-1].startswith("torso")]
-    assert colour[elbow][0][0] == rgba
-    assert torso and all(colour[e][0][0] != rgba for e in torso)
+    # iCub is drawn with example-robot-data's meshes (a test dependency), each in the
+    # frame of one of mocaptk's links: the arms' in the drive colour, the body's not
+    frame = {e: column(b, "CoordinateFrame:frame")[-1][0] for e, b in static.items()
+             if e.startswith("/robot/meshes/")}
+    colour = {e: column(static[e], "Mesh3D:albedo_factor")[-1][0] for e in frame}
+    arm = {e for e, f in frame.items() if f.split("_")[0] in "lr" and f[2:] in (
+        "shoulder_1", "shoulder_2", "upper_arm", "forearm", "hand")}
+    body = {e for e, f in frame.items() if f in ("chest", "root_link", "torso_1")}
+    assert len(arm) >= 8 and len(body) >= 10  # arms; torso, head, legs
+    assert all(colour[e] == rgba for e in arm)
+    assert all(colour[e] != rgba for e in body)
+    assert not any("/visual_geometries/" in e for e in static)  # meshes replace them

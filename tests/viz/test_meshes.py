@@ -1,0 +1,106 @@
+"""Robot meshes in the viewer: example-robot-data's iCub meshes carried onto mocaptk's
+iCub links, a plain URDF's own meshes, and the capsules a URDF without visuals gets."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from helpers.robots import erd
+
+from mocaptk.robot import load_robot
+from mocaptk.viz import meshes
+from mocaptk.viz.robot_view import urdf_tree, viewer_urdf
+
+
+def test_icub_meshes_follow_both_models_at_any_pose():
+    """A mesh hung from one of mocaptk's links must sit where example-robot-data's own
+    model puts it (its link's FK times its visual origin), at random poses, not only at
+    zero where the offsets were measured: within 1 mm (the models differ by 0.16 mm)."""
+    icub = load_robot("icub")
+    found = meshes.robot_meshes(icub)
+    assert len(found) == 28  # every visual of the reference iCub, legs and head included
+    ref_urdf = erd("icub_description/robots/icub.urdf")
+    items, _ = meshes._visuals(ref_urdf)
+    raw = {f"{link}_{k}": (link, path, origin) for k, (link, path, origin, _) in
+           enumerate(items)}
+    m, d = icub.pin_model, icub.pin_model.createData()
+    ref = pin.buildModelFromUrdf(str(ref_urdf))
+    rd = ref.createData()
+    rng = np.random.default_rng(1)
+    worst = 0.0
+    for _ in range(5):
+        q, qr = pin.neutral(m), pin.neutral(ref)
+        for n in icub.joint_names:
+            jm = m.joints[m.getJointId(n)]
+            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+            q[jm.idx_q] = v
+            qr[ref.joints[ref.getJointId(n)].idx_q] = v
+        pin.framesForwardKinematics(m, d, q)
+        pin.framesForwardKinematics(ref, rd, qr)
+        base = rd.oMf[ref.getFrameId("root_link")].inverse()
+        for mesh in found:
+            link, path, origin = raw[mesh.name]
+            ours = d.oMf[m.getFrameId(mesh.frame)]
+            a = mesh.vertices[::50] @ ours.rotation.T + ours.translation
+            T = (base * rd.oMf[ref.getFrameId(link)]).homogeneous @ origin
+            v = meshes._mesh(str(path))[0][::50]
+            b = v @ T[:3, :3].T + T[:3, 3]
+            worst = max(worst, float(np.abs(a - b).max()))
+    assert worst < 1e-3
+
+
+def test_collada_up_axis_is_turned_onto_z():
+    """iCub's Collada files declare Y_UP: read as ROS viewers do, the chest sits on the
+    waist (above the torso joints, z 0.032 in the root frame, centred over them), the
+    head above it and the feet far below. Read as they are, the chest lies 0.1 m behind
+    the waist and reaches below it."""
+    icub = load_robot("icub")
+    chest = erd("icub_description/meshes/upmc/visual/icub_chest.dae")
+    np.testing.assert_allclose(meshes._up_axis(str(chest)) @ [0, 1, 0], [0, 0, 1])
+    m, d = icub.pin_model, icub.pin_model.createData()
+    pin.framesForwardKinematics(m, d, pin.neutral(m))
+
+    def extent(name):
+        mesh = next(x for x in meshes.robot_meshes(icub) if x.name.startswith(name))
+        M = d.oMf[m.getFrameId(mesh.frame)]
+        v = mesh.vertices @ M.rotation.T + M.translation
+        return v.min(axis=0), v.max(axis=0)
+
+    lo, hi = extent("chest")
+    assert lo[2] > 0.03 and abs(0.5 * (lo[0] + hi[0])) < 0.05
+    head_lo, _ = extent("head")
+    assert head_lo[2] > hi[2] - 0.01
+    foot_lo, foot_hi = extent("l_foot")
+    assert foot_hi[2] < lo[2] - 0.3  # the feet far below the torso
+
+
+def test_a_plain_urdf_uses_its_own_meshes_or_else_capsules(monkeypatch):
+    """Franka Panda (a plain URDF with Collada visuals): with trimesh, its own meshes,
+    one per visual, each in its link's frame, and no visual left for Rerun's importer
+    (it cannot read them); without trimesh, capsules from each joint to the next."""
+    import yourdfpy
+
+    panda = load_robot(str(erd("panda_description/urdf/panda.urdf")))
+    u = yourdfpy.URDF.load(str(panda.urdf), load_meshes=False, build_scene_graph=False)
+    with_mesh = [link.name for link in u.robot.links for v in link.visuals
+                 if v.geometry.mesh is not None]
+    found = meshes.own_meshes(panda)
+    assert [x.frame for x in found] == with_mesh and len(found) >= 8
+    assert "<visual" not in viewer_urdf(panda, found)
+    assert urdf_tree(panda, found).get_visual_geometry_paths("panda_link3") == []
+    monkeypatch.setattr(meshes, "available", lambda: False)
+    assert meshes.own_meshes(panda) == []
+    text = viewer_urdf(panda, [])
+    assert "<mesh" not in text and "<collision" not in text
+    assert text.count("<cylinder") >= 7  # a capsule along each link of the arm
+    tree = urdf_tree(panda, [])
+    assert tree.get_visual_geometry_paths("panda_link3")
+
+
+@pytest.mark.parametrize("name", ["nao", "pepper"])
+def test_built_in_robots_without_reference_meshes_keep_their_geometry(name):
+    robot = load_robot(name)
+    assert meshes.robot_meshes(robot) == []
+    tree = urdf_tree(robot, [])
+    assert tree.get_visual_geometry_paths("torso") and tree.get_visual_geometry_paths("Head")
