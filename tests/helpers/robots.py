@@ -24,3 +24,17 @@ def frames_at(model, data, q_by_joint: dict, t: int) -> None:
     for n, v in q_by_joint.items():
         q[model.joints[model.getJointId(n)].idx_q] = v[t]
     pin.framesForwardKinematics(model, data, q)
+
+
+def random_pair(ours, ref, rng):
+    """The same random angles (within our ranges) as configurations of both models."""
+    import pinocchio as pin
+
+    m = ours.pin_model
+    q, qr = pin.neutral(m), pin.neutral(ref)
+    for n in ours.joint_names:
+        jm = m.joints[m.getJointId(n)]
+        v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
+        q[jm.idx_q] = v
+        qr[ref.joints[ref.getJointId(n)].idx_q] = v
+    return q, qr

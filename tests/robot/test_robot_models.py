@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers.robots import erd
+from helpers.robots import erd, random_pair
 
 from mocaptk.errors import MocaptkError
 from mocaptk.resources import data_dir
@@ -19,18 +19,6 @@ def axis_of(model, data, jid):
     ax = np.asarray(j.axis) if hasattr(j, "axis") else np.eye(3)["XYZ".index(
         model.joints[jid].shortname()[-1])]
     return data.oMi[jid].translation, data.oMi[jid].rotation @ ax
-
-
-def random_pair(ours, ref, rng):
-    """The same random angles (within our ranges) as configurations of both models."""
-    m = ours.pin_model
-    q, qr = pin.neutral(m), pin.neutral(ref)
-    for n in ours.joint_names:
-        jm = m.joints[m.getJointId(n)]
-        v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
-        q[jm.idx_q] = v
-        qr[ref.joints[ref.getJointId(n)].idx_q] = v
-    return q, qr
 
 
 @pytest.mark.parametrize("name", ["icub", "pepper", "nao"])

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from helpers.robots import erd
+from helpers.robots import erd, random_pair
 
 from mocaptk.robot import load_robot
 from mocaptk.viz import meshes
@@ -30,12 +30,7 @@ def test_icub_meshes_follow_both_models_at_any_pose():
     rng = np.random.default_rng(1)
     worst = 0.0
     for _ in range(5):
-        q, qr = pin.neutral(m), pin.neutral(ref)
-        for n in icub.joint_names:
-            jm = m.joints[m.getJointId(n)]
-            v = rng.uniform(m.lowerPositionLimit[jm.idx_q], m.upperPositionLimit[jm.idx_q])
-            q[jm.idx_q] = v
-            qr[ref.joints[ref.getJointId(n)].idx_q] = v
+        q, qr = random_pair(icub, ref, rng)
         pin.framesForwardKinematics(m, d, q)
         pin.framesForwardKinematics(ref, rd, qr)
         base = rd.oMf[ref.getFrameId("root_link")].inverse()
