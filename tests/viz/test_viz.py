@@ -254,6 +254,31 @@ def test_headless_viewer_renders_the_blueprint(wave_run, tmp_path):
     assert problems == [], problems  # no visualiser errors or warnings in any view
 
 
+@pytest.mark.skipif(unavailable() is not None, reason=str(unavailable()))
+@pytest.mark.parametrize("source, robot_name, frame", [
+    ("c3d/pycgm_Movement_trial.c3d", "icub", 150),
+    ("c3d/cmu_135_02.c3d", "nao", 400),
+    ("mediapipe:arm_head_exercise.mediapipe.json", "pepper", 150)])
+def test_the_readme_recordings_render_without_viewer_errors(source, robot_name, frame,
+                                                            tmp_path):
+    """The README's three pictures: each recording, with its robot's URDF geometry (and
+    iCub's meshes), renders in the headless viewer with no report in any view."""
+    from conftest import DATA
+
+    path = SAMPLES / source.split(":")[1] if source.startswith("mediapipe:") else DATA / source
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        raw = read_markers(path)
+        robot = load_robot(robot_name)
+        result = retarget(raw, robot)
+    rrd = log_retarget(result, robot, raw, path=tmp_path / "run.rrd")
+    state = screenshot(rrd, tmp_path / "shot.png", size=(1280, 720), at=frame,
+                       settle=20.0)["state"]
+    assert ("3D", "person and robot") in {(v.view_class, v.name) for v in state.views}
+    problems = [r for v in state.views for r in v.reports]
+    assert problems == [], problems
+
+
 def test_stream_log_writes_as_the_stream_runs(tmp_path):
     from rerun.chunk import RrdReader
 
