@@ -13,13 +13,13 @@ import warnings
 from .. import __version__
 from ..errors import MocaptkError, MocaptkWarning
 from . import (batch, clean, config, convert, dynamics, ik, info, physics, retarget, robots,
-               stream, summary, view)
+               similarity, stream, summary, view)
 from .options import add_reader_options
 
 COMMANDS = {"info": info, "convert": convert, "clean": clean, "ik": ik, "robots": robots,
             "retarget": retarget, "config": config, "view": view, "stream": stream,
             "batch": batch, "summary": summary, "dynamics": dynamics,
-            "physics": physics}
+            "physics": physics, "similarity": similarity}
 
 
 def build_parser() -> argparse.ArgumentParser:

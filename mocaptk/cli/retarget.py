@@ -7,6 +7,8 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
+
 from ..io.atomic import atomic_path
 from ..io.meta import json_safe
 from .options import add_input_robot_output, add_rerun_options, read_recording
@@ -95,6 +97,7 @@ def run(args: argparse.Namespace) -> int:
         physics = simulate(result.final, robot)
     if args.report:
         extra = {"physics": physics.as_dict()} if physics is not None else {}
+        extra["similarity"] = similarity_summary(result, robot)
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps(json_safe({
                 "input": str(args.input), "output": str(out), "robot": robot.name,
@@ -118,3 +121,32 @@ def run(args: argparse.Namespace) -> int:
     print(f"wrote {out} ({result.final.n_frames} samples, {result.final.n_joints} joints, "
           f"{result.final.time[-1] - result.final.time[0]:.2f} s)", file=sys.stderr)
     return 0
+
+
+def similarity_summary(result, robot) -> dict:
+    """The report's pose similarity (:mod:`mocaptk.similarity`): the K=1, R=5 entry of
+    the GP-LVM's K-of-R table (the paper's 61.86 % on its Data 97), the CCA baseline's,
+    the distances per capture frame and their Spearman rho with the FK pose error (the
+    mean over segments, per frame); or the reason there is none."""
+    from ..errors import MocaptkError
+    from ..similarity import similarity
+
+    try:
+        s = similarity(result.rebuilt, robot, result.final)
+    except (MocaptkError, ValueError, np.linalg.LinAlgError) as exc:
+        return {"error": str(exc)}
+    rho = None
+    if result.pose_errors:  # does the distance follow the FK pose error, frame by frame?
+        from scipy.stats import spearmanr
+
+        t = np.asarray(s["distance"]["time"])
+        err = np.nanmean([np.interp(t, e["time"], e["final"])
+                          for e in result.pose_errors.values()], axis=0)
+        ok = np.isfinite(err)
+        if ok.sum() > 2:
+            rho = {m: float(spearmanr(np.asarray(s["distance"][m])[ok], err[ok])[0])
+                   for m in ("gplvm", "cca")}
+    return {"k1_r5": s["table"]["gplvm"].get("K=1,R=5"),
+            "k1_r5_cca": s["table"]["cca"].get("K=1,R=5"), "paper_k1_r5": 61.86,
+            "table": s["table"], "anchors": s["anchors"], "step_s": s["step_s"],
+            "spearman_with_pose_error": rho, "distance": s["distance"]}

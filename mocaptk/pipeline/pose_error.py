@@ -72,6 +72,18 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
     return out
 
 
+def human_segments(markers, robot, *, legs: bool = True, shoulder_offset: float = 0.0,
+                   elbow_width: float = 0.0, image_size=None) -> dict:
+    """The person's segment directions that drive ``robot`` (unit, (T, 3), in the robot's
+    root axes): ``{"left_upper_arm": ..., "left_forearm": ..., ...}``, with NAO's thighs
+    and shanks when ``legs``. Empty when the robot's arms are of no kind this module
+    knows."""
+    arms = _arms(markers, robot, shoulder_offset=shoulder_offset, elbow_width=elbow_width,
+                 image_size=image_size, limits=robot.limits(), legs=legs)
+    return {f"{side}_{name}": unit(h) for side, _, _, _, _, segs in arms
+            for name, _, _, h in segs}
+
+
 def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
                    elbow_width: float = 0.0, image_size=None):
     """A ``segments`` callable for :func:`~mocaptk.pipeline.fidelity.fidelity`: per arm

@@ -171,3 +171,5 @@ if __name__ == "__main__":
     print(flush=True)
     subprocess.run([sys.executable, str(Path(__file__).with_name("dynamics.py"))], check=True)
     subprocess.run([sys.executable, str(Path(__file__).with_name("balance.py"))], check=True)
+    print(flush=True)
+    subprocess.run([sys.executable, str(Path(__file__).with_name("similarity.py"))], check=True)
