@@ -21,10 +21,13 @@ import functools
 import importlib.metadata
 import importlib.util
 import re
+import warnings
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
+
+from ..errors import MocaptkWarning
 
 MESH_RGB = (200, 205, 215)
 
@@ -76,32 +79,41 @@ def _resolve(filename: str, urdf: Path) -> Path | None:
 
 
 #: Rotations taking a Collada file's declared up axis onto z (the URDF's up), as ROS
-#: viewers read them: a Y_UP file is turned +90 deg about x.
+#: viewers read them: a Y_UP file is turned +90 deg about x, an X_UP one -90 deg about y.
 UP_AXIS = {"Z_UP": np.eye(3), "Y_UP": np.array([[1.0, 0, 0], [0, 0, -1], [0, 1, 0]]),
-           "X_UP": np.array([[0, -1.0, 0], [1, 0, 0], [0, 0, 1]])}
+           "X_UP": np.array([[0, 0, -1.0], [0, 1, 0], [1, 0, 0]])}
 
 
-def _up_axis(path: str) -> np.ndarray:
-    """The rotation that puts a mesh file's up axis on z (Collada's ``<up_axis>``;
-    other formats are taken as they are)."""
+def _collada_asset(path: str) -> tuple[np.ndarray, float]:
+    """(the rotation that puts a mesh file's up axis on z, its length unit in metres):
+    Collada's ``<up_axis>`` and ``<unit meter>`` (trimesh applies neither); other
+    formats are taken as they are, in metres."""
     if not path.lower().endswith(".dae"):
-        return np.eye(3)
+        return np.eye(3), 1.0
     with open(path, "rb") as f:
-        head = f.read(4096).decode("utf-8", "replace")
-    found = re.search(r"<up_axis>\s*([XYZ]_UP)\s*</up_axis>", head)
-    return UP_AXIS[found.group(1)] if found else np.eye(3)
+        head = f.read(65536).decode("utf-8", "replace")
+    asset = re.search(r"<asset>.*?</asset>", head, re.S)
+    head = asset.group(0) if asset else head
+    up = re.search(r"<up_axis>\s*([XYZ]_UP)\s*</up_axis>", head)
+    unit = re.search(r"<unit\b[^>]*\bmeter\s*=\s*[\"']([0-9.eE+-]+)[\"']", head)
+    return (UP_AXIS[up.group(1)] if up else np.eye(3)), (float(unit.group(1)) if unit else 1.0)
 
 
 @functools.lru_cache(maxsize=64)
-def _mesh(path: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Vertices, triangles and vertex normals of a mesh file, z up (cached per
-    process)."""
+def _mesh(path: str, mtime_ns: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Vertices [m], triangles and vertex normals of a mesh file, z up (cached per
+    process and file version)."""
     import trimesh
 
     mesh = trimesh.load(path, force="mesh")
-    up = _up_axis(path)
-    return (np.asarray(mesh.vertices, float) @ up.T, np.asarray(mesh.faces, np.uint32),
-            np.asarray(mesh.vertex_normals, float) @ up.T)
+    up, metre = _collada_asset(path)
+    return (metre * np.asarray(mesh.vertices, float) @ up.T,
+            np.asarray(mesh.faces, np.uint32), np.asarray(mesh.vertex_normals, float) @ up.T)
+
+
+def read_mesh(path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`_mesh` of the file as it is now."""
+    return _mesh(str(path), Path(path).stat().st_mtime_ns)
 
 
 def _visuals(urdf: Path):
@@ -127,16 +139,25 @@ def _visuals(urdf: Path):
 
 
 def _load(items, place) -> list[MeshVisual]:
+    """The meshes of ``items`` placed by ``place(link) -> (our frame, 4x4)``; a mesh that
+    cannot be read is left out with a warning (the link keeps no geometry)."""
     out = []
     for k, (link, path, origin, scale) in enumerate(items):
         frame, T = place(link)
         if frame is None:
             continue
-        v, f, n = _mesh(str(path))
+        try:
+            v, f, n = read_mesh(path)
+        except Exception as exc:  # noqa: BLE001 - trimesh and pycollada raise many kinds
+            warnings.warn(MocaptkWarning(f"{path}: mesh not drawn: {exc}"), stacklevel=2)
+            continue
         M = T @ origin
         R = M[:3, :3]
         verts = (v * scale) @ R.T + M[:3, 3]
-        normals = n @ R.T
+        normals = (n / scale) @ R.T  # the inverse transpose of R diag(scale)
+        normals /= np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+        if np.prod(scale) < 0:  # mirrored: keep the triangles facing out
+            f = f[:, ::-1]
         out.append(MeshVisual(frame, f"{link}_{k}", verts, f, normals))
     return out
 
@@ -187,21 +208,33 @@ def reference_meshes(robot, spec: dict) -> list[MeshVisual]:
     return _load(items, place)
 
 
-_CACHE: dict[str, list] = {}
+class RobotMeshes(NamedTuple):
+    """The meshes to draw a robot with, and whether they replace all of its URDF's
+    visuals (a reference model's meshes) or only its mesh visuals (its own)."""
+
+    meshes: list
+    replace_all: bool
 
 
-def robot_meshes(robot) -> list[MeshVisual]:
+_CACHE: dict[tuple, RobotMeshes] = {}
+
+
+def robot_meshes(robot) -> RobotMeshes:
     """The meshes to draw ``robot`` with: for a built-in robot, those of the reference
     model its ``model.toml`` names (none if it names none); for a plain URDF, its own.
-    Read once per process and URDF."""
+    Read once per process and version of the URDF."""
     import tomllib
 
-    urdf = str(robot.urdf)
-    if urdf not in _CACHE:
-        desc = Path(urdf).with_name("model.toml")
+    urdf = Path(robot.urdf)
+    key = (str(urdf), urdf.stat().st_mtime_ns)
+    if key not in _CACHE:
+        desc = urdf.with_name("model.toml")
         if desc.is_file():
             spec = tomllib.loads(desc.read_text()).get("visual", {}).get("meshes")
-            _CACHE[urdf] = reference_meshes(robot, spec) if spec else []
+            ref = reference_meshes(robot, spec) if spec else []
+            found = RobotMeshes(ref, bool(ref))  # none found: the URDF's own visuals stay
         else:
-            _CACHE[urdf] = own_meshes(robot)
-    return _CACHE[urdf]
+            found = RobotMeshes(own_meshes(robot), False)
+        _CACHE.clear()  # one robot at a time: the last one's meshes
+        _CACHE[key] = found
+    return _CACHE[key]

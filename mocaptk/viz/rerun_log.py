@@ -291,8 +291,8 @@ class Recording(ClosesOnExit):
         appends its poses (a stream); the model is logged once."""
         rr = self.rr
         first = self._urdf is None  # the model is logged with the first poses
-        meshes = robot_meshes(robot) if first else ()
-        tree = urdf_tree(robot, meshes) if first else self._urdf
+        meshes, replace_all = robot_meshes(robot) if first else ((), False)
+        tree = urdf_tree(robot, meshes, replace_all=replace_all) if first else self._urdf
         moving = moving_joints(tree)
         capture, played, driven, Q = poses(traj, moving)
         if len(capture) == 0:

@@ -28,10 +28,11 @@ _MESH_BATCHES: dict = {}  # the last robot's meshes as static columns (they neve
 LINK_RADIUS = 0.025  # capsules drawn for a URDF without visuals, in the robot's size
 
 
-def viewer_urdf(robot, meshes) -> str:
+def viewer_urdf(robot, meshes=(), *, replace_all: bool = False) -> str:
     """The URDF text the viewer loads: ``robot``'s, without collision geometry; without
-    its visuals when ``meshes`` replace them (:mod:`.meshes`), and without its mesh
-    visuals in any case (Rerun cannot read Collada, nor resolve ``package://``); with
+    any visual when ``replace_all`` (a reference model's ``meshes`` replace them,
+    :mod:`.meshes`), and without its mesh visuals in any case (Rerun cannot read
+    Collada, nor resolve ``package://``: ``meshes`` holds them, read by trimesh); with
     capsules along its links (drawn as :mod:`mocaptk.robot.describe` draws them) when no
     visual is left and there are no meshes."""
     import xml.etree.ElementTree as ET
@@ -44,7 +45,7 @@ def viewer_urdf(robot, meshes) -> str:
         for el in link.findall("collision"):
             link.remove(el)
         for el in link.findall("visual"):  # meshes only through trimesh (:mod:`.meshes`)
-            if meshes or el.find("geometry/mesh") is not None:
+            if replace_all or el.find("geometry/mesh") is not None:
                 link.remove(el)
     if not meshes and not any(link.find("visual") is not None for link in links):
         bones: dict[str, list] = {}
@@ -61,7 +62,7 @@ def viewer_urdf(robot, meshes) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
-def urdf_tree(robot, meshes=()):
+def urdf_tree(robot, meshes=(), *, replace_all: bool = False):
     """``robot``'s URDF as Rerun's :class:`~rerun.urdf.UrdfTree` (:func:`viewer_urdf`),
     its geometry under ``/robot`` and its static transforms in :data:`TF_STATIC`."""
     import tempfile
@@ -70,7 +71,8 @@ def urdf_tree(robot, meshes=()):
 
     with tempfile.TemporaryDirectory(prefix="mocaptk-urdf-") as d:
         path = Path(d) / Path(robot.urdf).name  # beside nothing: no mesh to resolve
-        path.write_text(viewer_urdf(robot, meshes))
+        path.write_text(viewer_urdf(robot, meshes, replace_all=replace_all),
+                        encoding="utf-8")
         return UrdfTree.from_file_path(str(path), entity_path_prefix=ROOT.strip("/"),
                                        static_transform_entity_path=TF_STATIC)
 
@@ -101,15 +103,18 @@ def log_model(rr, rec, tree, drive: set[str], drive_colour, meshes=()) -> None:
             driven_links.add(link.name)
             driven.update(tree.get_visual_geometry_paths(link))
     if meshes:
-        key = (id(meshes), frozenset(driven_links), tuple(drive_colour))
-        if key not in _MESH_BATCHES:  # the same meshes and colours: the same columns
-            _MESH_BATCHES.clear()
-            _MESH_BATCHES[key] = static_columns({f"{ROOT}/meshes/{m.name}": [
-                rr.Mesh3D(vertex_positions=m.vertices, triangle_indices=m.triangles,
-                          vertex_normals=m.normals, albedo_factor=drive_colour
-                          if m.frame in driven_links else MESH_RGB),
-                rr.CoordinateFrame(m.frame)] for m in meshes})
-        send(rec, *_MESH_BATCHES[key], static=True)
+        key = (frozenset(driven_links), tuple(drive_colour))
+        cached = _MESH_BATCHES.get("batch")
+        if cached is None or cached[0] is not meshes or cached[1] != key:
+            # the same meshes (held here, so never another list at the same address) and
+            # colours: the same columns
+            _MESH_BATCHES["batch"] = (meshes, key, static_columns({
+                f"{ROOT}/meshes/{m.name}": [
+                    rr.Mesh3D(vertex_positions=m.vertices, triangle_indices=m.triangles,
+                              vertex_normals=m.normals, albedo_factor=drive_colour
+                              if m.frame in driven_links else MESH_RGB),
+                    rr.CoordinateFrame(m.frame)] for m in meshes}))
+        send(rec, *_MESH_BATCHES["batch"][2], static=True)
     kind = {}
     for ch in chunks:
         names = " ".join(ch.to_record_batch().schema.names)

@@ -174,34 +174,46 @@ def test_nao_default_speeds_are_nominal_not_no_load():
 
 
 @pytest.mark.parametrize("name", ["icub", "pepper", "nao"])
-def test_link_capsules_run_from_each_joint_to_the_next(name):
-    """The generated visuals (for viewers): every cylinder of a link starts at the link's
-    origin and ends at one of its child joints, along the offset the model gives, and
-    the declared shapes (torso, head, feet) are there. Checked with yourdfpy, against
-    the joint origins Pinocchio reads from the same URDF."""
+def test_link_capsules_run_from_each_joint_to_the_next(name, tmp_path):
+    """The generated visuals (for viewers): every capsule cylinder (material
+    ``mocaptk_limb``) of a link starts at the link's origin and ends at one of its child
+    joints, and the declared shapes (``mocaptk_body``: torso, head, feet) are there.
+    Checked with yourdfpy. The visuals change nothing else: Pinocchio reads the same
+    joints, placements and inertias from the URDF as from one written without them."""
+    import tomllib
+
     import yourdfpy
+
+    from mocaptk.robot.describe import urdf_text
 
     robot = load_robot(name)
     u = yourdfpy.URDF.load(str(robot.urdf), load_meshes=False, build_scene_graph=False)
     children = {}
     for j in u.robot.joints:
         children.setdefault(j.parent, []).append(np.asarray(j.origin)[:3, 3])
-    cylinders = boxes = spheres = 0
+    limbs = body = 0
     for link in u.robot.links:
         for v in link.visuals:
             g = v.geometry
+            if v.material.name == "mocaptk_body":
+                body += 1
+                continue
+            assert v.material.name == "mocaptk_limb"
+            limbs += 1
             if g.cylinder is not None:
-                cylinders += 1
                 T = np.asarray(v.origin)
                 start = T[:3, 3] - 0.5 * g.cylinder.length * T[:3, 2]
                 end = T[:3, 3] + 0.5 * g.cylinder.length * T[:3, 2]
-                if np.linalg.norm(start) > 1e-9:  # a declared cylinder (Pepper's base)
-                    continue
+                assert np.linalg.norm(start) < 1e-9
                 assert min(np.linalg.norm(end - c) for c in children[link.name]) < 1e-9
-            boxes += g.box is not None
-            spheres += g.sphere is not None
-    assert cylinders >= 8 and spheres >= cylinders  # both arms at least, capped ends
-    assert boxes >= (3 if name == "nao" else 1)  # a torso (NAO: and two feet)
-    # viewers only: the kinematics and masses are unchanged (the reference tests above
-    # and the balance tests read the same file)
-    assert pin.buildModelFromUrdf(str(robot.urdf)).nq == robot.pin_model.nq
+    declared = tomllib.loads((robot.urdf.parent / "model.toml").read_text())
+    assert body == len(declared["visual"]["shapes"]) >= 3  # torso, head, and more
+    assert limbs >= 3 * 8  # both arms at least: cylinders with a sphere at each end
+    del declared["visual"]
+    bare = tmp_path / "bare.urdf"
+    bare.write_text(urdf_text(declared, robot.limits()))
+    m0, m1 = pin.buildModelFromUrdf(str(bare)), robot.pin_model
+    assert list(m0.names) == list(m1.names) and m0.nq == m1.nq
+    for i in range(m0.njoints):
+        assert m0.jointPlacements[i].isApprox(m1.jointPlacements[i], 1e-12)
+        assert m0.inertias[i].isApprox(m1.inertias[i], 1e-12)

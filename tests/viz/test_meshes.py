@@ -18,8 +18,8 @@ def test_icub_meshes_follow_both_models_at_any_pose():
     model puts it (its link's FK times its visual origin), at random poses, not only at
     zero where the offsets were measured: within 1 mm (the models differ by 0.16 mm)."""
     icub = load_robot("icub")
-    found = meshes.robot_meshes(icub)
-    assert len(found) == 28  # every visual of the reference iCub, legs and head included
+    found, replace_all = meshes.robot_meshes(icub)
+    assert replace_all and len(found) == 28  # every visual of the reference iCub, legs and head included
     ref_urdf = erd("icub_description/robots/icub.urdf")
     items, _ = meshes._visuals(ref_urdf)
     raw = {f"{link}_{k}": (link, path, origin) for k, (link, path, origin, _) in
@@ -39,7 +39,7 @@ def test_icub_meshes_follow_both_models_at_any_pose():
             ours = d.oMf[m.getFrameId(mesh.frame)]
             a = mesh.vertices[::50] @ ours.rotation.T + ours.translation
             T = (base * rd.oMf[ref.getFrameId(link)]).homogeneous @ origin
-            v = meshes._mesh(str(path))[0][::50]
+            v = meshes.read_mesh(path)[0][::50]
             b = v @ T[:3, :3].T + T[:3, 3]
             worst = max(worst, float(np.abs(a - b).max()))
     assert worst < 1e-3
@@ -52,12 +52,14 @@ def test_collada_up_axis_is_turned_onto_z():
     the waist and reaches below it."""
     icub = load_robot("icub")
     chest = erd("icub_description/meshes/upmc/visual/icub_chest.dae")
-    np.testing.assert_allclose(meshes._up_axis(str(chest)) @ [0, 1, 0], [0, 0, 1])
+    up, metre = meshes._collada_asset(str(chest))
+    np.testing.assert_allclose(up @ [0, 1, 0], [0, 0, 1])
+    assert metre == 1.0
     m, d = icub.pin_model, icub.pin_model.createData()
     pin.framesForwardKinematics(m, d, pin.neutral(m))
 
     def extent(name):
-        mesh = next(x for x in meshes.robot_meshes(icub) if x.name.startswith(name))
+        mesh = next(x for x in meshes.robot_meshes(icub).meshes if x.name.startswith(name))
         M = d.oMf[m.getFrameId(mesh.frame)]
         v = mesh.vertices @ M.rotation.T + M.translation
         return v.min(axis=0), v.max(axis=0)
@@ -96,6 +98,44 @@ def test_a_plain_urdf_uses_its_own_meshes_or_else_capsules(monkeypatch):
 @pytest.mark.parametrize("name", ["nao", "pepper"])
 def test_built_in_robots_without_reference_meshes_keep_their_geometry(name):
     robot = load_robot(name)
-    assert meshes.robot_meshes(robot) == []
+    assert meshes.robot_meshes(robot) == ([], False)  # nothing replaces their own visuals
     tree = urdf_tree(robot, [])
     assert tree.get_visual_geometry_paths("torso") and tree.get_visual_geometry_paths("Head")
+
+
+def test_collada_units_and_x_up(tmp_path):
+    """A Collada file in millimetres with x up: read in metres, x turned onto z."""
+    dae = tmp_path / "part.dae"
+    dae.write_text('<?xml version="1.0"?><COLLADA><asset><unit name="millimeter" '
+                   'meter="0.001"/><up_axis>X_UP</up_axis></asset></COLLADA>')
+    up, metre = meshes._collada_asset(str(dae))
+    assert metre == 0.001
+    np.testing.assert_allclose(up @ [1, 0, 0], [0, 0, 1], atol=1e-12)
+    np.testing.assert_allclose(up @ up.T, np.eye(3), atol=1e-12)
+    assert np.linalg.det(up) == pytest.approx(1.0)
+
+
+def test_a_urdf_keeps_its_primitives_beside_its_own_meshes(tmp_path):
+    """Only mesh visuals go through trimesh: a box beside them stays for Rerun's own
+    importer, and a broken mesh file is left out with a warning, not an error."""
+    from types import SimpleNamespace
+
+    good = erd("panda_description/meshes/visual/link0.dae")
+    urdf = tmp_path / "two.urdf"
+    (tmp_path / "broken.dae").write_text("not a mesh")
+    urdf.write_text(f"""<?xml version="1.0"?>
+<robot name="two">
+  <link name="base"><visual><geometry><box size="0.1 0.1 0.1"/></geometry></visual>
+    <visual><geometry><mesh filename="{good}"/></geometry></visual></link>
+  <link name="tip"><visual><geometry><mesh filename="broken.dae"/></geometry></visual></link>
+  <joint name="j" type="revolute"><parent link="base"/><child link="tip"/>
+    <origin xyz="0 0 0.2"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>""")
+    robot = SimpleNamespace(urdf=urdf, pin_model=None)
+    with pytest.warns(Warning, match="broken.dae: mesh not drawn"):
+        found = meshes.own_meshes(robot)
+    assert [m.frame for m in found] == ["base"]
+    text = viewer_urdf(robot, found)
+    assert "<box" in text and "<mesh" not in text
+    assert "<box" not in viewer_urdf(robot, found, replace_all=True)
