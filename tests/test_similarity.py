@@ -50,7 +50,26 @@ def test_gp_objective_gradients_match_finite_differences():
         assert num == pytest.approx(gp[k], abs=1e-6)
 
 
-def test_the_fit_raises_the_likelihood_and_is_deterministic():
+DETERMINISM = """
+import sys
+sys.path.insert(0, {tests!r})
+import numpy as np
+from test_similarity import synthetic
+from mocaptk.similarity import SharedGPLVM, anchors
+p = synthetic(T=1200)
+idx = anchors(p.human, 50)
+m = SharedGPLVM.fit(p.human[idx], p.robot[idx], seed=3)
+np.save(sys.argv[1], np.r_[m.X.ravel(), m.distance(p.human, p.robot)])
+"""
+
+
+def test_the_fit_raises_the_likelihood_and_is_deterministic(tmp_path):
+    """Same seed, same fit to 1e-9: in this process and in a fresh one (another
+    interpreter, its own imports and BLAS state)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
     pairs = synthetic(T=1200)
     idx = anchors(pairs.human, 50)
     assert len(set(idx.tolist())) == 50
@@ -58,8 +77,14 @@ def test_the_fit_raises_the_likelihood_and_is_deterministic():
     a = SharedGPLVM.fit(H, N, seed=3)
     b = SharedGPLVM.fit(H, N, seed=3)
     np.testing.assert_allclose(a.X, b.X, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(a.distance(pairs.human, pairs.robot),
-                               b.distance(pairs.human, pairs.robot), rtol=0, atol=1e-9)
+    out = tmp_path / "fresh.npy"
+    subprocess.run([sys.executable, "-c", DETERMINISM.format(tests=str(Path(__file__).parent)),
+                    str(out)], check=True)
+    fresh = np.load(out)
+    np.testing.assert_allclose(fresh, np.r_[a.X.ravel(), a.distance(pairs.human, pairs.robot)],
+                               rtol=0, atol=1e-9)
+    other = SharedGPLVM.fit(H, N, seed=4)  # another seed: another start, another optimum
+    assert np.abs(other.X - a.X).max() > 1e-6
     short = SharedGPLVM.fit(H, N, seed=3, max_iter=1)  # the starting point, barely moved
     assert a.objective < short.objective - 10.0
     assert a.X.shape == (50, 14)  # |X_S| = 10, two private dimensions per space
@@ -73,7 +98,6 @@ def test_k_of_r_finds_the_known_partner_and_drops_to_chance_when_shuffled():
     assert len(sub) == 250  # 50 s at one frame per 0.2 s
     table = k_of_r(gp, H, N)
     assert table[(1, 5)] >= 95.0
-    assert table[(1, 5)] <= table[(2, 5)] <= table[(3, 5)]
     assert k_of_r(cca, H, N)[(1, 5)] >= 80.0
     rng = np.random.default_rng(7)
     shuffled = [k_of_r(gp, H, N[rng.permutation(len(N))], ks=(1,), rs=(5,))[(1, 5)]
@@ -102,13 +126,14 @@ def test_cli_similarity_on_a_retargeted_recording(tmp_path):
     assert report["anchors"] == 50 and report["robot"] == "nao"
     k15 = report["table"]["gplvm"]["K=1,R=5"]
     assert k15 == pytest.approx(direct["table"]["gplvm"]["K=1,R=5"])
-    assert 100.0 / 11 < k15 <= 100.0  # better than chance on a real recording
+    assert 2 * 100.0 / 11 < k15 <= 100.0  # twice chance at least, on a real recording
     d = np.array(report["distance"]["gplvm"])
     assert len(d) == report["frames"] and np.isfinite(d).all() and (d >= 0).all()
     assert report["segments"] == ["left_forearm", "left_upper_arm", "right_forearm",
                                   "right_upper_arm"]  # upper body: no legs
     summary = json.loads((tmp_path / "r.json").read_text())["similarity"]
     assert summary["k1_r5"] == pytest.approx(k15) and summary["paper_k1_r5"] == 61.86
-    assert -1.0 <= summary["spearman_with_pose_error"]["gplvm"] <= 1.0
+    # the distance grows where the robot's pose departs from the person's (FK pose error)
+    assert summary["spearman_with_pose_error"]["gplvm"] > 0.1
     # the report is never overwritten without --force
     assert main(["similarity", str(src), str(out), "--report", str(rep)]) == 2

@@ -97,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
         physics = simulate(result.final, robot)
     if args.report:
         extra = {"physics": physics.as_dict()} if physics is not None else {}
-        extra["similarity"] = similarity_summary(result, robot)
+        extra["similarity"] = similarity_summary(result, robot, c)
         with atomic_path(Path(args.report)) as tmp:
             Path(tmp).write_text(json.dumps(json_safe({
                 "input": str(args.input), "output": str(out), "robot": robot.name,
@@ -123,16 +123,19 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def similarity_summary(result, robot) -> dict:
+def similarity_summary(result, robot, settings) -> dict:
     """The report's pose similarity (:mod:`mocaptk.similarity`): the K=1, R=5 entry of
     the GP-LVM's K-of-R table (the paper's 61.86 % on its Data 97), the CCA baseline's,
     the distances per capture frame and their Spearman rho with the FK pose error (the
-    mean over segments, per frame); or the reason there is none."""
+    mean over segments, per frame); or the reason there is none. The person's segments
+    are the IK's (``settings``: its shoulder offset and elbow width)."""
     from ..errors import MocaptkError
     from ..similarity import similarity
 
     try:
-        s = similarity(result.rebuilt, robot, result.final)
+        s = similarity(result.rebuilt, robot, result.final,
+                       shoulder_offset=settings.ik.shoulder_offset,
+                       elbow_width=settings.ik.elbow_width)
     except (MocaptkError, ValueError, np.linalg.LinAlgError) as exc:
         return {"error": str(exc)}
     rho = None

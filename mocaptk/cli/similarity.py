@@ -9,6 +9,8 @@ import json
 import sys
 from pathlib import Path
 
+from ..similarity.evaluate import N_ANCHORS, STEP
+
 HELP = ("pose similarity of a person (markers) and a robot trajectory: shared GP-LVM "
         "distance and the K-of-R table beside paper 002's")
 
@@ -20,10 +22,15 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
                         ".parquet), re-timed or not")
     p.add_argument("--robot", metavar="NAME|PATH",
                    help="the trajectory's robot (default: the one named in the file)")
-    p.add_argument("--anchors", type=int, default=50, metavar="N",
+    p.add_argument("--shoulder-offset", type=float, default=0.0, metavar="M",
+                   help="as given to ik/retarget: the shoulder centre this far below the "
+                        "shoulder marker (Plug-in Gait arms; default 0)")
+    p.add_argument("--elbow-width", type=float, default=0.0, metavar="M",
+                   help="as given to ik/retarget: the elbow's width (default 0)")
+    p.add_argument("--anchors", type=int, default=N_ANCHORS, metavar="N",
                    help="paired anchor poses to fit on, by farthest-point sampling (default "
                         "50, as in the paper)")
-    p.add_argument("--step", type=float, default=0.2, metavar="S",
+    p.add_argument("--step", type=float, default=STEP, metavar="S",
                    help="seconds between the frames the K-of-R table compares (default "
                         "0.2, the paper's Data 450; 0: every frame)")
     p.add_argument("--seed", type=int, default=0, help="the fit's seed (default 0)")
@@ -42,8 +49,9 @@ def run(args: argparse.Namespace) -> int:
     from ..trajectory import JointTrajectory
     from .options import read_recording
 
-    if args.anchors < 3:
-        raise MocaptkError(f"--anchors must be 3 or more, not {args.anchors}")
+    if args.anchors < 3 or args.step < 0:
+        raise MocaptkError(f"--anchors must be 3 or more (not {args.anchors}) and --step "
+                           f"0 or more (not {args.step})")
     if args.report:  # never over either input, nor an existing report without --force
         check_output(args.report, inputs=(args.input, args.trajectory), force=args.force)
     data, _, _ = read_recording(args, "similarity")
@@ -55,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
     if data.has_gaps:  # as retarget does before its IK
         data, _ = rebuild(data)
     report = similarity(data, robot, traj, n_anchors=args.anchors, step=args.step,
-                        seed=args.seed,
+                        seed=args.seed, shoulder_offset=args.shoulder_offset,
+                        elbow_width=args.elbow_width,
                         image_size=tuple(args.image_size) if args.image_size else None)
     print(report_text(report))
     if args.report:

@@ -39,16 +39,27 @@ BOUND_CUTOFF_HZ = 6.0
 BOUND_CAP = 4.0
 
 
+def played_at(capture_time: np.ndarray, final: JointTrajectory) -> tuple:
+    """(mask of the capture instants inside the played span, the trajectory's angles at
+    them (T, J)): through its ``source_time`` when it was re-timed, else on its own
+    clock."""
+    src = final.source_time
+    if src is not None and np.isfinite(src).sum() > 1:
+        ok = np.isfinite(src)
+        s, tau = src[ok], final.time[ok]
+    else:
+        s = tau = final.time
+    keep = (capture_time >= s[0]) & (capture_time <= s[-1])
+    t_out = np.interp(capture_time[keep], s, tau)  # s is nondecreasing: invert it
+    q = np.stack([np.interp(t_out, final.time, final.positions[:, j])
+                  for j in range(final.n_joints)], axis=1)
+    return keep, q
+
+
 def on_capture_clock(ik: JointTrajectory, final: JointTrajectory) -> tuple:
     """(capture times inside the played span, final angles there (T, J), mask over the
     IK's frames)."""
-    src = final.source_time
-    ok = np.isfinite(src)
-    s, tau = src[ok], final.time[ok]
-    keep = (ik.time >= s[0]) & (ik.time <= s[-1])
-    t_out = np.interp(ik.time[keep], s, tau)  # s is nondecreasing: invert by interpolation
-    q = np.stack([np.interp(t_out, final.time, final.positions[:, j])
-                  for j in range(final.n_joints)], axis=1)
+    keep, q = played_at(ik.time, final)
     return ik.time[keep], q, keep
 
 

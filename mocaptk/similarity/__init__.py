@@ -15,14 +15,13 @@ import time as _time
 import numpy as np
 
 from .cca import LinearShared
-from .evaluate import PAPER, RS, STEP, anchors, every, k_of_r, table_text
+from .evaluate import N_ANCHORS, PAPER, RS, STEP, anchors, every, k_of_r, table_text
 from .features import Paired, paired
 from .gplvm import SharedGPLVM
 
 __all__ = ["LinearShared", "PAPER", "Paired", "SharedGPLVM", "anchors", "every", "fit",
            "k_of_r", "paired", "similarity", "table_text"]
 
-N_ANCHORS = 50
 
 
 def fit(pairs: Paired, *, n_anchors: int = N_ANCHORS, seed: int = 0, n_shared: int = 10,

@@ -14,12 +14,13 @@ import numpy as np
 KS = (1, 2, 3)
 RS = (3, 5, 10)
 STEP = 0.2  # [s] between evaluated frames, as in the paper's Data 450
+N_ANCHORS = 50  # paired anchor poses, as in the paper
 #: Paper 002 Table 4, in percent: (K, R) -> (Data 97, Data 450).
 PAPER = {(1, 5): (61.86, 69.11), (2, 5): (71.13, 74.67), (3, 5): (85.57, 81.33),
          (1, 10): (57.73, 62.00), (2, 10): (63.92, 65.78), (3, 10): (71.13, 71.33)}
 
 
-def anchors(H: np.ndarray, n: int = 50) -> np.ndarray:
+def anchors(H: np.ndarray, n: int = N_ANCHORS) -> np.ndarray:
     """Indices of ``n`` rows of ``H`` chosen by farthest-point sampling (the first: the
     pose farthest from the mean), so that the anchors cover the recording's poses."""
     H = np.asarray(H, float)
@@ -46,13 +47,15 @@ def neighbour_distances(model, H: np.ndarray, N: np.ndarray, R: int) -> np.ndarr
 
 def k_of_r(model, H: np.ndarray, N: np.ndarray, ks=KS, rs=RS) -> dict:
     """{(K, R): share [%] of frames whose own robot pose is among the K nearest of its
-    2R + 1 neighbours} (ties count against it)."""
+    2R + 1 neighbours} (ties count against it, and so does a distance that is not
+    finite)."""
     out = {}
     for R in rs:
         if len(H) < 2 * R + 1:
             continue
         d = neighbour_distances(model, H, N, R)
         rank = (d < d[:, [R]]).sum(axis=1) + (d == d[:, [R]]).sum(axis=1) - 1
+        rank[~np.isfinite(d).all(axis=1)] = 2 * R + 1  # a pose that cannot be placed: a miss
         for K in ks:
             out[(K, R)] = 100.0 * float((rank < K).mean())
     return out

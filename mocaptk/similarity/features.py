@@ -22,25 +22,24 @@ class Paired(NamedTuple):
     joints: tuple
 
 
-def robot_on_capture_clock(traj, capture_time: np.ndarray):
-    """(capture instants inside the played span, the trajectory's angles there (T, J)):
-    through its ``source_time`` when it was re-timed, else on its own clock."""
-    src = traj.source_time
-    if src is not None and np.isfinite(src).sum() > 1:
-        ok = np.isfinite(src)
-        s, tau = src[ok], traj.time[ok]
-    else:
-        s = tau = traj.time
-    keep = (capture_time >= s[0]) & (capture_time <= s[-1])
-    t_out = np.interp(capture_time[keep], s, tau)
-    q = np.stack([np.interp(t_out, traj.time, traj.positions[:, j])
-                  for j in range(traj.n_joints)], axis=1)
-    return capture_time[keep], q
+def driving_joints(robot, traj, legs: bool) -> list[int]:
+    """Columns of ``traj`` that the person's segments drive: the joints ``retarget.toml``
+    maps to the arms (and the legs, with ``legs``). The head's, the hands' and what the
+    balance or the limits alone decide have no human segment to compare with; a robot
+    without such a map keeps every joint."""
+    parts = ["arms"] + (["legs"] if legs else [])
+    names = {j for part in parts for spec in robot.retarget.get(part, {}).values()
+             for j in spec.get("joints", ())}
+    cols = [k for k, n in enumerate(traj.joint_names) if n in names]
+    return cols or list(range(traj.n_joints))
 
 
 def paired(markers, robot, traj, *, legs: bool | None = None, **arm_options) -> Paired:
-    """The person of ``markers`` and the robot of ``traj`` at the same capture instants,
-    frames where either is missing left out."""
+    """The person of ``markers`` and the robot of ``traj`` at the same capture instants:
+    the segments that drive the robot and the joints they drive; frames where either is
+    missing left out. ``arm_options``: ``shoulder_offset``, ``elbow_width`` as the IK
+    used them, ``image_size``."""
+    from ..pipeline.fidelity import played_at
     from ..pipeline.pose_error import human_segments
 
     if legs is None:
@@ -54,11 +53,14 @@ def paired(markers, robot, traj, *, legs: bool | None = None, **arm_options) -> 
         raise DataError(f"robot {robot.name!r}: no human segments drive it, so there is "
                         "nothing to compare", path=markers.source or None)
     names = tuple(sorted(segs))
-    time, q = robot_on_capture_clock(traj, markers.time)
-    frame = np.clip(np.searchsorted(markers.time, time - 1e-9), 0, markers.n_frames - 1)
-    H = np.hstack([segs[n][frame] for n in names])
+    legs = legs and any(n.endswith(("thigh", "shank")) for n in names)
+    cols = driving_joints(robot, traj, legs)
+    keep, q = played_at(markers.time, traj)
+    q = q[:, cols]
+    H = np.hstack([segs[n][keep] for n in names])
     ok = np.isfinite(H).all(axis=1) & np.isfinite(q).all(axis=1)
     if ok.sum() < 2:
         raise DataError("fewer than two frames with both the person's segments and the "
                         "robot's angles", path=markers.source or None)
-    return Paired(time[ok], H[ok], q[ok], names, tuple(traj.joint_names))
+    return Paired(markers.time[keep][ok], H[ok], q[ok], names,
+                  tuple(traj.joint_names[k] for k in cols))

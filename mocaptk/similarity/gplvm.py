@@ -24,9 +24,10 @@ import numpy as np
 
 JITTER = 1e-6
 #: Bounds on the log hyperparameters (signal variance, inverse squared length scale,
-#: noise variance) of each GP, with features scaled to unit variance.
-LOG_BOUNDS = ((np.log(1e-2), np.log(1e2)), (np.log(1e-3), np.log(1e3)),
-              (np.log(1e-4), np.log(1.0)))
+#: noise variance) of each GP. Each space's features are scaled so that a pose's mean
+#: squared distance from the mean pose is 1: a feature's variance is about 1 / D.
+LOG_BOUNDS = ((np.log(1e-3), np.log(1e2)), (np.log(1e-3), np.log(1e3)),
+              (np.log(1e-6), np.log(1.0)))
 
 
 def sq_dist(A: np.ndarray, B: np.ndarray) -> np.ndarray:
@@ -57,6 +58,7 @@ def gp_objective(X: np.ndarray, Y: np.ndarray, log_p: np.ndarray):
 
 
 def _standardise(Y: np.ndarray):
+    """(mean, scale): ``(Y - mean) / scale`` has a mean squared row norm of 1."""
     mean = Y.mean(axis=0)
     scale = float(np.sqrt(((Y - mean) ** 2).sum(axis=1).mean())) or 1.0
     return mean, scale
@@ -143,7 +145,9 @@ class SharedGPLVM:
         q = X0.shape[1]
         ih = np.r_[0:n_shared, n_shared:n_shared + n_human]
         irob = np.r_[0:n_shared, n_shared + n_human:q]
-        p0 = np.array([0.0, np.log(1.0 / max(n_shared, 1)), np.log(0.1)])
+        def start(D):  # signal variance a feature's, noise a hundredth of it
+            return np.array([np.log(1.0 / D), np.log(1.0 / max(n_shared, 1)),
+                             np.log(0.01 / D)])
 
         def f(theta):
             X = theta[:n * q].reshape(n, q)
@@ -155,7 +159,7 @@ class SharedGPLVM:
             gX[:, irob] += gn
             return lh + ln + 0.5 * float((X * X).sum()), np.r_[gX.ravel(), gph, gpn]
 
-        theta0 = np.r_[X0.ravel(), p0, p0]
+        theta0 = np.r_[X0.ravel(), start(Yh.shape[1]), start(Yn.shape[1])]
         bounds = [(None, None)] * (n * q) + list(LOG_BOUNDS) * 2
         out = minimize(f, theta0, jac=True, method="L-BFGS-B", bounds=bounds,
                        options={"maxiter": max_iter})
