@@ -5,8 +5,9 @@ LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the eng
 per-trial overhead against the loop (single-threaded, as each worker is). A new cluster
 first runs one trial per worker (each worker loads the compiled kernels then, once), timed
 apart as the cluster's start. Best of three interleaved runs each; then this machine's
-own ceiling (the same trials in 1 and 2 plain processes). ``--trials N`` for another
-count."""
+own ceiling (the same trials in 1 and 2 plain processes). The overhead also in CPU time
+(this process, the workers and their nannies), which the machine's neighbours do not
+shift as they shift wall time. ``--trials N`` for another count."""
 
 from __future__ import annotations
 
@@ -61,6 +62,16 @@ def ceiling(folders, out: Path, processes: int) -> float:
         return time.perf_counter() - t0
 
 
+def cpu(client) -> float:
+    """CPU seconds used so far by this process (the loop, or the client with the
+    LocalCluster's scheduler) and, with a ``client``, by every worker and its nanny."""
+    total = time.process_time()
+    if client is not None:
+        total += sum(client.run(time.process_time).values())
+        total += sum(client.run(time.process_time, nanny=True).values())
+    return total
+
+
 def main(argv=()) -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--trials", type=int, default=200)
@@ -81,7 +92,7 @@ def main(argv=()) -> None:
               "iCub")
         # best of REPEAT runs each, interleaved (loop, 1 worker, 2 workers, loop, ...): the
         # machine's neighbours shift a single run by 10 % either way
-        runs, starts, info = {}, {}, {}
+        runs, starts, info, cpus = {}, {}, {}, {}
         for rep in range(a.repeat):
             for workers in (0, 1, 2):
                 out = d / "out" / f"{workers}-{rep}"
@@ -97,13 +108,16 @@ def main(argv=()) -> None:
                               robot="icub", client=client)
                     start = time.perf_counter() - t0
                     starts[workers] = min(starts.get(workers, start), start)
+                c0 = cpu(client)
                 t0 = time.perf_counter()
                 df = batch.run("retarget", [d / "in"], out, progress=False, robot="icub",
                                workers=workers, client=client)
                 wall = time.perf_counter() - t0
+                used = cpu(client) - c0
                 if client is not None:
                     client.close()
                     cluster.close()
+                cpus[workers] = min(cpus.get(workers, used), used)
                 if wall < runs.get(workers, float("inf")):
                     runs[workers] = wall
                     info[workers] = (int((df["status"] == "ok").sum()), df["seconds"].sum())
@@ -124,6 +138,10 @@ def main(argv=()) -> None:
               f"{1e3 * (runs[1] - runs[0]) / a.trials:+.1f} ms = "
               f"{100 * (runs[1] / runs[0] - 1):+.1f} % (goal under 5 %), plus starting the "
               f"cluster and loading the kernels once per worker ({starts[1]:.1f} s)")
+        print(f"  CPU time (unlike wall time, blind to what the machine's neighbours take): the "
+              f"loop {cpus[0]:.1f} s; the engine with 1 worker {cpus[1]:.1f} s (this process "
+              f"with the scheduler, the worker and its nanny): {100 * (cpus[1] / cpus[0] - 1):+.1f}"
+              f" % (goal under 5 %); with 2 workers {cpus[2]:.1f} s")
         print(f"  the machine itself: the same trials in 1 and 2 plain processes (no Dask) "
               f"take {plain[1]:.1f} s and {plain[2]:.1f} s: a speed-up of "
               f"{plain[1] / plain[2]:.2f}x; Dask's {runs[1] / runs[2]:.2f}x is "
