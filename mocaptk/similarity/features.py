@@ -24,9 +24,9 @@ class Paired(NamedTuple):
 
 def driving_joints(robot, traj, legs: bool) -> list[int]:
     """Columns of ``traj`` that the person's segments drive: the joints ``retarget.toml``
-    maps to the arms (and the legs, with ``legs``). The head's, the hands' and what the
-    balance or the limits alone decide have no human segment to compare with; a robot
-    without such a map keeps every joint."""
+    maps to the arms (and the legs, with ``legs``). The head, the hands, the wrist yaws
+    and NAO's hip yaw-pitch have no human segment to compare with; a robot without such
+    a map (a plain URDF) keeps every joint."""
     parts = ["arms"] + (["legs"] if legs else [])
     names = {j for part in parts for spec in robot.retarget.get(part, {}).values()
              for j in spec.get("joints", ())}
