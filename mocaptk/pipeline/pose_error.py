@@ -72,6 +72,16 @@ def _arms(markers, robot, *, shoulder_offset: float, elbow_width: float, image_s
     return out
 
 
+def follows_legs(robot, traj) -> bool:
+    """Whether ``traj``'s legs follow the person's: a NAO trajectory retargeted with its
+    legs (not upper body only); any other robot's, by default."""
+    if robot.kind != "nao-like":
+        return True
+    from ..ik.nao import has_legs
+
+    return has_legs(traj)
+
+
 def human_segments(markers, robot, *, legs: bool = True, shoulder_offset: float = 0.0,
                    elbow_width: float = 0.0, image_size=None) -> dict:
     """The person's segment directions that drive ``robot`` (unit, (T, 3), in the robot's
@@ -92,11 +102,7 @@ def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
     and the reachable frames (the arm's IK inside the range). None when the robot's arms
     are not of a kind this module knows."""
     try:
-        legs = True
-        if robot.kind == "nao-like":
-            from ..ik.nao import has_legs
-
-            legs = has_legs(ik)
+        legs = follows_legs(robot, ik)
         arms = _arms(markers, robot, shoulder_offset=shoulder_offset, elbow_width=elbow_width,
                      image_size=image_size, limits=limits, legs=legs)
     except MocaptkError:  # an input these segments cannot be read from: no segment figures

@@ -89,7 +89,7 @@ def _z_onto(v: np.ndarray) -> np.ndarray:
     return T
 
 
-def _visuals(name: str, bones: list[np.ndarray], visual: dict) -> list[str]:
+def link_visuals(name: str, bones: list[np.ndarray], visual: dict) -> list[str]:
     """The ``<visual>`` elements of link ``name``: a capsule along each bone (the offset
     to a child joint) and the shapes ``visual.shapes`` declares for it."""
     out = []
@@ -184,8 +184,8 @@ def urdf_text(model: dict, limits) -> str:
     visual = model.get("visual", {})
     for item in items:
         if item[0] == "link":
-            body.append(_link(item[1], item[2], _visuals(item[1], bones.get(item[1], []),
-                                                         visual)))
+            body.append(_link(item[1], item[2], link_visuals(item[1], bones.get(item[1], []),
+                                                             visual)))
         else:
             body.append(item[3])
     body.append("</robot>\n")

@@ -40,14 +40,10 @@ def paired(markers, robot, traj, *, legs: bool | None = None, **arm_options) -> 
     missing left out. ``arm_options``: ``shoulder_offset``, ``elbow_width`` as the IK
     used them, ``image_size``."""
     from ..pipeline.fidelity import played_at
-    from ..pipeline.pose_error import human_segments
+    from ..pipeline.pose_error import follows_legs, human_segments
 
     if legs is None:
-        legs = True
-        if robot.kind == "nao-like":
-            from ..ik.nao import has_legs
-
-            legs = has_legs(traj)
+        legs = follows_legs(robot, traj)
     segs = human_segments(markers, robot, legs=legs, **arm_options)
     if not segs:
         raise DataError(f"robot {robot.name!r}: no human segments drive it, so there is "

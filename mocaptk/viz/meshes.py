@@ -116,7 +116,7 @@ def read_mesh(path) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return _mesh(str(path), Path(path).stat().st_mtime_ns)
 
 
-def _visuals(urdf: Path):
+def _mesh_visuals(urdf: Path):
     """(link, mesh path, 4x4 origin, scale (3,)) of every mesh visual of a URDF, and its
     joints as {child link: (joint name, parent link)}."""
     import yourdfpy
@@ -166,7 +166,7 @@ def own_meshes(robot) -> list[MeshVisual]:
     """A URDF's own mesh visuals, each in its own link's frame."""
     if not available():
         return []
-    items, _ = _visuals(Path(robot.urdf))
+    items, _ = _mesh_visuals(Path(robot.urdf))
     return _load(items, lambda link: (link, np.eye(4)))
 
 
@@ -182,7 +182,7 @@ def reference_meshes(robot, spec: dict) -> list[MeshVisual]:
     urdf = root / spec["urdf"] if root is not None else None
     if urdf is None or not urdf.is_file():
         return []
-    items, joints = _visuals(urdf)
+    items, joints = _mesh_visuals(urdf)
     ours = robot.pin_model
     theirs = pin.buildModelFromUrdf(str(urdf))
     d_ours, d_theirs = ours.createData(), theirs.createData()

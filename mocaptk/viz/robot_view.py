@@ -37,7 +37,7 @@ def viewer_urdf(robot, meshes=(), *, replace_all: bool = False) -> str:
     visual is left and there are no meshes."""
     import xml.etree.ElementTree as ET
 
-    from ..robot.describe import _visuals
+    from ..robot.describe import link_visuals
 
     root = ET.fromstring(Path(robot.urdf).read_bytes())
     links = root.findall("link")
@@ -56,8 +56,8 @@ def viewer_urdf(robot, meshes=(), *, replace_all: bool = False) -> str:
                 np.array([float(v) for v in xyz.split()]))
         radius = LINK_RADIUS * size(robot.pin_model)
         for link in links:
-            for text in _visuals(link.get("name"), bones.get(link.get("name"), []),
-                                 {"radius": radius}):
+            for text in link_visuals(link.get("name"), bones.get(link.get("name"), []),
+                                     {"radius": radius}):
                 link.append(ET.fromstring(text))
     return ET.tostring(root, encoding="unicode")
 

@@ -21,7 +21,7 @@ def test_icub_meshes_follow_both_models_at_any_pose():
     found, replace_all = meshes.robot_meshes(icub)
     assert replace_all and len(found) == 28  # every visual of the reference iCub, legs and head included
     ref_urdf = erd("icub_description/robots/icub.urdf")
-    items, _ = meshes._visuals(ref_urdf)
+    items, _ = meshes._mesh_visuals(ref_urdf)
     raw = {f"{link}_{k}": (link, path, origin) for k, (link, path, origin, _) in
            enumerate(items)}
     m, d = icub.pin_model, icub.pin_model.createData()
