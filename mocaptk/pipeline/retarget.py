@@ -194,12 +194,19 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
             traj = _with_approach(traj, home, into, out_of)
             both = np.array([BOTH], dtype=np.int8)
             supports = np.r_[both, s_in, supports, s_out, both]
-        played = traj  # the poses the timing plays, at the capture's rate
-    rate = tm.rate_hz or None
+        from ..balance.path import densify
+
+        # the timing plays the spline through these poses: balanced between them too
+        captured_rate = traj.rate
+        traj, supports, balanced["path"] = stage(
+            "balance", densify, traj, rob, supports, limits,
+            margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
+        played = traj  # the poses the timing plays
+    rate = tm.rate_hz or (captured_rate if balanced is not None else None)
     if tm.method == "toppra":
         # balanced poses are kept sample by sample (a spline through fewer knots would
         # cut the corners where the weight moves from foot to foot)
-        knots = {"knot_rate": traj.rate} if balanced is not None else {}
+        knots = {"knot_rate": np.inf} if balanced is not None else {}
         traj = stage("timing", retime, traj, limits, timing=tm.timing, rate=rate, **knots)
         if balanced is not None:
             traj = _with_support(traj, played.time, supports)

@@ -139,3 +139,35 @@ def test_rerun_shows_the_support_and_the_margins(runs, tmp_path):
     assert sorted(got["/balance/support"]) == sorted(expect.tolist())
     m_com, _ = independent_margins(traj)
     assert min(got["/balance/margin/com"]) == pytest.approx(1e3 * m_com.min(), abs=0.05)
+
+
+def _cut(m, start, stop):
+    keep = (m.time >= start) & (m.time < stop)
+    return m.replace(positions=m.positions[keep], time=m.time[keep] - m.time[keep][0],
+                     residuals=None if m.residuals is None else m.residuals[keep])
+
+
+def test_the_path_between_balanced_frames_is_balanced_too(monkeypatch):
+    """cmu_135_02 from 23.5 to 25.5 s: the weight moves onto the right foot while the
+    balanced hip roll changes 18 deg between two frames; the spline the timing plays
+    between them took the centre of mass to 7 mm inside. With the poses the path check
+    inserts, every exported sample keeps 10 mm (recomputed here); without them it does
+    not."""
+    import mocaptk.balance.path as path
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = _cut(read_markers(C3D / "cmu_135_02.c3d"), 23.5, 25.5)
+        on = retarget(m, NAO)
+        densify = path.densify
+        monkeypatch.setattr(path, "densify", lambda *a, **k: densify(*a, **k, rounds=0))
+        unmended = retarget(m, NAO)
+    assert on.fidelity["balance"]["path"]["poses_inserted"] > 0
+    assert unmended.fidelity["balance"]["path"]["poses_inserted"] == 0
+    m_on, _ = independent_margins(on.final)
+    m_off, _ = independent_margins(unmended.final)
+    assert m_on.min() >= 0.010 - 1e-6
+    assert m_off.min() < 0.009
+    # the probes between the frames saw the dip the exported samples show
+    probe = unmended.fidelity["balance"]["path"]["probe_margin_min_mm"]["before"]
+    assert probe == pytest.approx(1e3 * m_off.min(), abs=0.5)

@@ -1,0 +1,109 @@
+"""The path the timing plays, balanced between the frames too.
+
+toppra plays the joint path as a cubic spline through the frames (not-a-knot, as
+:mod:`mocaptk.timing.retime` builds it); it only chooses how fast to go along it, so
+every exported sample is a point of that spline. Where the balanced corrections change
+fast from one frame to the next (at a change of support, or where a foot must be put
+flat), the spline between two balanced frames can take the centre of mass out of the
+margin although both frames keep it. :func:`densify` looks at the spline between every
+two frames and, where it leaves the margin, inserts balanced poses between them (the
+straight line between the two frames, a pose per :data:`STEP_DEG` of the joint that
+moves most, each corrected as the frames are), until the whole spline keeps the margin.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import support as sp
+from .correct import BETWEEN, MARGIN, STEP_DEG, correct_pose, setup
+from .zmp import zmp_margins
+
+PROBES = 4       # points of the spline checked between two frames
+SLACK = 0.0005   # [m] the probes keep this much over the margin (the samples fall between)
+ROUNDS = 4       # rounds of checking and inserting (an insertion bends the spline nearby)
+
+
+def path_spline(time: np.ndarray, positions: np.ndarray):
+    """The joint path as the timing plays it: the cubic spline (not-a-knot) through
+    ``positions`` (T, J) over ``time`` (T,)."""
+    from scipy.interpolate import CubicSpline
+
+    return CubicSpline(time - time[0], positions, axis=0, bc_type="not-a-knot")
+
+
+def between_labels(supports: np.ndarray, after: np.ndarray) -> np.ndarray:
+    """The support of the instants just before frames ``after``: what the two frames
+    around them share (as the exported samples are labelled)."""
+    return sp.shared(supports[after], supports[np.maximum(after - 1, 0)])
+
+
+def probe_margins(traj, robot, supports, body, probes: int = PROBES):
+    """(the interval of each probe (N,), the centre of mass's margin [m] at each probe
+    (N,)) of ``traj``'s spline, ``probes`` points inside every interval between frames."""
+    s = traj.time
+    u = (np.arange(probes) + 1.0) / (probes + 1.0)
+    at = (s[:-1, None] + u[None, :] * np.diff(s)[:, None]).ravel()
+    interval = np.repeat(np.arange(len(s) - 1), probes)
+    q = path_spline(s, traj.positions)(at - s[0])
+    probe = traj.replace(positions=q, time=at, velocities=None, accelerations=None,
+                         source_time=None, flags={})
+    m, _ = zmp_margins(probe, robot, between_labels(supports, interval + 1), body)
+    return interval, m
+
+
+def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARGIN,
+            guard_margin: float = 0.0, step_deg: float = STEP_DEG, rounds: int = ROUNDS
+            ) -> tuple:
+    """``traj`` (balanced frames, with their ``supports``) with balanced poses inserted
+    where the spline between two frames takes the centre of mass less than ``margin_m``
+    inside. Returns (the trajectory, its supports, a report: poses inserted, intervals
+    mended, rounds, the probes' least margin [mm] before and after)."""
+    body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
+    kw = dict(weights=weights, free=free, lower=lower, upper=upper)
+    col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
+    held = sp.held(supports)
+    target = margin_m + SLACK
+    inserted, mended, first, least, r = 0, 0, None, np.inf, 0
+    origin = np.arange(traj.n_frames)  # the frame each row's flags come from
+    flags = traj.flags
+    for r in range(rounds + 1):
+        interval, m = probe_margins(traj, robot, supports, body)
+        least = float(m.min()) if len(m) else np.inf
+        first = least if first is None else first
+        bad = np.unique(interval[m < target])
+        if not len(bad) or r == rounds:
+            break
+        angles = body.angles_of(traj)
+        times, poses, labels, helds = [traj.time], [traj.positions], [supports], [held]
+        origins = [origin]
+        for i in bad:
+            a, b = angles[i], angles[i + 1]
+            n = max(2, int(np.ceil(np.degrees(np.abs(b - a)).max() / step_deg)) + 1)
+            label = sp.shared(supports[i + 1:i + 2], supports[i:i + 1])[0]
+            over = sp.NAMES[int(sp.shared(held[i + 1:i + 2], held[i:i + 1])[0])]
+            u = np.linspace(0.0, 1.0, n + 1)[1:-1]
+            rows = np.tile(traj.positions[i], (len(u), 1))
+            for k, w in enumerate(u):
+                q, _ = correct_pose(body, (1 - w) * a + w * b, over,
+                                    margin_m=margin_m + BETWEEN,
+                                    other_down=bool(label == sp.BOTH), **kw)
+                rows[k] = (1 - w) * traj.positions[i] + w * traj.positions[i + 1]
+                rows[k, col >= 0] = q[col[col >= 0]]
+            times.append(traj.time[i] + u * (traj.time[i + 1] - traj.time[i]))
+            poses.append(rows)
+            labels.append(np.full(len(u), label, dtype=np.int8))
+            helds.append(np.full(len(u), sp.NAMES.index(over), dtype=np.int8))
+            origins.append(np.full(len(u), origin[i]))
+            inserted += len(u)
+        mended += len(bad)
+        t = np.concatenate(times)
+        order = np.argsort(t, kind="stable")
+        origin = np.concatenate(origins)[order]
+        traj = traj.replace(time=t[order], positions=np.vstack(poses)[order],
+                            velocities=None, accelerations=None, source_time=None,
+                            flags={k: np.asarray(v)[origin] for k, v in flags.items()})
+        supports, held = np.concatenate(labels)[order], np.concatenate(helds)[order]
+    report = {"poses_inserted": inserted, "intervals_mended": mended, "rounds": r,
+              "probe_margin_min_mm": {"before": 1e3 * first, "after": 1e3 * least}}
+    return traj, supports, report
