@@ -19,8 +19,8 @@ import sys
 from pathlib import Path
 
 #: the files that define compiled kernels, relative to the package
-SOURCES = ("ik/kernels/*.py", "ik/branch.py", "adapt/kernels.py", "rebuild/kernels.py",
-           "rebuild/polar.py", "timing/kernels.py")
+SOURCES = ("ik/kernels/*.py", "ik/branch.py", "adapt/kernels.py", "balance/kernels.py",
+           "rebuild/kernels.py", "rebuild/polar.py", "timing/kernels.py")
 
 
 def _user_cache() -> Path:

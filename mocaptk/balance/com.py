@@ -88,6 +88,16 @@ class Body:
         pin.centerOfMass(m, d, q, False)
         self.Jcom = pin.jacobianCenterOfMass(m, d, q, False)
 
+    def kinematics(self, anchor: str) -> tuple:
+        """(the centre of mass (3,), its Jacobian (3, nv), ``anchor``'s sole rotation,
+        origin and Jacobian (6, nv), the other sole's three) in the world, after
+        :meth:`update`: what :func:`.kernels.frame_step` reads."""
+        other = SIDES[1 - SIDES.index(anchor)]
+        Ma, Ja = self._frame(anchor)
+        Mo, Jo = self._frame(other)
+        return (self.data.com[0], self.Jcom, Ma.rotation, Ma.translation, Ja, Mo.rotation,
+                Mo.translation, Jo)
+
     def _frame(self, side):
         pin = self.pin
         fid = self.soles[side]
@@ -172,49 +182,20 @@ def _corners(box: dict) -> np.ndarray:
 
 def hull(points: np.ndarray) -> np.ndarray:
     """The convex hull (K, 2) of a few ``points``, counter-clockwise (Andrew's monotone
-    chain: for the 8 corners of two soles it is 4x faster than scipy's Qhull, which the
-    test checks it against)."""
-    pts = sorted(map(tuple, np.asarray(points, dtype=float).tolist()))
+    chain, compiled: :func:`.kernels.hull_ccw`; for the 8 corners of two soles it is
+    faster than scipy's Qhull, which the test checks it against)."""
+    from .kernels import hull_ccw
 
-    def half(seq):
-        out = []
-        for p in seq:
-            while len(out) >= 2 and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1])
-                                     - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])) <= 0:
-                out.pop()
-            out.append(p)
-        return out
-
-    lower, upper = half(pts), half(reversed(pts))
-    return np.array(lower[:-1] + upper[:-1])
-
-
-def _edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(the edges' start points (K, 2), their inward unit normals (K, 2)) of a convex
-    counter-clockwise polygon."""
-    e = np.roll(polygon, -1, axis=0) - polygon
-    n = np.stack([-e[:, 1], e[:, 0]], axis=1) / np.hypot(e[:, 0], e[:, 1])[:, None]
-    return polygon, n
+    return hull_ccw(np.ascontiguousarray(points, dtype=np.float64))
 
 
 def hull_margins(points: np.ndarray, p: np.ndarray) -> np.ndarray:
     """:func:`margin` of each point ``p`` (T, 2) in the convex hull of its own ``points``
-    (T, K, 2), for many at once: the hull's edges are the lines through two of the points
-    with all the others on one side; the margin is the smallest signed distance to them
-    (positive inside)."""
-    T, K, _ = points.shape
-    i, j = np.triu_indices(K, 1)
-    a, b = points[:, i], points[:, j]                       # (T, E, 2)
-    e = b - a
-    length = np.hypot(e[..., 0], e[..., 1])
-    n = np.stack([-e[..., 1], e[..., 0]], axis=-1) / np.maximum(length, 1e-12)[..., None]
-    side = np.einsum("tekd,ted->tek", points[:, None, :, :] - a[:, :, None, :], n)
-    tol = 1e-9
-    pos, neg = (side >= -tol).all(-1), (side <= tol).all(-1)
-    edge = (pos | neg) & (length > 1e-9)
-    sign = np.where(pos, 1.0, -1.0)
-    d = np.einsum("ted,ted->te", p[:, None, :] - a, n) * sign
-    return np.where(edge, d, np.inf).min(axis=1)
+    (T, K, 2), for many at once (:func:`.kernels.hull_margins_loop`)."""
+    from .kernels import hull_margins_loop
+
+    return hull_margins_loop(np.ascontiguousarray(points, dtype=np.float64),
+                             np.ascontiguousarray(p, dtype=np.float64))
 
 
 def rect_margins(box: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -227,22 +208,18 @@ def rect_margins(box: np.ndarray, p: np.ndarray) -> np.ndarray:
 def margin(polygon: np.ndarray, point: np.ndarray) -> float:
     """Signed distance [m] of ``point`` (2,) inside the convex ``polygon`` (K, 2),
     counter-clockwise: positive inside (to the nearest edge), negative outside."""
-    a, n = _edges(polygon)
-    return float(np.min(((point - a) * n).sum(axis=1)))
+    from .kernels import polygon_margin
+
+    return float(polygon_margin(np.ascontiguousarray(polygon, dtype=np.float64),
+                                float(point[0]), float(point[1])))
 
 
 def inside_point(polygon: np.ndarray, point: np.ndarray, margin_m: float) -> np.ndarray:
     """The point on the segment from ``point`` to the polygon's centroid nearest to
     ``point`` that lies ``margin_m`` inside (the centroid itself if none does). Each
     edge's distance is linear along the segment, so the point is exact."""
-    a, n = _edges(polygon)
-    centre = polygon.mean(axis=0)
-    d0 = ((point - a) * n).sum(axis=1)
-    if d0.min() >= margin_m:
-        return point
-    rate = ((centre - point) * n).sum(axis=1)  # > 0 on the edges the centroid is inside of
-    need = d0 < margin_m
-    with np.errstate(divide="ignore", invalid="ignore"):
-        alpha = np.where(need & (rate > 0), (margin_m - d0) / rate, np.where(need, np.inf, 0.0))
-    u = float(alpha.max())
-    return centre if not u <= 1.0 else point + u * (centre - point)
+    from .kernels import inside_target
+
+    x, y = inside_target(np.ascontiguousarray(polygon, dtype=np.float64), float(point[0]),
+                         float(point[1]), float(margin_m))
+    return np.array([x, y])

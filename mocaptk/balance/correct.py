@@ -20,7 +20,7 @@ import numpy as np
 
 from ..trajectory import JointTrajectory
 from . import support as sp
-from .com import Body, anchor_of, inside_point, margin
+from .com import SIDES, Body, anchor_of
 
 MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
@@ -44,51 +44,35 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     ``support`` leg. Otherwise, on one leg, the lifted foot is raised where a corner of
     its sole would be less than :data:`CLEAR` above the floor (a toe or heel pushing
     into the floor tips the robot over its standing foot)."""
+    from .kernels import FLAT, LIFTED, frame_step
+
     anchor = anchor_of(support)
-    q = angles.copy()
+    other = SIDES[1 - SIDES.index(anchor)]
+    q = np.ascontiguousarray(angles, dtype=np.float64).copy()
     w_inv = 1.0 / weights[free]
+    fixed = (body.iv, body.rects[anchor], body.rects[other], support == "both",
+             FLAT if support == "both" or other_down else LIFTED, margin_m, AIM, FLAT_TOL,
+             CLEAR, free, w_inv, lower, upper, MAX_STEP)
     m = -np.inf
     for _ in range(ITERATIONS):
         body.update(q)
-        c, Jc = body.com_in_sole(anchor)
-        poly = body.polygon(support, anchor)
-        m = margin(poly, c[:2])
-        rows, err = [], []
-        if m < margin_m:
-            rows.append(Jc[:2])
-            err.append(inside_point(poly, c[:2], margin_m + AIM) - c[:2])
-        if support == "both" or other_down:
-            flat, Jf = body.other_sole(anchor)
-            if np.abs(flat).max() > FLAT_TOL or rows:
-                rows.append(Jf)
-                err.append(-flat)
-        else:  # the lifted foot clears the floor with every corner
-            h, Jh = body.other_corners(anchor)
-            low = h < CLEAR - 1e-4
-            if low.any():
-                rows.append(Jh[low])
-                err.append(CLEAR - h[low])
-        if not rows:
+        q_next, m, done = frame_step(q, *body.kinematics(anchor), *fixed, True)
+        if done:
             break
-        q = _step(q, rows, err, free, w_inv, lower, upper)
+        q = q_next
     else:  # out of iterations: the margin where it stopped
         body.update(q)
-        m = body.com_margin(support)
+        _, m, _ = frame_step(q, *body.kinematics(anchor), *fixed, False)
     return q, float(m)
 
 
 def _step(q, rows, err, free, w_inv, lower, upper) -> np.ndarray:
     """One weighted least-norm step (eq. 6) toward the rows' targets, its largest joint
-    change capped at :data:`MAX_STEP`, inside the range."""
-    J = np.vstack(rows)[:, free]
-    e = np.concatenate(err)
-    JW = J * w_inv
-    step = np.zeros_like(q)
-    step[free] = JW.T @ np.linalg.lstsq(JW @ J.T, e, rcond=None)[0]
-    big = np.abs(step).max()
-    if big > MAX_STEP:
-        step *= MAX_STEP / big
-    return np.clip(q + step, lower, upper)
+    change capped at :data:`MAX_STEP`, inside the range (:func:`.kernels.weighted_step`)."""
+    from .kernels import weighted_step
+
+    return weighted_step(np.asarray(q, dtype=np.float64), np.ascontiguousarray(np.vstack(rows)),
+                         np.concatenate(err), free, w_inv, lower, upper, MAX_STEP)
 
 
 def lean(body: Body, angles: np.ndarray, side: str, *, weights: np.ndarray,

@@ -60,7 +60,7 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
     inside. Returns (the trajectory, its supports, a report: poses inserted, intervals
     mended, rounds, the probes' least margin [mm] before and after)."""
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
-    kw = dict(weights=weights, free=free, lower=lower, upper=upper)
+    kw = {"weights": weights, "free": free, "lower": lower, "upper": upper}
     col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
     held = sp.held(supports)
     target = margin_m + SLACK

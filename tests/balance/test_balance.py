@@ -143,3 +143,31 @@ def test_the_support_hull_equals_qhull():
         assert len(got) == len(ref) and {tuple(p) for p in got} == {tuple(p) for p in ref}
         q = rng.normal(size=2)
         assert margin(got, q) == pytest.approx(margin(ref, q), abs=1e-12)  # both CCW
+
+
+def test_margins_and_the_inside_point_against_qhull():
+    """The compiled margin, its many-samples form and the point aimed at, against the
+    hull's half-planes from Qhull."""
+    from mocaptk.balance.com import hull, hull_margins, inside_point, margin
+
+    rng = np.random.default_rng(5)
+    pts = rng.normal(scale=0.05, size=(300, 8, 2))
+    p = rng.normal(scale=0.05, size=(300, 2))
+    ref = np.array([-np.max(ConvexHull(x).equations[:, :2] @ q + ConvexHull(x).equations[:, 2])
+                    for x, q in zip(pts, p)])
+    assert np.allclose(hull_margins(pts, p), ref, atol=1e-12)
+    reached = 0
+    for x, q, r in zip(pts, p, ref):
+        poly = hull(x)
+        assert margin(poly, q) == pytest.approx(r, abs=1e-12)
+        target = inside_point(poly, q, 0.01)
+        if r >= 0.01:
+            assert np.array_equal(target, q)  # already inside: unchanged
+            continue
+        centre = poly.mean(axis=0)
+        cross = (target - q)[0] * (centre - q)[1] - (target - q)[1] * (centre - q)[0]
+        assert abs(cross) < 1e-12  # on the way to the centroid
+        if margin(poly, centre) > 0.01:
+            reached += 1
+            assert margin(poly, target) == pytest.approx(0.01, abs=1e-9)
+    assert reached > 50

@@ -153,7 +153,7 @@ def test_the_path_between_balanced_frames_is_balanced_too(monkeypatch):
     between them took the centre of mass to 7 mm inside. With the poses the path check
     inserts, every exported sample keeps 10 mm (recomputed here); without them it does
     not."""
-    import mocaptk.balance.path as path
+    from mocaptk.balance import path
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -1,0 +1,202 @@
+"""The balance correction's per-iteration step, compiled (numba): from the kinematics
+Pinocchio computed at a pose (the centre of mass and its Jacobian, both soles' placements
+and Jacobians), the support polygon, the centre of mass's margin in it, the rows the pose
+must meet (the margin, the other sole flat on the floor or clear of it) and one weighted
+least-norm step (SPEC eq. 6) toward them. :func:`.correct.correct_pose` loops it.
+
+Frames: everything is expressed in the anchor sole's frame (the floor is its x-y plane);
+Jacobians are Pinocchio's ``LOCAL_WORLD_ALIGNED`` ones, in the configuration's velocity
+coordinates; ``iv`` picks the joints' columns.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: what the other foot must do
+LIFTED, FLAT = 0, 1
+
+
+@njit(cache=True)
+def _skew_mul(v, J):  # pragma: no cover - compiled
+    """skew(v) @ J for J (3, n)."""
+    out = np.empty_like(J)
+    out[0] = -v[2] * J[1] + v[1] * J[2]
+    out[1] = v[2] * J[0] - v[0] * J[2]
+    out[2] = -v[1] * J[0] + v[0] * J[1]
+    return out
+
+
+@njit(cache=True)
+def hull_ccw(pts):  # pragma: no cover - compiled
+    """The convex hull (K, 2) of a few points (N, 2), counter-clockwise (Andrew's
+    monotone chain)."""
+    n = pts.shape[0]
+    p = pts.copy()
+    for i in range(1, n):  # insertion sort by (x, y): eight points
+        j = i
+        while j > 0 and (p[j - 1, 0] > p[j, 0] or (p[j - 1, 0] == p[j, 0] and p[j - 1, 1] > p[j, 1])):
+            a0, a1 = p[j, 0], p[j, 1]
+            p[j, 0], p[j, 1] = p[j - 1, 0], p[j - 1, 1]
+            p[j - 1, 0], p[j - 1, 1] = a0, a1
+            j -= 1
+    out = np.empty((2 * n, 2))
+    k = 0
+    for i in range(n):  # lower
+        while k >= 2 and ((out[k - 1, 0] - out[k - 2, 0]) * (p[i, 1] - out[k - 2, 1])
+                          - (out[k - 1, 1] - out[k - 2, 1]) * (p[i, 0] - out[k - 2, 0])) <= 0:
+            k -= 1
+        out[k] = p[i]
+        k += 1
+    lower = k
+    for i in range(n - 2, -1, -1):  # upper
+        while k > lower and ((out[k - 1, 0] - out[k - 2, 0]) * (p[i, 1] - out[k - 2, 1])
+                             - (out[k - 1, 1] - out[k - 2, 1]) * (p[i, 0] - out[k - 2, 0])) <= 0:
+            k -= 1
+        out[k] = p[i]
+        k += 1
+    return out[:k - 1].copy()
+
+
+@njit(cache=True)
+def _distances(poly, x, y):  # pragma: no cover - compiled
+    """Signed distances (K,) of (x, y) to each edge of a counter-clockwise polygon
+    (positive inside)."""
+    K = poly.shape[0]
+    d = np.empty(K)
+    for i in range(K):
+        j = (i + 1) % K
+        ex, ey = poly[j, 0] - poly[i, 0], poly[j, 1] - poly[i, 1]
+        L = np.hypot(ex, ey)
+        d[i] = ((x - poly[i, 0]) * -ey + (y - poly[i, 1]) * ex) / L
+    return d
+
+
+@njit(cache=True)
+def polygon_margin(poly, x, y):  # pragma: no cover - compiled
+    """:func:`.com.margin` of (x, y) in ``poly``."""
+    return _distances(poly, x, y).min()
+
+
+@njit(cache=True)
+def inside_target(poly, x, y, margin_m):  # pragma: no cover - compiled
+    """:func:`.com.inside_point`: the point on the way from (x, y) to the polygon's
+    centroid nearest to it that lies ``margin_m`` inside (the centroid if none does)."""
+    K = poly.shape[0]
+    cx, cy = poly[:, 0].mean(), poly[:, 1].mean()
+    d0 = _distances(poly, x, y)
+    if d0.min() >= margin_m:
+        return x, y
+    u = 0.0
+    for i in range(K):
+        if d0[i] < margin_m:
+            j = (i + 1) % K
+            ex, ey = poly[j, 0] - poly[i, 0], poly[j, 1] - poly[i, 1]
+            L = np.hypot(ex, ey)
+            rate = ((cx - x) * -ey + (cy - y) * ex) / L
+            a = (margin_m - d0[i]) / rate if rate > 0 else np.inf
+            u = max(u, a)
+    if not u <= 1.0:
+        return cx, cy
+    return x + u * (cx - x), y + u * (cy - y)
+
+
+@njit(cache=True)
+def weighted_step(q, J, e, free, w_inv, lower, upper, max_step):  # pragma: no cover
+    """``q`` after one weighted least-norm step (eq. 6) toward ``J`` (k, n) dq = ``e``
+    (k,) over the ``free`` joints (weights' inverses ``w_inv`` (n_free,)), its largest
+    joint change capped at ``max_step``, inside [``lower``, ``upper``]."""
+    idx = np.flatnonzero(free)
+    Jf = J[:, idx]
+    JW = Jf * w_inv[None, :]
+    A = JW @ Jf.T
+    x = np.linalg.lstsq(A, e)[0]
+    s = JW.T @ x
+    big = np.abs(s).max() if s.size else 0.0
+    if big > max_step:
+        s = s * (max_step / big)
+    out = q.copy()
+    for k in range(idx.size):
+        i = idx[k]
+        out[i] = min(max(q[i] + s[k], lower[i]), upper[i])
+    return out
+
+
+@njit(cache=True)
+def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, both, other,
+               margin_m, aim, flat_tol, clear, free, w_inv, lower, upper, max_step,
+               apply):  # pragma: no cover - compiled
+    """One iteration of :func:`.correct.correct_pose` at ``q`` (n,). ``both``: the
+    polygon is the hull of both soles (else the anchor's rectangle ``rect_a``);
+    ``other``: :data:`FLAT` (the other sole flat on the floor) or :data:`LIFTED` (its
+    corners ``clear`` above it). Returns (the next pose, the centre of mass's margin at
+    ``q``, whether ``q`` already met every row). With ``apply`` False only the margin."""
+    # the centre of mass in the anchor sole's frame, and its Jacobian
+    r = c - pa
+    cs = Ra.T @ r
+    Jc = Ra.T @ (Jcom - Ja[:3] + _skew_mul(r, Ja[3:]))
+    # the other sole relative to the anchor's
+    rel_R = Ra.T @ Ro
+    d = po - pa
+    rel_p = Ra.T @ d
+    if both:
+        pts = np.empty((8, 2))
+        for k in range(4):
+            pts[k] = rect_a[k]
+            pts[4 + k, 0] = rel_R[0, 0] * rect_o[k, 0] + rel_R[0, 1] * rect_o[k, 1] + rel_p[0]
+            pts[4 + k, 1] = rel_R[1, 0] * rect_o[k, 0] + rel_R[1, 1] * rect_o[k, 1] + rel_p[1]
+        poly = hull_ccw(pts)
+    else:
+        poly = rect_a
+    m = polygon_margin(poly, cs[0], cs[1])
+    if not apply:
+        return q, m, True
+    n = iv.shape[0]
+    rows = np.empty((9, n))
+    err = np.empty(9)
+    k = 0
+    if m < margin_m:
+        tx, ty = inside_target(poly, cs[0], cs[1], margin_m + aim)
+        for i in range(n):
+            rows[0, i], rows[1, i] = Jc[0, iv[i]], Jc[1, iv[i]]
+        err[0], err[1] = tx - cs[0], ty - cs[1]
+        k = 2
+    Jv = Ra.T @ (Jo[:3] - Ja[:3] + _skew_mul(d, Ja[3:]))
+    Jw = Ra.T @ (Jo[3:] - Ja[3:])
+    if other == FLAT:
+        nrm = rel_R[:, 2].copy()
+        flat0, flat1, flat2 = rel_p[2], nrm[0], nrm[1]
+        if max(abs(flat0), abs(flat1), abs(flat2)) > flat_tol or k > 0:
+            SJ = _skew_mul(nrm, Jw)
+            for i in range(n):
+                rows[k, i] = Jv[2, iv[i]]
+                rows[k + 1, i] = -SJ[0, iv[i]]
+                rows[k + 2, i] = -SJ[1, iv[i]]
+            err[k], err[k + 1], err[k + 2] = -flat0, -flat1, -flat2
+            k += 3
+    else:
+        for c4 in range(4):
+            rx = rel_R[0, 0] * rect_o[c4, 0] + rel_R[0, 1] * rect_o[c4, 1]
+            ry = rel_R[1, 0] * rect_o[c4, 0] + rel_R[1, 1] * rect_o[c4, 1]
+            rz = rel_R[2, 0] * rect_o[c4, 0] + rel_R[2, 1] * rect_o[c4, 1]
+            h = rel_p[2] + rz
+            if h < clear - 1e-4:
+                for i in range(n):
+                    rows[k, i] = Jv[2, iv[i]] + ry * Jw[0, iv[i]] - rx * Jw[1, iv[i]]
+                err[k] = clear - h
+                k += 1
+    if k == 0:
+        return q, m, True
+    return weighted_step(q, rows[:k], err[:k], free, w_inv, lower, upper, max_step), m, False
+
+
+@njit(cache=True)
+def hull_margins_loop(points, p):  # pragma: no cover - compiled
+    """:func:`polygon_margin` of each point ``p`` (T, 2) in the convex hull of its own
+    ``points`` (T, K, 2)."""
+    T = points.shape[0]
+    out = np.empty(T)
+    for t in range(T):
+        out[t] = polygon_margin(hull_ccw(points[t]), p[t, 0], p[t, 1])
+    return out
