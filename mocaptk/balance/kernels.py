@@ -69,7 +69,8 @@ def _distances(poly, x, y):  # pragma: no cover - compiled
         j = (i + 1) % K
         ex, ey = poly[j, 0] - poly[i, 0], poly[j, 1] - poly[i, 1]
         L = np.hypot(ex, ey)
-        d[i] = ((x - poly[i, 0]) * -ey + (y - poly[i, 1]) * ex) / L
+        # an edge between two (nearly) coincident corners has no direction: left out
+        d[i] = ((x - poly[i, 0]) * -ey + (y - poly[i, 1]) * ex) / L if L > 1e-9 else np.inf
     return d
 
 
@@ -94,7 +95,7 @@ def inside_target(poly, x, y, margin_m):  # pragma: no cover - compiled
             j = (i + 1) % K
             ex, ey = poly[j, 0] - poly[i, 0], poly[j, 1] - poly[i, 1]
             L = np.hypot(ex, ey)
-            rate = ((cx - x) * -ey + (cy - y) * ex) / L
+            rate = ((cx - x) * -ey + (cy - y) * ex) / L if L > 1e-9 else 0.0
             a = (margin_m - d0[i]) / rate if rate > 0 else np.inf
             u = max(u, a)
     if not u <= 1.0:
@@ -111,15 +112,17 @@ def weighted_step(q, J, e, free, w_inv, lower, upper, max_step):  # pragma: no c
     Jf = J[:, idx]
     JW = Jf * w_inv[None, :]
     A = JW @ Jf.T
-    x = np.linalg.lstsq(A, e)[0]
+    # numpy's default cut-off (rcond=None): the rows can be dependent (four corners)
+    x = np.linalg.lstsq(A, e, rcond=np.finfo(np.float64).eps * max(A.shape[0], A.shape[1]))[0]
     s = JW.T @ x
     big = np.abs(s).max() if s.size else 0.0
     if big > max_step:
         s = s * (max_step / big)
     out = q.copy()
     for k in range(idx.size):
-        i = idx[k]
-        out[i] = min(max(q[i] + s[k], lower[i]), upper[i])
+        out[idx[k]] += s[k]
+    for i in range(q.shape[0]):  # every joint inside its range, moved or not
+        out[i] = min(max(out[i], lower[i]), upper[i])
     return out
 
 

@@ -2,7 +2,10 @@
 
 toppra plays the joint path as a cubic spline through the frames (not-a-knot, as
 :mod:`mocaptk.timing.retime` builds it); it only chooses how fast to go along it, so
-every exported sample is a point of that spline. Where the balanced corrections change
+every sample it puts out is a point of that spline. (Where the ZMP then needs it,
+:func:`.zmp.slow_down` re-samples those samples more slowly, through a cubic that does
+not overshoot them: the exported samples' margins are computed again after it, and
+reported.) Where the balanced corrections change
 fast from one frame to the next (at a change of support, or where a foot must be put
 flat), the spline between two balanced frames can take the centre of mass out of the
 margin although both frames keep it. :func:`densify` looks at the spline between every
@@ -58,7 +61,9 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
     """``traj`` (balanced frames, with their ``supports``) with balanced poses inserted
     where the spline between two frames takes the centre of mass less than ``margin_m``
     inside. Returns (the trajectory, its supports, a report: poses inserted, intervals
-    mended, rounds, the probes' least margin [mm] before and after)."""
+    mended (counted in each round that mends them), rounds, whether the probes all keep
+    the margin at the end (else a warning says by how much they do not), the probes'
+    least margin [mm] before and after)."""
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
     kw = {"weights": weights, "free": free, "lower": lower, "upper": upper}
     col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
@@ -81,10 +86,14 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
             a, b = angles[i], angles[i + 1]
             n = max(2, int(np.ceil(np.degrees(np.abs(b - a)).max() / step_deg)) + 1)
             label = sp.shared(supports[i + 1:i + 2], supports[i:i + 1])[0]
-            over = sp.NAMES[int(sp.shared(held[i + 1:i + 2], held[i:i + 1])[0])]
             u = np.linspace(0.0, 1.0, n + 1)[1:-1]
             rows = np.tile(traj.positions[i], (len(u), 1))
+            overs = np.empty(len(u), dtype=np.int8)
             for k, w in enumerate(u):
+                # on the leg one of the two frames stands on; both feet down, over the leg
+                # the nearer frame keeps the weight on (both, if it does)
+                overs[k] = label if label != sp.BOTH else (held[i] if w < 0.5 else held[i + 1])
+                over = sp.NAMES[int(overs[k])]
                 q, _ = correct_pose(body, (1 - w) * a + w * b, over,
                                     margin_m=margin_m + BETWEEN,
                                     other_down=bool(label == sp.BOTH), **kw)
@@ -93,7 +102,7 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
             times.append(traj.time[i] + u * (traj.time[i + 1] - traj.time[i]))
             poses.append(rows)
             labels.append(np.full(len(u), label, dtype=np.int8))
-            helds.append(np.full(len(u), sp.NAMES.index(over), dtype=np.int8))
+            helds.append(overs)
             origins.append(np.full(len(u), origin[i]))
             inserted += len(u)
         mended += len(bad)
@@ -104,6 +113,17 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
                             velocities=None, accelerations=None, source_time=None,
                             flags={k: np.asarray(v)[origin] for k, v in flags.items()})
         supports, held = np.concatenate(labels)[order], np.concatenate(helds)[order]
+    converged = bool(least >= target)
+    if not converged:
+        import warnings
+
+        from ..errors import MocaptkWarning
+
+        warnings.warn(f"the path between NAO's balanced poses still takes the centre of "
+                      f"mass {1e3 * least:.1f} mm inside the support (wanted "
+                      f"{1e3 * margin_m:.0f} mm) after {rounds} rounds of inserted poses",
+                      MocaptkWarning, stacklevel=2)
     report = {"poses_inserted": inserted, "intervals_mended": mended, "rounds": r,
+              "converged": converged,
               "probe_margin_min_mm": {"before": 1e3 * first, "after": 1e3 * least}}
     return traj, supports, report

@@ -194,13 +194,13 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
             traj = _with_approach(traj, home, into, out_of)
             both = np.array([BOTH], dtype=np.int8)
             supports = np.r_[both, s_in, supports, s_out, both]
-        from ..balance.path import densify
-
-        # the timing plays the spline through these poses: balanced between them too
         captured_rate = traj.rate
-        traj, supports, balanced["path"] = stage(
-            "balance", densify, traj, rob, supports, limits,
-            margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
+        if tm.method == "toppra":  # it plays the spline through these poses: balanced
+            from ..balance.path import densify  # between them too
+
+            traj, supports, balanced["path"] = stage(
+                "balance", densify, traj, rob, supports, limits,
+                margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
         played = traj  # the poses the timing plays
     rate = tm.rate_hz or (captured_rate if balanced is not None else None)
     if tm.method == "toppra":
@@ -247,11 +247,11 @@ def _supports(rebuilt, m, robot, c, tm):
     from ..balance import BOTH, support_legs
 
     try:
-        if c.ik.upper_body:  # the legs hold their standing pose: both feet down
-            return np.full(rebuilt.n_frames, BOTH, dtype=np.int8)
         if tm.method != "toppra":
             raise ConfigError("[balance] needs [timing] method = \"toppra\": the balanced "
                               "legs move faster than the capture's clock allows")
+        if c.ik.upper_body:  # the legs hold their standing pose: both feet down
+            return np.full(rebuilt.n_frames, BOTH, dtype=np.int8)
         if m.space not in ("lab", "world"):
             raise ConfigError(f"balance needs 3D positions, not {m.space} coordinates")
         return support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)

@@ -171,3 +171,18 @@ def test_margins_and_the_inside_point_against_qhull():
             reached += 1
             assert margin(poly, target) == pytest.approx(0.01, abs=1e-9)
     assert reached > 50
+
+
+def test_upper_body_without_toppra_is_left_unbalanced_with_a_warning():
+    """The arms only, timed on the capture's clock: the balance says it cannot run (it
+    needs toppra) instead of failing later for want of the support flags."""
+    from conftest import SAMPLES
+
+    from mocaptk.errors import MocaptkWarning
+    from mocaptk.pipeline import retarget
+
+    m = read_markers(SAMPLES / "wave_figure8.c3d")
+    with pytest.warns(MocaptkWarning, match="needs \\[timing\\] method"):
+        r = retarget(m, "nao", config={"ik": {"upper_body": True},
+                                       "timing": {"method": "none"}})
+    assert "balance" not in r.fidelity and np.isfinite(r.final.positions).all()
