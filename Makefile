@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 OUT    ?= build/demo
 
-.PHONY: demo test bench fuzz install install-test samples clean
+.PHONY: demo test bench bench-instructions fuzz install install-test samples clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -50,6 +50,10 @@ test: install-test
 ## bench: print the speed and gap-filling accuracy figures
 bench: install-test
 	$(PY) tests/benchmarks/run.py
+
+## bench-instructions: the batch engine's overhead in instructions (valgrind; 15-40 min)
+bench-instructions: install-test
+	$(PY) tests/benchmarks/batch_instructions.py
 
 ## fuzz: mutants of real files in every format through the readers (N of them)
 N ?= 20000

@@ -3,11 +3,12 @@
 and the sample) run in a plain loop of the library (in this process), then on a Dask
 LocalCluster of 1 and of 2 workers: trials per minute, the speed-up, and the engine's
 per-trial overhead against the loop (single-threaded, as each worker is). A new cluster
-first runs one trial per worker (each worker loads the compiled kernels then, once), timed
-apart as the cluster's start. Best of three interleaved runs each; then this machine's
-own ceiling (the same trials in 1 and 2 plain processes). The overhead also in CPU time
-(this process, the workers and their nannies), which the machine's neighbours do not
-shift as they shift wall time. ``--trials N`` for another count."""
+first runs a trial of each recording on every worker (each code path loads its compiled
+kernels then, once), timed apart as the cluster's start. Best of three interleaved runs
+each; then this machine's own ceiling (the same trials in 1 and 2 plain processes). The
+overhead also in CPU time (this process, the workers and their nannies), which the
+machine's neighbours do not shift as they shift wall time. ``--trials N`` for another
+count. `make bench-instructions` counts the overhead in instructions."""
 
 from __future__ import annotations
 
@@ -48,6 +49,17 @@ def _half(args) -> float:
     return time.perf_counter() - t0
 
 
+def _warm(folders, out) -> None:
+    """On a worker (``client.run``): a trial of each warm-up folder, into ``out``."""
+    import warnings as w
+
+    w.simplefilter("ignore")
+    from mocaptk import batch as b
+
+    b.run("retarget", folders, Path(out) / os.urandom(4).hex(), progress=False,
+          robot="icub", workers=0)
+
+
 def ceiling(folders, out: Path, processes: int) -> float:
     """Wall time of the trials split over ``processes`` plain processes (no Dask, spawned
     like Dask's workers, single-threaded): what this machine itself gives."""
@@ -56,7 +68,8 @@ def ceiling(folders, out: Path, processes: int) -> float:
 
     parts = [(folders[k::processes], out / f"part{k}") for k in range(processes)]
     with ProcessPoolExecutor(processes, mp_context=mp.get_context("spawn")) as pool:
-        list(pool.map(_half, [([folders[0]], out / "warm")] * processes))  # imports, kernels
+        list(pool.map(_half, [(folders[:len(FILES)], out / f"warm{k}")  # imports, kernels
+                              for k in range(processes)]))
         t0 = time.perf_counter()
         list(pool.map(_half, parts))
         return time.perf_counter() - t0
@@ -85,9 +98,9 @@ def main(argv=()) -> None:
             sub = d / "in" / f"S{k // len(FILES):03d}"
             sub.mkdir(parents=True, exist_ok=True)
             shutil.copy(src, sub / src.name)
-        for k in range(2):  # the warm-up trials: one per worker
+        for k, src in enumerate(FILES):  # the warm-up: a trial of each recording
             (d / "warm" / f"W{k}").mkdir(parents=True)
-            shutil.copy(FILES[0], d / "warm" / f"W{k}" / FILES[0].name)
+            shutil.copy(src, d / "warm" / f"W{k}" / src.name)
         print(f"mocaptk batch retarget, {a.trials} trials (copies of {len(FILES)} recordings), "
               "iCub")
         # best of REPEAT runs each, interleaved (loop, 1 worker, 2 workers, loop, ...): the
@@ -98,14 +111,14 @@ def main(argv=()) -> None:
                 out = d / "out" / f"{workers}-{rep}"
                 client = cluster = None
                 if workers:
-                    # a new cluster, then one trial per worker: each worker loads the
-                    # compiled kernels from the cache with its first trial (2-3 s, once
-                    # per worker, as the loop's process did before its best run)
+                    # a new cluster, then on every worker a trial of each recording:
+                    # each code path loads its compiled kernels from the cache with its
+                    # first trial (2-3 s, once per worker, as the loop's process did
+                    # before its best run)
                     t0 = time.perf_counter()
                     client, cluster = batch.local_cluster(workers)
-                    batch.run("retarget", [d / "warm" / f"W{k}" for k in range(workers)],
-                              d / "out" / f"warm{workers}-{rep}", progress=False,
-                              robot="icub", client=client)
+                    client.run(_warm, [str(p) for p in sorted((d / "warm").iterdir())],
+                               str(d / "out" / f"warm{workers}-{rep}"))
                     start = time.perf_counter() - t0
                     starts[workers] = min(starts.get(workers, start), start)
                 c0 = cpu(client)
