@@ -3,6 +3,15 @@
 Both legs where the feet's heights differ by at most ``threshold`` (35 mm), else the
 lower foot; a short majority window over the decisions removes isolated flips (off-line
 centred, so that it adds no lag; :class:`SupportQueue` is the causal queue of real time).
+
+The heights alone call a step that stays low (a shuffle, a foot sliding to a new place,
+a swing passing the other foot) double support: on the martial-arts trial cmu_135_02, 18 %
+of those frames have a foot moving faster than 0.5 m/s, and NAO, told to keep that foot
+flat on the floor, drags it and falls. So a frame the heights call both, whose one foot
+moves faster than ``max_speed`` (0.4 m/s: its slowest marker, so that a foot rolling
+over its heel or toes counts as still), stands on the other foot; unless that leaves the
+weight less than :data:`CROSS_S` of double support to cross from one leg to the other,
+where the heights' own double support is kept.
 A foot's height is that of its lowest marker (heel, toe, fifth metatarsal) in the lab's
 z, or of its lowest landmark (heel, foot index) from MediaPipe's world landmarks (y down).
 """
@@ -16,6 +25,10 @@ import numpy as np
 from ..errors import DataError
 
 THRESHOLD = 0.035  # [m] lambda
+MAX_SPEED = 0.4    # [m/s] a foot whose every marker moves faster than this over the
+                   # floor is stepping, not supporting
+SPEED_S = 0.05     # [s] the feet's speeds are differences over this much
+CROSS_S = 0.1      # [s] the least double support between standing on one leg and the other
 WINDOW = 5         # decisions in the majority window
 BOTH, LEFT, RIGHT = 0, 1, 2
 NAMES = ("both", "left", "right")
@@ -46,6 +59,31 @@ def foot_heights(markers) -> np.ndarray:
     return out
 
 
+def foot_speeds(markers, span_s: float = SPEED_S) -> np.ndarray:
+    """Horizontal speeds (T, 2) [m/s] of the left and right foot: of its slowest marker
+    (a foot rolling over its heel or toes keeps that point still), from the positions
+    ``span_s`` apart (NaN where a foot is not seen)."""
+    world = markers.space == "world"
+    names = FOOT_LANDMARKS if world else FOOT_MARKERS
+    column = {s.upper(): i for i, s in enumerate(markers.labels)}
+    axes = [0, 2] if world else [0, 1]
+    T = markers.n_frames
+    h = max(1, int(round(0.5 * span_s * markers.rate)))
+    a, b = np.maximum(np.arange(T) - h, 0), np.minimum(np.arange(T) + h, T - 1)
+    dt = np.maximum(b - a, 1) / markers.rate
+    out = np.full((T, 2), np.nan)
+    for k, side in enumerate("LR"):
+        cols = [column[n.upper()] for n in names[side] if n.upper() in column]
+        if not cols:
+            continue
+        p = markers.positions[:, cols][:, :, axes]
+        v = np.linalg.norm(p[b] - p[a], axis=2) / dt[:, None]
+        with np.errstate(invalid="ignore"):
+            if np.isfinite(v).any():
+                out[:, k] = np.nanmin(np.where(np.isfinite(v), v, np.nan), axis=1)
+    return out
+
+
 def _check_up(markers, column, feet_z) -> None:
     """The lab's z must point up (C3D from Vicon and most systems): the shoulders above
     the feet."""
@@ -62,11 +100,19 @@ def _check_up(markers, column, feet_z) -> None:
                         path=markers.source or None)
 
 
-def decide(heights: np.ndarray, threshold: float = THRESHOLD) -> np.ndarray:
+def decide(heights: np.ndarray, threshold: float = THRESHOLD, speeds: np.ndarray | None = None,
+           max_speed: float = MAX_SPEED) -> np.ndarray:
     """The per-frame rule: BOTH, LEFT or RIGHT (T,) int8; a frame without a height keeps
-    the previous decision (BOTH at the start)."""
+    the previous decision (BOTH at the start). With ``speeds`` (T, 2), a frame the
+    heights call both whose one foot moves faster than ``max_speed`` over the floor
+    stands on the other (a step that stays low, a foot sliding to a new place)."""
     d = heights[:, 0] - heights[:, 1]
     out = np.where(np.abs(d) <= threshold, BOTH, np.where(d < 0, LEFT, RIGHT)).astype(np.int8)
+    if speeds is not None:
+        with np.errstate(invalid="ignore"):
+            fast = speeds > max_speed
+        out[(out == BOTH) & fast[:, 1] & ~fast[:, 0]] = LEFT
+        out[(out == BOTH) & fast[:, 0] & ~fast[:, 1]] = RIGHT
     bad = ~np.isfinite(d)
     if bad.any():  # forward fill
         idx = np.maximum.accumulate(np.where(bad, -1, np.arange(len(d))))
@@ -133,11 +179,35 @@ def held(labels: np.ndarray, reach: int = 1) -> np.ndarray:
     return out
 
 
-def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW
-                 ) -> np.ndarray:
+def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW,
+                 max_speed: float | None = MAX_SPEED) -> np.ndarray:
     """The supporting leg(s) per frame (T,): BOTH, LEFT or RIGHT, never straight from
-    one leg to the other."""
-    return through_both(majority(decide(foot_heights(markers), threshold), window))
+    one leg to the other. ``max_speed`` None: the heights alone (paper 002's rule)."""
+    heights = foot_heights(markers)
+    plain = through_both(majority(decide(heights, threshold), window))
+    if not max_speed:
+        return plain
+    fast = through_both(majority(decide(heights, threshold, foot_speeds(markers), max_speed),
+                                 window))
+    return _with_time_to_cross(fast, plain, int(round(CROSS_S * markers.rate)))
+
+
+def _with_time_to_cross(labels: np.ndarray, plain: np.ndarray, frames: int) -> np.ndarray:
+    """``labels`` where a run of double support between stances on different legs is
+    shorter than ``frames`` (the weight cannot cross so fast) widened to the run of
+    double support of ``plain`` that it lies in or touches."""
+    out = labels.copy()
+    both = labels == BOTH
+    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
+    p_both = plain == BOTH
+    p_edges = np.flatnonzero(np.diff(np.r_[0, p_both.astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        if b - a >= frames or a == 0 or b == len(labels) or labels[a - 1] == labels[b]:
+            continue
+        for pa, pb in zip(p_edges[::2], p_edges[1::2]):  # the one it lies in or next to
+            if pa <= b + 1 and pb >= a - 1:
+                out[min(pa, a):max(pb, b)] = BOTH
+    return out
 
 
 class SupportQueue:
@@ -149,11 +219,17 @@ class SupportQueue:
         self.queue = deque(maxlen=window)
         self.last = BOTH
 
-    def step(self, left: float, right: float) -> int:
-        """The support after one frame's foot heights [m]."""
+    def step(self, left: float, right: float, left_speed: float = 0.0,
+             right_speed: float = 0.0) -> int:
+        """The support after one frame's foot heights [m] (and, optionally, the feet's
+        speeds over the floor [m/s], :func:`foot_speeds`: a foot faster than
+        :data:`MAX_SPEED` is stepping)."""
         d = left - right
         if np.isfinite(d):
-            self.queue.append(BOTH if abs(d) <= self.threshold else (LEFT if d < 0 else RIGHT))
+            k = BOTH if abs(d) <= self.threshold else (LEFT if d < 0 else RIGHT)
+            if k == BOTH and (left_speed > MAX_SPEED) != (right_speed > MAX_SPEED):
+                k = RIGHT if left_speed > MAX_SPEED else LEFT
+            self.queue.append(k)
         if self.queue:
             counts = np.bincount(np.fromiter(self.queue, dtype=np.int64), minlength=3)
             if counts.max() > counts[self.last]:
