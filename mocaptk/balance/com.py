@@ -5,6 +5,14 @@ support polygon (one sole's rectangle, or the convex hull of both).
 
 The model has a free-flyer root, so that the torso (NAO's root link, 1.05 kg) counts in
 the centre of mass: with a fixed base Pinocchio leaves the root link out.
+
+Where the centre of mass may stand is less than the sole: NAO's ankle pitch holds 3.0
+N m (the URDF's effort), which carries its 5.3 kg only 58 mm ahead of the ankle, while
+the sole reaches 110 mm ahead (MuJoCo: the ankle gave way and NAO fell forward with the
+centre of mass 70-78 mm ahead, well inside the sole). With ``torque_share`` in the
+robot's ``[balance]`` (NAO: 0.8), each sole's rectangle (:attr:`Body.rects`) is cut to
+where the ankle's pitch and roll need at most that share of their efforts; the soles
+themselves (:attr:`Body.soles_rects`) are what a lifted foot keeps clear of the floor.
 """
 
 from __future__ import annotations
@@ -43,7 +51,32 @@ class Body:
         self.iv = np.array([self.model.joints[self.model.getJointId(n)].idx_v
                             for n in self.names])
         self.soles = {s: self.model.getFrameId(bal["soles"][s]) for s in SIDES}
+        self.mass = float(pin.computeTotalMass(self.model))
         self.rects = {s: _corners(bal[f"{s}_polygon"]) for s in SIDES}
+        #: the soles themselves (the rectangles are where the centre of mass may stand)
+        self.soles_rects = dict(self.rects)
+        share = bal.get("torque_share")
+        if share:  # where the ankle can hold the body up: a part of the sole
+            self.rects = {s: self._holdable(robot, s, self.rects[s], float(share))
+                          for s in SIDES}
+
+    def _holdable(self, robot, side: str, rect: np.ndarray, share: float) -> np.ndarray:
+        """``rect`` (4, 2) cut to where the centre of mass may stand over it with the
+        ankle's pitch and roll torques at most ``share`` of their limits (the URDF's
+        effort) holding the whole robot up: the body's weight times the distance from
+        the ankle. Further out the ankle gives way before the sole tips."""
+        pin, m, d = self.pin, self.model, self.data
+        pin.forwardKinematics(m, d, pin.neutral(m))
+        pin.updateFramePlacements(m, d)
+        pitch, roll = robot.retarget["legs"][side]["joints"][-2:]
+        sole = d.oMf[self.soles[side]]
+        ankle = (sole.inverse() * d.oMi[m.getJointId(pitch)]).translation
+        weight = pin.computeTotalMass(m) * 9.81
+        reach_x = share * m.effortLimit[m.joints[m.getJointId(pitch)].idx_v] / weight
+        reach_y = share * m.effortLimit[m.joints[m.getJointId(roll)].idx_v] / weight
+        lo = np.maximum(rect.min(axis=0), ankle[:2] - [reach_x, reach_y])
+        hi = np.minimum(rect.max(axis=0), ankle[:2] + [reach_x, reach_y])
+        return _corners({"x": [lo[0], hi[0]], "y": [lo[1], hi[1]]})
 
     def angles_of(self, traj) -> np.ndarray:
         """A trajectory's joint angles (T, n) in :attr:`names`' order (0 for a joint it
@@ -142,12 +175,20 @@ class Body:
         J = np.vstack([Jv[2:3], (-_skew(n) @ Jw)[:2]])
         return err, J[:, self.iv]
 
+    def other_place(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
+        """The other sole's place on ``anchor``'s floor: ((x, y, heading) (3,), their
+        Jacobian (3, n)), after :meth:`update`."""
+        _, rel, Jv, Jw = self._relative_motion(anchor)
+        R = rel.rotation
+        place = np.array([rel.translation[0], rel.translation[1], np.arctan2(R[1, 0], R[0, 0])])
+        return place, np.vstack([Jv[:2], Jw[2:3]])[:, self.iv]
+
     def other_corners(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
         """The other sole's four corners' heights (4,) above ``anchor``'s sole plane (the
         floor), and their Jacobian (4, n), after :meth:`update`: a lifted foot must
         clear the floor with all of them, not only with its sole's origin."""
         other, rel, Jv, Jw = self._relative_motion(anchor)
-        rc = np.hstack([self.rects[other], np.zeros((4, 1))]) @ rel.rotation.T  # (4, 3)
+        rc = np.hstack([self.soles_rects[other], np.zeros((4, 1))]) @ rel.rotation.T
         heights = rel.translation[2] + rc[:, 2]
         J = Jv[2][None, :] + rc[:, 1:2] * Jw[0][None, :] - rc[:, 0:1] * Jw[1][None, :]
         return heights, J[:, self.iv]

@@ -12,6 +12,16 @@ weights (the legs cheap, the arms and head dear: balance costs the legs). In dou
 support the other sole is held flat on the floor too (its height and tilt join J and dX
 as three more rows). The step repeats, the joints kept inside their ranges, until the
 centre of mass is inside (a few iterations: the Jacobian changes with the pose).
+
+While both feet are down neither may slide (a real robot's feet do not: NAO's copying of
+the person's leg directions at its own proportions, with the corrections, moved one sole
+up to 275 mm over the other within one double support on cmu_135_02, and it fell). So
+the other sole's place on the floor (x, y, heading) is held too, three more rows: where
+it came down, from the first frame of each run of double support; the runs at either end
+stand as home does (the moves from and to home then need no step); a foot that lifts
+leaves its held place over :data:`RELEASE_S`, one that comes down is led into it likewise.
+Where the person's motion cannot be followed so (a deep lunge), the foot is let go for
+that frame.
 """
 
 from __future__ import annotations
@@ -29,15 +39,18 @@ BETWEEN = 0.001    # [m] the frames' own margin above the one asked: the motion 
 FLAT_TOL = 0.0005  # [m] / [rad]: the other sole counts as flat on the floor within this
 CLEAR = 0.005      # [m] a lifted foot's lowest corner at least this far above the floor
 ITERATIONS = 60
+RELEASE_S = 0.1    # [s] a lifted foot leaves its held place over this much
 SMOOTH_S = 0.075   # [s] the frames' corrections are averaged over this much
 STEP_DEG = 1.0     # [deg] the moves from and to home: a pose per this much joint motion
+HOLD_TOL = 0.001   # [m] (and 0.01 rad) a held sole counts as in its place within this
+HOLD_GIVE = 0.005  # [m] a held sole further than this from its place is let go
 MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
 
 
 def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.ndarray,
                  free: np.ndarray, lower: np.ndarray, upper: np.ndarray,
-                 margin_m: float = MARGIN, other_down: bool = False
-                 ) -> tuple[np.ndarray, float]:
+                 margin_m: float = MARGIN, other_down: bool = False,
+                 hold: np.ndarray | None = None) -> tuple[np.ndarray, float]:
     """(the corrected joint angles (n,), the final margin [m]) of one frame.
     ``other_down``: the other foot is on the floor too (a frame of double support where
     the weight is still on one leg): it is put flat, the centre of mass kept over the
@@ -50,20 +63,40 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     other = SIDES[1 - SIDES.index(anchor)]
     q = np.ascontiguousarray(angles, dtype=np.float64).copy()
     w_inv = 1.0 / weights[free]
-    fixed = (body.iv, body.rects[anchor], body.rects[other], support == "both",
+    fixed = (body.iv, body.rects[anchor], body.rects[other], body.soles_rects[other],
+             support == "both",
              FLAT if support == "both" or other_down else LIFTED, margin_m, AIM, FLAT_TOL,
              CLEAR, free, w_inv, lower, upper, MAX_STEP)
+    held = (False, 0.0, 0.0, 0.0, HOLD_TOL)
+    if hold is not None:  # the right sole in the left's frame, seen from the anchor
+        x, y, yaw = hold if anchor == "left" else planar_inverse(hold)
+        held = (True, float(x), float(y), float(yaw), HOLD_TOL)
     m = -np.inf
     for _ in range(ITERATIONS):
         body.update(q)
-        q_next, m, done = frame_step(q, *body.kinematics(anchor), *fixed, True)
+        q_next, m, done = frame_step(q, *body.kinematics(anchor), *fixed, True, *held)
         if done:
             break
         q = q_next
     else:  # out of iterations: the margin where it stopped
         body.update(q)
-        _, m, _ = frame_step(q, *body.kinematics(anchor), *fixed, False)
+        _, m, _ = frame_step(q, *body.kinematics(anchor), *fixed, False, *held)
     return q, float(m)
+
+
+def planar_inverse(place) -> np.ndarray:
+    """(x, y, heading) of a frame on the floor as seen from it, of the one it is given
+    in: the inverse planar placement."""
+    x, y, yaw = place
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([-(c * x + s * y), s * x - c * y, -yaw])
+
+
+def placement(body: Body) -> np.ndarray:
+    """(x, y, heading) of the right sole on the left's floor, after :meth:`Body.update`."""
+    _, rel = body._relative("left")
+    R = rel.rotation
+    return np.array([rel.translation[0], rel.translation[1], np.arctan2(R[1, 0], R[0, 0])])
 
 
 def _step(q, rows, err, free, w_inv, lower, upper) -> np.ndarray:
@@ -75,9 +108,21 @@ def _step(q, rows, err, free, w_inv, lower, upper) -> np.ndarray:
                          np.concatenate(err), free, w_inv, lower, upper, MAX_STEP)
 
 
+def hold_rows(body: Body, anchor: str, hold) -> tuple[list, list]:
+    """The rows (Jacobian, error) that keep the other sole at ``hold`` (the right sole's
+    (x, y, heading) on the left's floor), after :meth:`Body.update`; none for None."""
+    if hold is None:
+        return [], []
+    target = hold if anchor == "left" else planar_inverse(hold)
+    place, J = body.other_place(anchor)
+    err = target - place
+    err[2] = np.arctan2(np.sin(err[2]), np.cos(err[2]))
+    return [J], [err]
+
+
 def lean(body: Body, angles: np.ndarray, side: str, *, weights: np.ndarray,
-         free: np.ndarray, lower: np.ndarray, upper: np.ndarray, tol: float = 0.001
-         ) -> tuple[np.ndarray, float]:
+         free: np.ndarray, lower: np.ndarray, upper: np.ndarray, tol: float = 0.001,
+         hold=None) -> tuple[np.ndarray, float]:
     """(``angles`` with the centre of mass over the centre of ``side``'s sole and both
     soles flat on the floor, the distance [m] left to that centre): the transient pose
     before the other foot lifts (paper 002, section 2.3: LeftLeaning and RightLeaning
@@ -93,9 +138,11 @@ def lean(body: Body, angles: np.ndarray, side: str, *, weights: np.ndarray,
         flat, Jf = body.other_sole(side)
         d = centre - c[:2]
         dist = float(np.hypot(*d))
-        if dist < tol and np.abs(flat).max() < FLAT_TOL:
+        Jh, eh = hold_rows(body, side, hold)
+        if dist < tol and np.abs(flat).max() < FLAT_TOL and \
+                all(np.abs(e).max() < HOLD_TOL for e in eh):
             break
-        q = _step(q, [Jc[:2], Jf], [d, -flat], free, w_inv, lower, upper)
+        q = _step(q, [Jc[:2], Jf] + Jh, [d, -flat] + eh, free, w_inv, lower, upper)
     return q, dist
 
 
@@ -120,14 +167,55 @@ def setup(robot, joint_names, limits, guard_margin: float = 0.0):
     return body, weights, free, lower, upper
 
 
+def _missed(body: Body, q: np.ndarray, support: str, hold) -> float:
+    """How far [m] (the heading's error counted 0.1 m a radian) the other sole is from
+    its held place at ``q``."""
+    body.update(q)
+    (_, e), = zip(*hold_rows(body, anchor_of(support), hold))
+    return float(max(np.hypot(e[0], e[1]), 0.1 * abs(e[2])))
+
+
+def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
+           stance: np.ndarray | None = None) -> np.ndarray:
+    """Per frame (T, 3), the right sole's placement on the left's floor to hold (NaN: none):
+    each run of double support's mean placement (of the poses ``res``); a frame on one
+    leg within ``release`` frames of such a run, that placement blended into its own."""
+    T = len(res)
+    own = np.empty((T, 3))
+    for t in range(T):
+        body.update(res[t])
+        own[t] = placement(body)
+    out = np.full((T, 3), np.nan)
+    both = supports == sp.BOTH
+    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        mean = own[a].copy()  # where the foot came down
+        if stance is not None and (a == 0 or b == T):  # from home, or back to it
+            mean = stance.copy()
+        out[a:b] = mean
+        for d in range(1, release + 1):
+            w = d / (release + 1.0)
+            for t in (a - d, b - 1 + d):
+                if 0 <= t < T and not both[t]:
+                    dy = np.arctan2(np.sin(own[t, 2] - mean[2]), np.cos(own[t, 2] - mean[2]))
+                    h = (1 - w) * mean + w * own[t]
+                    h[2] = mean[2] + w * dy
+                    if np.isfinite(out[t, 0]):  # between two runs: the nearer's
+                        continue
+                    out[t] = h
+    return out
+
+
 def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
-            margin_m: float = MARGIN, guard_margin: float = 0.0
-            ) -> tuple[JointTrajectory, dict]:
+            margin_m: float = MARGIN, guard_margin: float = 0.0, hold_feet: bool = True,
+            home: np.ndarray | None = None) -> tuple[JointTrajectory, dict]:
     """``traj`` (NAO's joints) balanced frame by frame over ``supports`` (T,) (BOTH, LEFT,
     RIGHT: :mod:`.support`, one a frame), the corrections then smoothed over
     :data:`SMOOTH_S` and applied again; returns it and a report (frames changed, the
     largest change per joint, margins before and after). The joints stay
-    ``guard_margin`` [rad] inside their ranges, as the guard keeps them."""
+    ``guard_margin`` [rad] inside their ranges, as the guard keeps them. ``hold_feet``:
+    in double support neither sole slides (the module's docstring); ``home`` (the
+    trajectory's joints, or None): the double support at either end stands as it does."""
     from ..errors import DataError
 
     if len(supports) != traj.n_frames:
@@ -142,22 +230,30 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
 
     target = margin_m + BETWEEN
 
+    holds = np.full((traj.n_frames, 3), np.nan)
+
     def solve(t, start):
         s = sp.NAMES[int(effective[t])]
         down = bool(supports[t] == sp.BOTH)
+        h = holds[t] if np.isfinite(holds[t, 0]) else None
         q, m = correct_pose(body, start, s, weights=weights, free=free, lower=lower,
-                            upper=upper, margin_m=target, other_down=down)
+                            upper=upper, margin_m=target, other_down=down, hold=h)
         if m < target - 1e-4 and t > 0:  # not reached: from the previous frame's pose
             q2, m2 = correct_pose(body, np.where(free, res[t - 1], start), s,
                                   weights=weights, free=free, lower=lower, upper=upper,
-                                  margin_m=target, other_down=down)
+                                  margin_m=target, other_down=down, hold=h)
             if m2 > m:
                 q, m = q2, m2
         if m < target - 1e-4 and not np.array_equal(start, inp[t]):  # or from its own
             q3, m3 = correct_pose(body, inp[t], s, weights=weights, free=free, lower=lower,
-                                  upper=upper, margin_m=target, other_down=down)
+                                  upper=upper, margin_m=target, other_down=down, hold=h)
             if m3 > m:
                 q, m = q3, m3
+        if h is not None and (m < target - 1e-4 or _missed(body, q, s, h) > HOLD_GIVE):
+            # the person's motion cannot be followed with that foot held: let it slide
+            holds[t] = np.nan
+            solve(t, start)
+            return
         res[t], after[t] = q, m
 
     for t in range(traj.n_frames):
@@ -177,12 +273,26 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
         for t in range(a, b):
             u = (t - a + 1) / (b - a + 1)
             delta = (1 - u) * da + u * db if da is not None else 0.0
-            solve(t, np.clip(inp[t] + delta, lower, upper))
+            if t == a and a > 0:  # the foot coming down: on from the frame before
+                solve(t, np.clip(res[a - 1] + inp[a] - inp[a - 1], lower, upper))
+            else:
+                solve(t, np.clip(inp[t] + delta, lower, upper))
     # neighbouring frames can land on different corrections (the steps are linearised):
     # the corrections averaged over SMOOTH_S within each run of one support, then every
     # frame corrected again from there (only as far as it still needs)
+    # both feet down: neither slides. The soles' placement held at its mean over each run
+    # of double support, and blended into the lifted foot's own over RELEASE_S either side
+    if hold_feet:
+        stance = None
+        if home is not None:  # the robot stands as at home until its first step
+            body.update(body.angles_of(traj.replace(positions=home[None, :],
+                                                    time=traj.time[:1], velocities=None,
+                                                    accelerations=None, source_time=None,
+                                                    flags={}))[0])
+            stance = placement(body)
+        holds[:] = _holds(body, res, supports, int(round(RELEASE_S * traj.rate)), stance)
     w = max(1, int(round(SMOOTH_S * traj.rate)))
-    if w > 1:
+    if w > 1 or hold_feet:
         from scipy.ndimage import uniform_filter1d
 
         runs = np.flatnonzero(np.diff(np.r_[-1, effective, -1]) != 0)
@@ -192,7 +302,13 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                 smooth[a:b] = uniform_filter1d(smooth[a:b], size=min(w, b - a), axis=0,
                                                mode="nearest")
         for t in range(traj.n_frames):
-            solve(t, np.clip(inp[t] + smooth[t], lower, upper))
+            if t > 0 and (supports[t] != supports[t - 1] or (
+                    hold_feet and np.isfinite(holds[t, 0]) and np.isfinite(holds[t - 1, 0]))):
+                # a foot held in place, coming down or lifting: on from the previous
+                # frame's pose (which holds it) by the person's motion since
+                solve(t, np.clip(res[t - 1] + inp[t] - inp[t - 1], lower, upper))
+            else:
+                solve(t, np.clip(inp[t] + smooth[t], lower, upper))
     changed = np.any(res != inp, axis=1)
     for i, j in enumerate(body.names):
         if j in col:
@@ -214,14 +330,16 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                            accelerations=None), report
 
 
-def _between(body, a, b, support: str, margin_m: float, step_deg: float, kw) -> list:
+def _between(body, a, b, support: str, margin_m: float, step_deg: float, kw,
+             hold=None) -> list:
     """Balanced poses between ``a`` and ``b`` (without either), one per ``step_deg`` of
     the joint that moves most: the straight line between them, each pose corrected over
     ``support`` (both feet flat for ``"both"``)."""
     n = max(2, int(np.ceil(np.degrees(np.abs(b - a).max()) / step_deg)) + 1)
     out = []
     for u in np.linspace(0.0, 1.0, n)[1:-1]:
-        q, _ = correct_pose(body, (1 - u) * a + u * b, support, margin_m=margin_m, **kw)
+        q, _ = correct_pose(body, (1 - u) * a + u * b, support, margin_m=margin_m,
+                            hold=hold if support == "both" else None, **kw)
         out.append(q)
     return out
 
@@ -235,8 +353,10 @@ def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: n
     (L, J), its supports (L,))`` in ``traj``'s joint order, without home or the frames
     themselves. Every pose keeps the centre of mass ``margin_m`` inside the support:
     both feet flat on the floor while the weight moves; where the frame stands on one
-    leg, first the frame leaning on that leg (:func:`lean`, paper 002's transient
-    pose) with both feet down, then the other foot lifting, clear of the floor."""
+    leg, first home leaning on that leg (:func:`lean`, paper 002's transient pose)
+    with both feet where home has them, then the other foot lifting, clear of the floor,
+    as the body moves into the frame. The frames that stand on both feet at either end
+    stand as home does (:func:`balance`'s ``home``): no foot slides on the way."""
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
     angles = body.angles_of(traj)
     col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
@@ -245,9 +365,11 @@ def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: n
         if i >= 0:
             h[i] = home[k]
     kw = dict(weights=weights, free=free, lower=lower, upper=upper)
+    body.update(h)
+    stance = placement(body)  # the frames at either end stand as home does
 
     def segment(a, b, support):
-        return _between(body, a, b, support, margin_m, step_deg, kw)
+        return _between(body, a, b, support, margin_m, step_deg, kw, stance)
 
     def path(frame, s):
         """(poses, their supports) from home to ``frame``, without either."""
@@ -255,7 +377,9 @@ def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: n
             poses = segment(h, frame, "both")
             return poses, [sp.BOTH] * len(poses)
         name = sp.NAMES[int(s)]
-        leaning, _ = lean(body, frame, name, **kw)
+        # home leaning on that leg (paper 002's LeftLeaning / RightLeaning), both feet
+        # where home has them; then the other foot lifts and the body moves into the frame
+        leaning, _ = lean(body, h, name, hold=stance, **kw)
         down = segment(h, leaning, "both") + [leaning]
         up = segment(leaning, frame, name)
         return down + up, [sp.BOTH] * len(down) + [int(s)] * len(up)
@@ -286,16 +410,22 @@ def support_of(traj: JointTrajectory) -> np.ndarray:
     return np.where(left & right, sp.BOTH, np.where(left, sp.LEFT, sp.RIGHT)).astype(np.int8)
 
 
-def exported_margins(traj: JointTrajectory, robot, margins=None) -> dict:
-    """The margins [mm] on the samples of a trajectory with support flags, of the centre
-    of mass (min, 5th percentile, the share of samples at least :data:`MARGIN` (10 mm)
-    inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the share inside).
-    ``margins``: those two (T,) [m] when they are known already (:func:`.zmp.slow_down`
-    computes them on its result)."""
+def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
+    """The margins [mm] on the samples of a trajectory with support flags, in the soles'
+    polygon: of the centre of mass (min, 5th percentile, the share of samples at least
+    :data:`MARGIN` (10 mm) inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the
+    share inside). ``holdable``: the two margins (T,) [m] in the part of the soles the
+    ankles can hold the body over and the momentum maps (:func:`.zmp.slow_down` computes
+    them on its result): the margins' least, ``holdable_min`` and ``holdable_zmp_min``."""
     from .zmp import zmp_margins
 
-    m, z = margins if margins is not None else zmp_margins(traj, robot, support_of(traj))
-    return {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
-            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
-            "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),
-            "zmp_share_inside": float(np.mean(z >= 0.0))}
+    maps = holdable[2] if holdable is not None and len(holdable) > 2 else None
+    m, z = zmp_margins(traj, robot, support_of(traj), soles=True, maps=maps)
+    out = {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
+           "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
+           "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),
+           "zmp_share_inside": float(np.mean(z >= 0.0))}
+    if holdable is not None:
+        out["holdable_min"] = 1e3 * float(holdable[0].min())
+        out["holdable_zmp_min"] = 1e3 * float(holdable[1].min())
+    return out

@@ -11,6 +11,8 @@ coordinates; ``iv`` picks the joints' columns.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -127,13 +129,16 @@ def weighted_step(q, J, e, free, w_inv, lower, upper, max_step):  # pragma: no c
 
 
 @njit(cache=True)
-def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, both, other,
+def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, foot_o, both, other,
                margin_m, aim, flat_tol, clear, free, w_inv, lower, upper, max_step,
-               apply):  # pragma: no cover - compiled
+               apply, hold, hx, hy, hyaw, hold_tol):  # pragma: no cover - compiled
     """One iteration of :func:`.correct.correct_pose` at ``q`` (n,). ``both``: the
     polygon is the hull of both soles (else the anchor's rectangle ``rect_a``);
-    ``other``: :data:`FLAT` (the other sole flat on the floor) or :data:`LIFTED` (its
-    corners ``clear`` above it). Returns (the next pose, the centre of mass's margin at
+    ``other``: :data:`FLAT` (the other sole flat on the floor) or :data:`LIFTED` (the
+    corners ``foot_o`` of its sole ``clear`` above it; ``rect_o``, where the centre of
+    mass may stand over it, makes the hull). ``hold``: the other sole's place on the
+    floor (``hx``, ``hy``, heading ``hyaw``, in the anchor's frame) is held too, within
+    ``hold_tol``. Returns (the next pose, the centre of mass's margin at
     ``q``, whether ``q`` already met every row). With ``apply`` False only the margin."""
     # the centre of mass in the anchor sole's frame, and its Jacobian
     r = c - pa
@@ -156,8 +161,8 @@ def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, both, oth
     if not apply:
         return q, m, True
     n = iv.shape[0]
-    rows = np.empty((9, n))
-    err = np.empty(9)
+    rows = np.empty((12, n))
+    err = np.empty(12)
     k = 0
     if m < margin_m:
         tx, ty = inside_target(poly, cs[0], cs[1], margin_m + aim)
@@ -179,16 +184,27 @@ def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, both, oth
             err[k], err[k + 1], err[k + 2] = -flat0, -flat1, -flat2
             k += 3
     else:
-        for c4 in range(4):
-            rx = rel_R[0, 0] * rect_o[c4, 0] + rel_R[0, 1] * rect_o[c4, 1]
-            ry = rel_R[1, 0] * rect_o[c4, 0] + rel_R[1, 1] * rect_o[c4, 1]
-            rz = rel_R[2, 0] * rect_o[c4, 0] + rel_R[2, 1] * rect_o[c4, 1]
+        for c4 in range(4):  # the sole's own corners, not only the part it stands on
+            rx = rel_R[0, 0] * foot_o[c4, 0] + rel_R[0, 1] * foot_o[c4, 1]
+            ry = rel_R[1, 0] * foot_o[c4, 0] + rel_R[1, 1] * foot_o[c4, 1]
+            rz = rel_R[2, 0] * foot_o[c4, 0] + rel_R[2, 1] * foot_o[c4, 1]
             h = rel_p[2] + rz
             if h < clear - 1e-4:
                 for i in range(n):
                     rows[k, i] = Jv[2, iv[i]] + ry * Jw[0, iv[i]] - rx * Jw[1, iv[i]]
                 err[k] = clear - h
                 k += 1
+    if hold:  # the other sole's place on the floor: x, y and its heading
+        yaw = math.atan2(rel_R[1, 0], rel_R[0, 0])
+        ex, ey = hx - rel_p[0], hy - rel_p[1]
+        eyaw = math.atan2(math.sin(hyaw - yaw), math.cos(hyaw - yaw))
+        if max(abs(ex), abs(ey), abs(eyaw) * 0.1) > hold_tol or k > 0:
+            for i in range(n):
+                rows[k, i] = Jv[0, iv[i]]
+                rows[k + 1, i] = Jv[1, iv[i]]
+                rows[k + 2, i] = Jw[2, iv[i]]
+            err[k], err[k + 1], err[k + 2] = ex, ey, eyaw
+            k += 3
     if k == 0:
         return q, m, True
     return weighted_step(q, rows[:k], err[:k], free, w_inv, lower, upper, max_step), m, False

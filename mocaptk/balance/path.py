@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import support as sp
-from .correct import BETWEEN, MARGIN, STEP_DEG, correct_pose, setup
+from .correct import BETWEEN, MARGIN, STEP_DEG, correct_pose, placement, setup
 from .zmp import zmp_margins
 
 PROBES = 4       # points of the spline checked between two frames
@@ -51,7 +51,8 @@ def probe_margins(traj, robot, supports, body, probes: int = PROBES):
     q = path_spline(s, traj.positions)(at - s[0])
     probe = traj.replace(positions=q, time=at, velocities=None, accelerations=None,
                          source_time=None, flags={})
-    m, _ = zmp_margins(probe, robot, between_labels(supports, interval + 1), body)
+    m, _ = zmp_margins(probe, robot, between_labels(supports, interval + 1), body,
+                       momentum=False)
     return interval, m
 
 
@@ -80,6 +81,11 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
         if not len(bad) or r == rounds:
             break
         angles = body.angles_of(traj)
+        places = np.full((len(angles), 3), np.nan)
+        for i in bad:
+            for j in (i, i + 1):
+                body.update(angles[j])
+                places[j] = placement(body)
         times, poses, labels, helds = [traj.time], [traj.positions], [supports], [held]
         origins = [origin]
         for i in bad:
@@ -94,9 +100,15 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
                 # the nearer frame keeps the weight on (both, if it does)
                 overs[k] = label if label != sp.BOTH else (held[i] if w < 0.5 else held[i + 1])
                 over = sp.NAMES[int(overs[k])]
+                hold = None
+                if label == sp.BOTH:  # both feet down: in their place
+                    hold = (1 - w) * places[i] + w * places[i + 1]
+                    hold[2] = places[i, 2] + w * np.arctan2(
+                        np.sin(places[i + 1, 2] - places[i, 2]),
+                        np.cos(places[i + 1, 2] - places[i, 2]))
                 q, _ = correct_pose(body, (1 - w) * a + w * b, over,
                                     margin_m=margin_m + BETWEEN,
-                                    other_down=bool(label == sp.BOTH), **kw)
+                                    other_down=bool(label == sp.BOTH), hold=hold, **kw)
                 rows[k] = (1 - w) * traj.positions[i] + w * traj.positions[i + 1]
                 rows[k, col >= 0] = q[col[col >= 0]]
             times.append(traj.time[i] + u * (traj.time[i + 1] - traj.time[i]))

@@ -1,5 +1,5 @@
-"""The zero-moment point of the moving robot (the cart-table model) and the timing that
-keeps it inside the support polygon.
+"""The zero-moment point of the moving robot and the timing that keeps it inside the
+support polygon.
 
 The cart-table model (Kajita et al. 2003) puts the whole mass at the centre of mass c:
 on a flat floor, its ZMP is
@@ -7,7 +7,12 @@ on a flat floor, its ZMP is
     p = c_xy - c_z * c''_xy / (g + c''_z)
 
 with c'' the centre of mass's acceleration, here in the supporting sole's frame (the
-floor is its x-y plane) by finite differences over the trajectory's own timing. A
+floor is its x-y plane) by finite differences over the trajectory's own timing. The
+limbs turning about the centre of mass move it too (a leg swung fast tipped NAO over in
+MuJoCo with the cart-table ZMP inside): with the rate L' of the angular momentum about
+the centre of mass (Pinocchio's centroidal momentum, the standing sole held still),
+
+    p_x -= L'_y / (m (g + c''_z)),    p_y += L'_x / (m (g + c''_z)). A
 static balance (the centre of mass over the feet) is not enough once the robot moves
 fast: the ZMP then leaves the polygon and the robot tips over a foot's edge. Slowing the
 motion down by k divides c'' by k^2, so where the ZMP leaves the polygon,
@@ -28,11 +33,17 @@ MAX_ROUNDS = 8
 
 
 def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
-                body: Body | None = None) -> tuple[np.ndarray, np.ndarray]:
+                body: Body | None = None, *, momentum: bool = True, soles: bool = False,
+                maps: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(the centre of mass's margin, the ZMP's margin) [m] inside the support polygon at
     every sample (T,) of ``traj`` over ``supports`` (BOTH, LEFT or RIGHT per sample):
-    positive inside, negative outside."""
+    positive inside, negative outside. ``momentum`` False: the cart-table ZMP alone (the
+    limbs' turning left out; the centre of mass's margin is the same). ``soles``: in
+    the soles themselves, not in the part of them the ankles can hold the body over
+    (:class:`.com.Body`). ``maps``: :func:`momentum_maps` at these samples, when known
+    (:func:`slow_down` interpolates them along the path it re-times)."""
     body = body or Body(robot)
+    rects = body.soles_rects if soles else body.rects
     com, pos, rot = body.placements(body.angles_of(traj))
     n = traj.n_frames
     supports = np.asarray(supports)
@@ -47,21 +58,65 @@ def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
         mine = anchor_right if s == "right" else ~anchor_right
         c[mine], acc[mine] = cs[mine], a[mine]
     p = c[:, :2] - c[:, 2:3] * acc[:, :2] / (G + acc[:, 2:3])
+    if n > 2 and momentum:  # the limbs' own turning too: the rate of angular momentum
+        dL = _momentum_rate(body, body.angles_of(traj), time, anchor_right, maps)
+        mass = body.mass
+        p[:, 0] -= dL[:, 1] / (mass * (G + acc[:, 2]))
+        p[:, 1] += dL[:, 0] / (mass * (G + acc[:, 2]))
     m_com, m_zmp = np.empty(n), np.empty(n)
     for s in SIDES:
         one = supports == (sp.LEFT if s == "left" else sp.RIGHT)
-        m_com[one], m_zmp[one] = rect_margins(body.rects[s], c[one, :2]), \
-            rect_margins(body.rects[s], p[one])
+        m_com[one], m_zmp[one] = rect_margins(rects[s], c[one, :2]), \
+            rect_margins(rects[s], p[one])
     both = supports == sp.BOTH
     if both.any():  # the hull of both soles, the right one's corners in the left's frame
         ra, rr = rot["left"][both], rot["right"][both]
         rel_r = np.einsum("tji,tjk->tik", ra, rr)
         rel_p = np.einsum("tji,tj->ti", ra, pos["right"][both] - pos["left"][both])
-        corners = np.hstack([body.rects["right"], np.zeros((4, 1))])
+        corners = np.hstack([rects["right"], np.zeros((4, 1))])
         other = np.einsum("tij,kj->tki", rel_r, corners)[..., :2] + rel_p[:, None, :2]
-        pts = np.concatenate([np.broadcast_to(body.rects["left"], other.shape), other], axis=1)
+        pts = np.concatenate([np.broadcast_to(rects["left"], other.shape), other], axis=1)
         m_com[both], m_zmp[both] = hull_margins(pts, c[both, :2]), hull_margins(pts, p[both])
     return m_com, m_zmp
+
+
+def momentum_maps(body: Body, angles: np.ndarray) -> dict:
+    """side -> (T, 3, n): at each pose, the matrix A with the angular momentum about the
+    centre of mass L = A dq/dt (dq the joint velocities), in that side's sole frame, the
+    sole held still (the root moving as that requires: Pinocchio's centroidal map with
+    the root's velocity -J_root^-1 J_joints dq/dt from the sole's Jacobian)."""
+    pin, m, d = body.pin, body.model, body.data
+    out = {s: np.empty((len(angles), 3, len(body.iv))) for s in SIDES}
+    for t in range(len(angles)):
+        q = body.configuration(angles[t])
+        pin.computeJointJacobians(m, d, q)
+        pin.updateFramePlacements(m, d)
+        Ag = pin.computeCentroidalMap(m, d, q)[3:]
+        for s in SIDES:
+            fid = body.soles[s]
+            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            A = Ag[:, body.iv] - Ag[:, :6] @ np.linalg.solve(J[:, :6], J[:, body.iv])
+            out[s][t] = d.oMf[fid].rotation.T @ A
+    return out
+
+
+def _momentum_rate(body: Body, angles: np.ndarray, time: np.ndarray,
+                   anchor_right: np.ndarray, maps: dict | None = None) -> np.ndarray:
+    """The rate (T, 3) of the robot's angular momentum about its centre of mass, in the
+    standing sole's frame (the right's where ``anchor_right``, else the left's), that
+    sole held still, by finite differences over ``time``."""
+    maps = maps if maps is not None else momentum_maps(body, angles)
+    qd = np.gradient(angles, time, axis=0)
+    A = np.where(anchor_right[:, None, None], maps["right"], maps["left"])
+    return np.gradient(np.einsum("tij,tj->ti", A, qd), time, axis=0)
+
+
+def _along(maps: dict, time: np.ndarray, at: np.ndarray) -> dict:
+    """``maps`` (at the instants ``time``) interpolated linearly at the instants ``at``:
+    the pose changes little from one sample to the next."""
+    k = np.clip(np.searchsorted(time, at, side="right") - 1, 0, len(time) - 2)
+    w = np.clip((at - time[k]) / (time[k + 1] - time[k]), 0.0, 1.0)[:, None, None]
+    return {s: (1 - w) * A[k] + w * A[k + 1] for s, A in maps.items()}
 
 
 def stretch_factors(m_com: np.ndarray, m_zmp: np.ndarray, time: np.ndarray, *,
@@ -84,6 +139,19 @@ def stretch_factors(m_com: np.ndarray, m_zmp: np.ndarray, time: np.ndarray, *,
     return np.maximum(uniform_filter1d(need, size=w + 1, mode="nearest"), 1.0)
 
 
+def warped_times(time: np.ndarray, k: np.ndarray) -> np.ndarray:
+    """The instants of the samples at ``time`` once played ``k`` (T,) times slower
+    around each."""
+    return time[0] + np.r_[0.0, np.cumsum(np.diff(time) * 0.5 * (k[1:] + k[:-1]))]
+
+
+def warp_grid(tw: np.ndarray, rate: float) -> np.ndarray:
+    """The samples at ``rate`` [Hz] over the warped instants ``tw``, its last one kept."""
+    n = int(np.floor((tw[-1] - tw[0]) * rate + 1e-9)) + 1
+    t = tw[0] + np.arange(n) / rate
+    return np.r_[t, tw[-1]] if tw[-1] - t[-1] > 1e-9 else t
+
+
 def warp(traj: JointTrajectory, k: np.ndarray, rate: float) -> JointTrajectory:
     """``traj`` played ``k`` (T,) times slower around each sample, re-sampled at ``rate``
     [Hz]: positions through a monotone cubic (PCHIP's slopes: it never overshoots the
@@ -92,16 +160,12 @@ def warp(traj: JointTrajectory, k: np.ndarray, rate: float) -> JointTrajectory:
     and accelerations its derivatives, ``source_time`` and the flags carried along."""
     from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
-    dt = np.diff(traj.time) * 0.5 * (k[1:] + k[:-1])
-    tw = traj.time[0] + np.r_[0.0, np.cumsum(dt)]
+    tw = warped_times(traj.time, k)
     slopes = PchipInterpolator(tw, traj.positions, axis=0).derivative()(tw)
     if traj.velocities is not None:
         slopes[[0, -1]] = traj.velocities[[0, -1]] / k[[0, -1], None]
     f = CubicHermiteSpline(tw, traj.positions, slopes, axis=0)
-    n = int(np.floor((tw[-1] - tw[0]) * rate + 1e-9)) + 1
-    t = tw[0] + np.arange(n) / rate
-    if tw[-1] - t[-1] > 1e-9:
-        t = np.r_[t, tw[-1]]
+    t = warp_grid(tw, rate)
     idx = np.clip(np.searchsorted(tw, t, side="right") - 1, 0, traj.n_frames - 1)
     src = None
     if traj.source_time is not None:
@@ -117,19 +181,27 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
     ``target`` [m] inside everywhere the centre of mass allows it (at most
     :data:`MAX_ROUNDS` rounds). ``supports_of(traj)`` gives the support of each sample.
     Returns it, a report (rounds, the share of samples inside before and after, the
-    duration before and after) and its :func:`zmp_margins`."""
+    duration before and after) and (its :func:`zmp_margins`, its :func:`momentum_maps`
+    or None)."""
     body = Body(robot)
     before = traj.time[-1] - traj.time[0]
     first = None
     rounds = 0
+    # the momentum maps depend on the pose only: computed once on the path, then carried
+    # along it through each re-timing (``orig``: each sample's instant on the first clock)
+    time0 = traj.time.copy()
+    maps0 = momentum_maps(body, body.angles_of(traj)) if traj.n_frames > 2 else None
+    orig = time0
     for rounds in range(MAX_ROUNDS + 1):
-        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body)
+        maps = None if maps0 is None else _along(maps0, time0, orig)
+        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, maps=maps)
         first = float(np.mean(m_zmp >= target)) if first is None else first
         k = stretch_factors(m_com, m_zmp, traj.time, target=target)
         if rounds == MAX_ROUNDS or k.max() <= 1.0:
             break
-        traj = warp(traj, k, rate)
+        tw = warped_times(traj.time, k)
+        traj, orig = warp(traj, k, rate), np.interp(warp_grid(tw, rate), tw, orig)
     return traj, {"rounds": rounds, "inside_before": first,
                   "inside_after": float(np.mean(m_zmp >= target)),
                   "duration_before_s": float(before),
-                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp)
+                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp, maps)

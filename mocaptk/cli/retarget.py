@@ -110,7 +110,9 @@ def run(args: argparse.Namespace) -> int:
         e = bal["exported_margin_mm"]
         print(f"balance: the centre of mass at least {e['min']:.1f} mm inside the support "
               f"({100 * e['share_at_10mm']:.1f} % of samples 10 mm inside), the ZMP inside "
-              f"on {100 * e['zmp_share_inside']:.1f} % (min {e['zmp_min']:.1f} mm)",
+              f"on {100 * e['zmp_share_inside']:.1f} % (min {e['zmp_min']:.1f} mm)"
+              + (f"; where the ankles can hold it, {e['holdable_min']:.1f} mm (ZMP "
+                 f"{e['holdable_zmp_min']:.1f} mm)" if "holdable_min" in e else ""),
               file=sys.stderr)
     if physics is not None:
         print(f"physics (MuJoCo): {physics.summary()}", file=sys.stderr)

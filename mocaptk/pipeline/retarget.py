@@ -180,8 +180,12 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         from ..balance import BOTH, balance
 
         supports = supports[np.searchsorted(rebuilt.time, traj.time - 1e-9)]  # _holes
+        from ..timing import home_pose
+
+        home = home_pose(rob, limits, traj.joint_names) if c.moves.home else None
         traj, balanced = stage("balance", balance, traj, rob, supports, limits,
-                               margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin)
+                               margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin,
+                               hold_feet=c.balance.hold_feet, home=home)
         kept["balanced"] = traj
         if c.moves.home:  # from home and back, balanced too, timed with the rest
             from ..balance.correct import approach
@@ -254,7 +258,8 @@ def _supports(rebuilt, m, robot, c, tm):
             return np.full(rebuilt.n_frames, BOTH, dtype=np.int8)
         if m.space not in ("lab", "world"):
             raise ConfigError(f"balance needs 3D positions, not {m.space} coordinates")
-        return support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0)
+        return support_legs(rebuilt, threshold=c.balance.threshold_mm / 1000.0,
+                            max_speed=c.balance.foot_speed_mps or None)
     except MocaptkError as exc:
         if c.balance.enabled == "on":
             raise

@@ -107,6 +107,8 @@ class Balance:
     margin_mm: float
     zmp_margin_mm: float
     threshold_mm: float
+    foot_speed_mps: float
+    hold_feet: bool
 
 
 @dataclass(frozen=True)

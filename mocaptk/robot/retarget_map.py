@@ -33,7 +33,7 @@ ARM_KEYS = {"arm7": {"joints", "hand", "hand_axis", "bar"},
             "pepper-like": {"joints", "upper", "fore"}, "nao-like": {"joints", "upper", "fore"}}
 SUB_KEYS = {"thorax": {"axes"}, "body": {"axes"}, "head": {"joints"}, "hip": {"joints"},
             "zero": {"joints"},
-            "balance": {"soles", "left_polygon", "right_polygon", "weights"},
+            "balance": {"soles", "left_polygon", "right_polygon", "weights", "torque_share"},
             "physics": {"timestep", "friction", "fall_tilt_deg", "fall_height", "stiff",
                         "compliant"}}
 SIDES = ("left", "right")

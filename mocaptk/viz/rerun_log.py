@@ -339,7 +339,7 @@ class Recording(ClosesOnExit):
     # ------------------------------------------------------------ balance
     def balance(self, traj: JointTrajectory, robot) -> None:
         """A balanced trajectory's support (+1 left, 0 both feet, -1 right) and the
-        margins [mm] of its centre of mass and ZMP inside the support polygon, per
+        margins [mm] of its centre of mass and ZMP inside the soles' support polygon, per
         sample, on the robot's clock (and the capture's, where it plays a frame)."""
         from ..balance import LEFT, RIGHT
         from ..balance.correct import support_of
@@ -347,7 +347,7 @@ class Recording(ClosesOnExit):
 
         rr = self.rr
         s = support_of(traj)
-        m_com, m_zmp = zmp_margins(traj, robot, s)
+        m_com, m_zmp = zmp_margins(traj, robot, s, soles=True)
         support = np.select([s == LEFT, s == RIGHT], [1.0, -1.0], 0.0)
         ents = ["/balance/support", "/balance/margin/com", "/balance/margin/zmp",
                 "/balance/margin/required"]
