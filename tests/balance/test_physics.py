@@ -112,7 +112,7 @@ def independent_zmp(traj) -> np.ndarray:
 def test_zmp_against_an_independent_cart_table_and_slowing_down():
     traj = sway()
     both = np.zeros(traj.n_frames, dtype=np.int8)  # BOTH
-    m_com, m_zmp = zmp_margins(traj, NAO, both)
+    m_com, m_zmp = zmp_margins(traj, NAO, both, momentum=False)
     zmp = independent_zmp(traj)
     body = Body(NAO)
     body.update(body.angles_of(traj)[0])
@@ -120,6 +120,9 @@ def test_zmp_against_an_independent_cart_table_and_slowing_down():
     from mocaptk.balance.com import margin
     expect = np.array([margin(poly, p) for p in zmp])
     assert np.abs(m_zmp - expect).max() < 1e-6   # same polygon (feet still): same margin
+    # the arms' own turning moves the ZMP further (tests/balance/test_feet.py checks it)
+    _, m_full = zmp_margins(traj, NAO, both)
+    assert np.abs(m_full - m_zmp)[5:-5].max() > 1e-4
     offset = np.abs(m_com - m_zmp)[5:-5]
     assert offset.max() > 0.002                  # the arms' swing moves the ZMP
     slow = warp(traj, np.full(traj.n_frames, 2.0), rate=100.0)

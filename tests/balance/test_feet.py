@@ -1,0 +1,202 @@
+"""NAO's feet: a low step is a step (the support detector reads the feet's speeds too),
+the weight gets time to cross from one leg to the other, the soles do not slide while
+both are down (recomputed with Pinocchio from the exported angles, independently of
+mocaptk.balance), the part of a sole the ankle can hold the body over (from the URDF's
+numbers), and the limbs' angular momentum in the ZMP (against a sum over the links)."""
+
+from __future__ import annotations
+
+import warnings
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import C3D
+
+from mocaptk.balance import BOTH, LEFT, RIGHT, SupportQueue, support_legs
+from mocaptk.balance.com import Body
+from mocaptk.balance.support import CROSS_S, foot_speeds
+from mocaptk.balance.zmp import _momentum_rate
+from mocaptk.io import read_markers
+from mocaptk.markers import Markers
+from mocaptk.pipeline import retarget
+from mocaptk.robot import load_robot
+
+NAO = load_robot("nao")
+RATE = 120.0
+FOOT = {"HEE": (-0.05, 0.0), "TOE": (0.15, 0.0), "MT5": (0.10, -0.04)}
+
+
+def feet(left_xz, right_xz) -> Markers:
+    """Markers of two feet (heel, toe, fifth metatarsal) from each foot's (T, 2) forward
+    position and height [m]; the left foot at y = +0.1, the right at -0.1, and two
+    shoulders above (the lab's z is up)."""
+    T = len(left_xz)
+    labels, cols = [], []
+    for side, xz, y0 in (("L", left_xz, 0.1), ("R", right_xz, -0.1)):
+        for name, (dx, dy) in FOOT.items():
+            labels.append(side + name)
+            cols.append(np.column_stack([xz[:, 0] + dx, np.full(T, y0 + dy), xz[:, 1] + 0.02]))
+    for name, y in (("LSHO", 0.2), ("RSHO", -0.2)):
+        labels.append(name)
+        cols.append(np.column_stack([np.zeros(T), np.full(T, y), np.full(T, 1.4)]))
+    return Markers(np.stack(cols, axis=1), tuple(labels), RATE)
+
+
+def test_a_low_step_stands_on_the_other_foot():
+    # the right foot slides 0.4 m forward at 1 m/s, 10 mm up (inside lambda = 35 mm),
+    # between two stands on both feet; the left foot never moves
+    T = 240
+    left = np.zeros((T, 2))
+    right = np.zeros((T, 2))
+    move = slice(60, 108)  # 0.4 s
+    right[move, 0] = np.linspace(0.0, 0.4, 48)
+    right[move, 1] = 0.010
+    right[108:, 0] = 0.4
+    m = feet(left, right)
+    truth = np.full(T, BOTH, dtype=np.int8)
+    truth[62:106] = LEFT  # the speed over 50 ms reads the first and last frames as still
+    got = support_legs(m)
+    assert np.mean(got == truth) >= 0.98
+    assert (support_legs(m, max_speed=None) == BOTH).all()  # the heights alone: both
+    v = foot_speeds(m)
+    assert np.allclose(v[70:100, 1], 0.4 / 47 * RATE, rtol=1e-6) and np.allclose(v[:, 0], 0)
+    # the real-time queue, fed the same speeds
+    q = SupportQueue()
+    causal = np.array([q.step(a, b, va, vb) for (a, b), (va, vb) in
+                       zip(m.positions[:, [0, 3], 2], v)])
+    assert np.mean(causal == truth) >= 0.95
+
+
+def test_the_weight_gets_time_to_cross():
+    # on the right foot, the left one lifted; it comes down and at once the right one
+    # slides away low and fast, then lifts: by the speeds alone the weight would cross
+    # from the right leg to the left in one frame
+    T = 240
+    left, right = np.zeros((T, 2)), np.zeros((T, 2))
+    left[:60, 1] = 0.10
+    right[60:90, 0] = np.linspace(0.0, 0.3, 30)
+    right[60:90, 1] = 0.005
+    right[90:, :] = (0.3, 0.10)
+    m = feet(left, right)
+    got = support_legs(m)
+    plain = support_legs(m, max_speed=None)
+    assert got[40] == RIGHT and got[150] == LEFT
+    run = np.flatnonzero(got == BOTH)
+    assert len(run) >= CROSS_S * RATE                 # double support long enough...
+    assert np.array_equal(run, np.flatnonzero(plain == BOTH))  # ...the heights' own
+
+
+def relative_sole_places(traj):
+    """The right sole's (x, y, heading) on the left sole's floor at every sample, by
+    Pinocchio directly from the exported joint angles."""
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    fl, fr = model.getFrameId("l_sole"), model.getFrameId("r_sole")
+    idx = [model.joints[model.getJointId(n)].idx_q for n in traj.joint_names]
+    out = np.empty((traj.n_frames, 3))
+    for t in range(traj.n_frames):
+        q = pin.neutral(model)
+        q[idx] = traj.positions[t]
+        pin.framesForwardKinematics(model, data, q)
+        rel = data.oMf[fl].actInv(data.oMf[fr])
+        out[t] = rel.translation[0], rel.translation[1], np.arctan2(rel.rotation[1, 0],
+                                                                     rel.rotation[0, 0])
+    return out
+
+
+def slides(traj):
+    """Per run of exported samples on both feet: how far [m] and how much [rad] the right
+    sole moves on the left's floor from where it was at the run's start."""
+    both = np.asarray(traj.flags["support_left"]) & np.asarray(traj.flags["support_right"])
+    place = relative_sole_places(traj)
+    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
+    out = []
+    for a, b in zip(edges[::2], edges[1::2]):
+        d = place[a:b] - place[a]
+        out.append((np.hypot(d[:, 0], d[:, 1]).max(), np.abs(d[:, 2]).max()))
+    return np.array(out)
+
+
+@pytest.fixture(scope="module")
+def pycgm():
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        m = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    return (retarget(m, NAO).final,
+            retarget(m, NAO, config={"balance": {"hold_feet": False}}).final)
+
+
+def test_the_feet_do_not_slide_while_both_are_down(pycgm):
+    held, free = (slides(t) for t in pycgm)
+    assert len(held) >= 3
+    assert held[:, 0].max() < 0.003 and np.degrees(held[:, 1].max()) < 0.5
+    assert free[:, 0].max() > 0.03  # without the hold, one sole slides over the other
+
+
+def test_where_the_ankle_can_hold_the_body():
+    root = ET.parse(NAO.urdf).getroot()
+    mass = sum(float(i.find("mass").get("value")) for i in root.iter("inertial"))
+    effort = {j.get("name"): float(j.find("limit").get("effort"))
+              for j in root.iter("joint") if j.find("limit") is not None}
+    share = NAO.retarget["balance"]["torque_share"]
+    body = Body(NAO)
+    for side, s in (("left", "L"), ("right", "R")):
+        reach_x = share * effort[s + "AnklePitch"] / (mass * 9.81)
+        reach_y = share * effort[s + "AnkleRoll"] / (mass * 9.81)
+        (x0, x1), (y0, y1) = (NAO.retarget["balance"][f"{side}_polygon"][k] for k in "xy")
+        r = body.rects[side]
+        # the ankle is straight above the sole's origin on NAO
+        assert r[:, 0].min() == pytest.approx(max(x0, -reach_x), abs=1e-6)
+        assert r[:, 0].max() == pytest.approx(min(x1, reach_x), abs=1e-6)
+        assert r[:, 1].min() == pytest.approx(max(y0, -reach_y), abs=1e-6)
+        assert r[:, 1].max() == pytest.approx(min(y1, reach_y), abs=1e-6)
+        assert np.array_equal(body.soles_rects[side][:, 0], [x0, x1, x1, x0])
+    assert 0.045 < body.rects["left"][:, 0].max() < 0.050  # 46 mm of the sole's 110
+
+
+def test_the_angular_momentum_rate_against_a_sum_over_the_links():
+    # both legs still (the left sole and the torso fixed to each other), the arms
+    # swinging: the rate of the angular momentum about the centre of mass in the left
+    # sole's frame, from every link's mass, lever and inertia by finite differences
+    body = Body(NAO)
+    n = len(body.names)
+    t = np.linspace(0.0, 1.0, 201)
+    angles = np.zeros((len(t), n))
+    for name, amp, ph in (("LShoulderPitch", 1.0, 0.0), ("RShoulderPitch", 0.8, 1.0),
+                          ("LElbowRoll", -0.6, 0.5), ("HeadYaw", 0.5, 0.3)):
+        angles[:, body.names.index(name)] = amp * np.sin(2 * np.pi * t + ph)
+    got = _momentum_rate(body, angles, t, np.zeros(len(t), dtype=bool))
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    sole = model.getFrameId("l_sole")
+    L = np.empty((len(t), 3))
+    P, R, C = [], [], []
+    for k in range(len(t)):
+        q = pin.neutral(model)
+        q[body.iq] = angles[k]
+        pin.framesForwardKinematics(model, data, q)
+        S = data.oMf[sole]
+        C.append(S.actInv(pin.centerOfMass(model, data, q)))
+        P.append([S.actInv(data.oMi[i].act(model.inertias[i].lever))
+                  for i in range(1, model.njoints)])
+        R.append([S.rotation.T @ data.oMi[i].rotation for i in range(1, model.njoints)])
+    P, R, C = np.array(P), np.array(R), np.array(C)
+    dP = np.gradient(P, t, axis=0)
+    dR = np.gradient(R, t, axis=0)
+    for k in range(len(t)):
+        total = np.zeros(3)
+        for i in range(1, model.njoints):
+            Y = model.inertias[i]
+            W = dR[k, i - 1] @ R[k, i - 1].T
+            w = np.array([W[2, 1] - W[1, 2], W[0, 2] - W[2, 0], W[1, 0] - W[0, 1]]) / 2
+            Ri = R[k, i - 1]
+            total += Y.mass * np.cross(P[k, i - 1] - C[k], dP[k, i - 1]) \
+                + Ri @ Y.inertia @ Ri.T @ w
+        L[k] = total
+    want = np.gradient(L, t, axis=0)
+    inner = slice(5, -5)
+    scale = np.abs(want[inner]).max()
+    assert scale > 0.01  # the arms' swing turns the body
+    assert np.abs(got[inner] - want[inner]).max() < 0.03 * scale
