@@ -56,9 +56,17 @@ class Body:
         #: the soles themselves (the rectangles are where the centre of mass may stand)
         self.soles_rects = dict(self.rects)
         share = bal.get("torque_share")
+        self.knees, self.knee_reach = {}, {s: np.inf for s in SIDES}
         if share:  # where the ankle can hold the body up: a part of the sole
             self.rects = {s: self._holdable(robot, s, self.rects[s], float(share))
                           for s in SIDES}
+            knees = {s: [j for j in robot.retarget["legs"][s]["joints"] if "Knee" in j]
+                     for s in SIDES}
+            if all(knees.values()):  # and the knee, bent, holds it up only so far ahead
+                m = self.model
+                self.knees = {s: m.getJointId(k[0]) for s, k in knees.items()}
+                self.knee_reach = {s: float(share) * m.effortLimit[m.joints[j].idx_v]
+                                   / (self.mass * 9.81) for s, j in self.knees.items()}
 
     def _holdable(self, robot, side: str, rect: np.ndarray, share: float) -> np.ndarray:
         """``rect`` (4, 2) cut to where the centre of mass may stand over it with the
@@ -77,6 +85,18 @@ class Body:
         lo = np.maximum(rect.min(axis=0), ankle[:2] - [reach_x, reach_y])
         hi = np.minimum(rect.max(axis=0), ankle[:2] + [reach_x, reach_y])
         return _corners({"x": [lo[0], hi[0]], "y": [lo[1], hi[1]]})
+
+    def knee_band(self, side: str) -> tuple[float, float]:
+        """The x range [m] in ``side``'s sole frame over which the centre of mass lies
+        near enough (along the sole) to that leg's knee for the knee to hold the whole
+        body up (:attr:`knee_reach` [side] either side of it: ``torque_share`` of its
+        effort over the robot's weight), after :meth:`update`; unbounded without
+        ``torque_share``."""
+        if not self.knees:
+            return -np.inf, np.inf
+        k = self.data.oMf[self.soles[side]].actInv(self.data.oMi[self.knees[side]].translation)
+        r = self.knee_reach[side]
+        return float(k[0] - r), float(k[0] + r)
 
     def angles_of(self, traj) -> np.ndarray:
         """A trajectory's joint angles (T, n) in :attr:`names`' order (0 for a joint it

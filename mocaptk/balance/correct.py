@@ -50,13 +50,16 @@ MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model 
 def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.ndarray,
                  free: np.ndarray, lower: np.ndarray, upper: np.ndarray,
                  margin_m: float = MARGIN, other_down: bool = False,
-                 hold: np.ndarray | None = None) -> tuple[np.ndarray, float]:
+                 hold: np.ndarray | None = None, knees: bool = True
+                 ) -> tuple[np.ndarray, float]:
     """(the corrected joint angles (n,), the final margin [m]) of one frame.
     ``other_down``: the other foot is on the floor too (a frame of double support where
     the weight is still on one leg): it is put flat, the centre of mass kept over the
     ``support`` leg. Otherwise, on one leg, the lifted foot is raised where a corner of
     its sole would be less than :data:`CLEAR` above the floor (a toe or heel pushing
-    into the floor tips the robot over its standing foot)."""
+    into the floor tips the robot over its standing foot). ``hold``: the other sole's
+    place (:func:`placement`) to keep. ``knees``: the centre of mass also within
+    :attr:`.com.Body.knee_reach` of each supporting knee, along its sole."""
     from .kernels import FLAT, LIFTED, frame_step
 
     anchor = anchor_of(support)
@@ -74,14 +77,39 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     m = -np.inf
     for _ in range(ITERATIONS):
         body.update(q)
-        q_next, m, done = frame_step(q, *body.kinematics(anchor), *fixed, True, *held)
+        q_next, m, done = frame_step(q, *body.kinematics(anchor),
+                                     *_kneed(body, fixed, anchor, knees), True, *held)
         if done:
             break
         q = q_next
     else:  # out of iterations: the margin where it stopped
         body.update(q)
-        _, m, _ = frame_step(q, *body.kinematics(anchor), *fixed, False, *held)
+        _, m, _ = frame_step(q, *body.kinematics(anchor), *_kneed(body, fixed, anchor, knees),
+                             False, *held)
     return q, float(m)
+
+
+def _kneed(body: Body, fixed: tuple, anchor: str, knees: bool = True) -> tuple:
+    """``fixed`` with both soles' rectangles cut to their knees' bands (:meth:`Body.
+    knee_band`, at the pose of the last :meth:`Body.update`; not without ``knees``)."""
+    if not (knees and body.knees):
+        return fixed
+    other = SIDES[1 - SIDES.index(anchor)]
+    return (fixed[0], _cut(fixed[1], body.knee_band(anchor)),
+            _cut(fixed[2], body.knee_band(other))) + fixed[3:]
+
+
+def _cut(rect: np.ndarray, band: tuple[float, float], least: float = 0.002) -> np.ndarray:
+    """A rectangle (4, 2) cut to the x range ``band`` (at least ``least`` wide: where
+    they do not meet, that much of the rectangle's edge nearest the band)."""
+    x0, x1 = rect[:, 0].min(), rect[:, 0].max()
+    lo, hi = max(x0, band[0]), min(x1, band[1])
+    if hi - lo < least:
+        c = min(max(0.5 * (band[0] + band[1]), x0 + 0.5 * least), x1 - 0.5 * least)
+        lo, hi = c - 0.5 * least, c + 0.5 * least
+    out = rect.copy()
+    out[:, 0] = np.where(rect[:, 0] <= 0.5 * (x0 + x1), lo, hi)
+    return out
 
 
 def planar_inverse(place) -> np.ndarray:
@@ -250,6 +278,14 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             if m3 > m:
                 q, m = q3, m3
         if h is not None and (m < target - 1e-4 or _missed(body, q, s, h) > HOLD_GIVE):
+            # the feet's hold before the knees' reach (a foot sliding tips the robot; a
+            # knee past its reach strains): again without the knees' bands
+            q4, m4 = correct_pose(body, start, s, weights=weights, free=free, lower=lower,
+                                  upper=upper, margin_m=target, other_down=down, hold=h,
+                                  knees=False)
+            if m4 >= target - 1e-4 and _missed(body, q4, s, h) <= HOLD_GIVE:
+                res[t], after[t] = q4, m4
+                return
             # the person's motion cannot be followed with that foot held: let it slide
             holds[t] = np.nan
             solve(t, start)

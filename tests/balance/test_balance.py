@@ -110,7 +110,10 @@ def test_balanced_poses_keep_the_com_over_the_support(name, frames):
     before, after = margins(q), margins(out)
     assert (before < 0.010).mean() > 0.2         # unbalanced, NAO would often fall
     assert after.min() >= 0.010 - 1e-4            # every frame 10 mm inside
-    assert report["margin_after_mm"]["min"] == pytest.approx(1e3 * after.min(), abs=0.1)
+    # the report's margin is in the part of the soles the ankles and knees hold the body
+    # over: never more than in the soles
+    assert report["margin_after_mm"]["min"] <= 1e3 * after.min() + 1e-6
+    assert report["margin_after_mm"]["min"] >= 10.0 - 0.1
     upper = [j for j, n in enumerate(q.joint_names)
              if n.startswith(("L", "R", "Head")) and not any(k in n for k in
                                                               ("Hip", "Knee", "Ankle"))]

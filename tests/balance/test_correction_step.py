@@ -1,6 +1,7 @@
 """The compiled correction step (mocaptk.balance.kernels) against a plain numpy statement
-of the same iteration (the code it replaced): the polygon by Qhull, the margin from its
-half-planes, the rows from Body's own Jacobians, the step by numpy's lstsq. The same
+of the same iteration (the code it replaced): the polygon by Qhull (of the soles' parts
+the ankles and knees hold the body over), the margin from its half-planes, the rows
+from Body's own Jacobians, the step by numpy's lstsq. The same
 poses, in every mode (both feet, one leg with the other down, one leg with the other
 lifted), from random NAO poses; and the degenerate polygons."""
 
@@ -17,13 +18,31 @@ from mocaptk.robot import load_robot
 NAO = load_robot("nao")
 
 
+def _rects(body):
+    """Each sole's rectangle, its x cut to within the knee's reach of that leg's knee
+    (along the sole, at the pose of the last update); at least 2 mm of it kept."""
+    out = {}
+    for side, rect in body.rects.items():
+        k = body.data.oMf[body.soles[side]].actInv(body.data.oMi[body.knees[side]].translation)
+        x0, x1 = rect[:, 0].min(), rect[:, 0].max()
+        r = body.knee_reach[side]
+        lo, hi = max(x0, k[0] - r), min(x1, k[0] + r)
+        if hi - lo < 0.002:
+            c = np.clip(k[0], x0 + 0.001, x1 - 0.001)
+            lo, hi = c - 0.001, c + 0.001
+        (y0, y1) = rect[:, 1].min(), rect[:, 1].max()
+        out[side] = np.array([[lo, y0], [hi, y0], [hi, y1], [lo, y1]])
+    return out
+
+
 def _poly(body, support, anchor):
     """The support polygon by Qhull (counter-clockwise)."""
+    rects = _rects(body)
     if support != "both":
-        return body.rects[anchor]
+        return rects[anchor]
     other, rel = body._relative(anchor)
-    corners = np.hstack([body.rects[other], np.zeros((4, 1))]) @ rel.rotation.T + rel.translation
-    pts = np.vstack([body.rects[anchor], corners[:, :2]])
+    corners = np.hstack([rects[other], np.zeros((4, 1))]) @ rel.rotation.T + rel.translation
+    pts = np.vstack([rects[anchor], corners[:, :2]])
     return pts[ConvexHull(pts).vertices]
 
 

@@ -1,8 +1,8 @@
 """NAO's feet: a low step is a step (the support detector reads the feet's speeds too),
 the weight gets time to cross from one leg to the other, the soles do not slide while
 both are down (recomputed with Pinocchio from the exported angles, independently of
-mocaptk.balance), the part of a sole the ankle can hold the body over (from the URDF's
-numbers), and the limbs' angular momentum in the ZMP (against a sum over the links)."""
+mocaptk.balance), the part of a sole the ankle and the knee can hold the body over (from
+the URDF's numbers), and the limbs' angular momentum in the ZMP (against a sum over the links)."""
 
 from __future__ import annotations
 
@@ -154,6 +154,27 @@ def test_where_the_ankle_can_hold_the_body():
         assert r[:, 1].max() == pytest.approx(min(y1, reach_y), abs=1e-6)
         assert np.array_equal(body.soles_rects[side][:, 0], [x0, x1, x1, x0])
     assert 0.045 < body.rects["left"][:, 0].max() < 0.050  # 46 mm of the sole's 110
+    # and a bent knee holds the body only so far ahead of or behind it, along the sole
+    for side, s in (("left", "L"), ("right", "R")):
+        assert body.knee_reach[side] == pytest.approx(share * effort[s + "KneePitch"]
+                                                      / (mass * 9.81), rel=1e-4)
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    q = pin.neutral(model)
+    bend = {"LHipPitch": -0.6, "LKneePitch": 1.2, "LAnklePitch": -0.6}
+    for name, v in bend.items():
+        q[model.joints[model.getJointId(name)].idx_q] = v
+    pin.framesForwardKinematics(model, data, q)
+    knee = data.oMf[model.getFrameId("l_sole")].actInv(
+        data.oMi[model.getJointId("LKneePitch")].translation)
+    angles = np.zeros(len(body.names))
+    for name, v in bend.items():
+        angles[body.names.index(name)] = v
+    body.update(angles)
+    lo, hi = body.knee_band("left")
+    assert knee[0] > 0.03  # the knee well ahead of the ankle
+    assert (lo + hi) / 2 == pytest.approx(knee[0], abs=1e-9)
+    assert hi - lo == pytest.approx(2 * body.knee_reach["left"])
 
 
 def test_the_angular_momentum_rate_against_a_sum_over_the_links():
