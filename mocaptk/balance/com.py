@@ -45,6 +45,7 @@ class Body:
         self.pin = pin
         self.model = pin.buildModelFromUrdf(str(robot.urdf), pin.JointModelFreeFlyer())
         self.data = self.model.createData()
+        self._neutral = pin.neutral(self.model)
         self.names = tuple(n for n in self.model.names[2:])
         self.iq = np.array([self.model.joints[self.model.getJointId(n)].idx_q
                             for n in self.names])
@@ -111,7 +112,7 @@ class Body:
     def configuration(self, angles: np.ndarray) -> np.ndarray:
         """Pinocchio's configuration (nq,) for joint ``angles`` (in :attr:`names`' order),
         the root at the origin."""
-        q = self.pin.neutral(self.model)
+        q = self._neutral.copy()
         q[self.iq] = angles
         return q
 
@@ -126,9 +127,8 @@ class Body:
         rot = {s: np.empty((n, 3, 3)) for s in SIDES}
         for t in range(n):
             com[t] = pin.centerOfMass(m, d, self.configuration(angles[t]), False)
-            pin.updateFramePlacements(m, d)
-            for s in SIDES:
-                M = d.oMf[self.soles[s]]
+            for s in SIDES:  # the two soles' frames only
+                M = pin.updateFramePlacement(m, d, self.soles[s])
                 pos[s][t], rot[s][t] = M.translation, M.rotation
         return com, pos, rot
 
@@ -137,7 +137,8 @@ class Body:
         pin, m, d = self.pin, self.model, self.data
         q = self.configuration(angles)
         pin.computeJointJacobians(m, d, q)
-        pin.updateFramePlacements(m, d)
+        for f in self.soles.values():  # the soles' frames are the ones read
+            pin.updateFramePlacement(m, d, f)
         pin.centerOfMass(m, d, q, False)
         self.Jcom = pin.jacobianCenterOfMass(m, d, q, False)
 

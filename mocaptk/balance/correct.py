@@ -102,14 +102,13 @@ def _kneed(body: Body, fixed: tuple, anchor: str, knees: bool = True) -> tuple:
 def _cut(rect: np.ndarray, band: tuple[float, float], least: float = 0.002) -> np.ndarray:
     """A rectangle (4, 2) cut to the x range ``band`` (at least ``least`` wide: where
     they do not meet, that much of the rectangle's edge nearest the band)."""
-    x0, x1 = rect[:, 0].min(), rect[:, 0].max()
+    x0, x1 = float(rect[0, 0]), float(rect[1, 0])  # :func:`.com._corners`' order
     lo, hi = max(x0, band[0]), min(x1, band[1])
     if hi - lo < least:
         c = min(max(0.5 * (band[0] + band[1]), x0 + 0.5 * least), x1 - 0.5 * least)
         lo, hi = c - 0.5 * least, c + 0.5 * least
-    out = rect.copy()
-    out[:, 0] = np.where(rect[:, 0] <= 0.5 * (x0 + x1), lo, hi)
-    return out
+    y0, y1 = float(rect[0, 1]), float(rect[2, 1])
+    return np.array([[lo, y0], [hi, y0], [hi, y1], [lo, y1]])
 
 
 def planar_inverse(place) -> np.ndarray:

@@ -84,19 +84,27 @@ def momentum_maps(body: Body, angles: np.ndarray) -> dict:
     """side -> (T, 3, n): at each pose, the matrix A with the angular momentum about the
     centre of mass L = A dq/dt (dq the joint velocities), in that side's sole frame, the
     sole held still (the root moving as that requires: Pinocchio's centroidal map with
-    the root's velocity -J_root^-1 J_joints dq/dt from the sole's Jacobian)."""
+    the root's velocity -J_root^-1 J_joints dq/dt from the sole's Jacobian). The root
+    is at the origin, unturned (:meth:`.com.Body.configuration`), so J_root, in the
+    sole's world-aligned frame, is [[I, -[p]x], [0, I]] with p the sole's position, and
+    J_root^-1 J_joints = [[J_v + [p]x J_w], [J_w]]."""
+    from .com import _skew
+
     pin, m, d = body.pin, body.model, body.data
     out = {s: np.empty((len(angles), 3, len(body.iv))) for s in SIDES}
+    world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     for t in range(len(angles)):
         q = body.configuration(angles[t])
         pin.computeJointJacobians(m, d, q)
-        pin.updateFramePlacements(m, d)
         Ag = pin.computeCentroidalMap(m, d, q)[3:]
+        Ab, Aj = Ag[:, :6], Ag[:, body.iv]
         for s in SIDES:
             fid = body.soles[s]
-            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
-            A = Ag[:, body.iv] - Ag[:, :6] @ np.linalg.solve(J[:, :6], J[:, body.iv])
-            out[s][t] = d.oMf[fid].rotation.T @ A
+            M = pin.updateFramePlacement(m, d, fid)
+            J = pin.getFrameJacobian(m, d, fid, world)[:, body.iv]
+            Jw = J[3:]
+            out[s][t] = M.rotation.T @ (Aj - Ab[:, :3] @ (J[:3] + _skew(M.translation) @ Jw)
+                                        - Ab[:, 3:] @ Jw)
     return out
 
 
