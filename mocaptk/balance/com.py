@@ -24,6 +24,12 @@ from ..errors import MocaptkError
 SIDES = ("left", "right")
 
 
+def planar(rel) -> np.ndarray:
+    """(x, y, heading) of a placement (Pinocchio SE3) on its parent's floor."""
+    R = rel.rotation
+    return np.array([rel.translation[0], rel.translation[1], np.arctan2(R[1, 0], R[0, 0])])
+
+
 def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
@@ -75,12 +81,12 @@ class Body:
         effort) holding the whole robot up: the body's weight times the distance from
         the ankle. Further out the ankle gives way before the sole tips."""
         pin, m, d = self.pin, self.model, self.data
-        pin.forwardKinematics(m, d, pin.neutral(m))
+        pin.forwardKinematics(m, d, self._neutral)
         pin.updateFramePlacements(m, d)
         pitch, roll = robot.retarget["legs"][side]["joints"][-2:]
         sole = d.oMf[self.soles[side]]
         ankle = (sole.inverse() * d.oMi[m.getJointId(pitch)]).translation
-        weight = pin.computeTotalMass(m) * 9.81
+        weight = self.mass * 9.81
         reach_x = share * m.effortLimit[m.joints[m.getJointId(pitch)].idx_v] / weight
         reach_y = share * m.effortLimit[m.joints[m.getJointId(roll)].idx_v] / weight
         lo = np.maximum(rect.min(axis=0), ankle[:2] - [reach_x, reach_y])
@@ -200,9 +206,7 @@ class Body:
         """The other sole's place on ``anchor``'s floor: ((x, y, heading) (3,), their
         Jacobian (3, n)), after :meth:`update`."""
         _, rel, Jv, Jw = self._relative_motion(anchor)
-        R = rel.rotation
-        place = np.array([rel.translation[0], rel.translation[1], np.arctan2(R[1, 0], R[0, 0])])
-        return place, np.vstack([Jv[:2], Jw[2:3]])[:, self.iv]
+        return planar(rel), np.vstack([Jv[:2], Jw[2:3]])[:, self.iv]
 
     def other_corners(self, anchor: str) -> tuple[np.ndarray, np.ndarray]:
         """The other sole's four corners' heights (4,) above ``anchor``'s sole plane (the

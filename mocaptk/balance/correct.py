@@ -30,7 +30,7 @@ import numpy as np
 
 from ..trajectory import JointTrajectory
 from . import support as sp
-from .com import SIDES, Body, anchor_of
+from .com import SIDES, Body, anchor_of, planar
 
 MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
@@ -121,9 +121,25 @@ def planar_inverse(place) -> np.ndarray:
 
 def placement(body: Body) -> np.ndarray:
     """(x, y, heading) of the right sole on the left's floor, after :meth:`Body.update`."""
-    _, rel = body._relative("left")
-    R = rel.rotation
-    return np.array([rel.translation[0], rel.translation[1], np.arctan2(R[1, 0], R[0, 0])])
+    return planar(body._relative("left")[1])
+
+
+def blend_places(a: np.ndarray, b: np.ndarray, w: float) -> np.ndarray:
+    """The placement ``w`` of the way from ``a`` to ``b`` (x, y, heading), the heading
+    turned the short way round."""
+    out = (1 - w) * a + w * b
+    out[2] = a[2] + w * np.arctan2(np.sin(b[2] - a[2]), np.cos(b[2] - a[2]))
+    return out
+
+
+def body_angles(body: Body, names, values: np.ndarray) -> np.ndarray:
+    """One pose ``values`` over the joints ``names`` in the body's order (0 for a body
+    joint it does not hold)."""
+    out = np.zeros(len(body.names))
+    for j, v in zip(names, values):
+        if j in body.names:
+            out[body.names.index(j)] = v
+    return out
 
 
 def _step(q, rows, err, free, w_inv, lower, upper) -> np.ndarray:
@@ -205,8 +221,10 @@ def _missed(body: Body, q: np.ndarray, support: str, hold) -> float:
 def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
            stance: np.ndarray | None = None) -> np.ndarray:
     """Per frame (T, 3), the right sole's placement on the left's floor to hold (NaN: none):
-    each run of double support's mean placement (of the poses ``res``); a frame on one
-    leg within ``release`` frames of such a run, that placement blended into its own."""
+    over each run of double support, where the feet came down (the placement of the
+    run's first pose in ``res``; ``stance`` for a run at either end, when given); a frame
+    on one leg within ``release`` frames of such a run, that placement blended into its
+    own (the nearer run's, between two)."""
     T = len(res)
     own = np.empty((T, 3))
     for t in range(T):
@@ -216,20 +234,14 @@ def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
     both = supports == sp.BOTH
     edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
     for a, b in zip(edges[::2], edges[1::2]):
-        mean = own[a].copy()  # where the foot came down
+        place = own[a]  # where the foot came down
         if stance is not None and (a == 0 or b == T):  # from home, or back to it
-            mean = stance.copy()
-        out[a:b] = mean
+            place = stance
+        out[a:b] = place
         for d in range(1, release + 1):
-            w = d / (release + 1.0)
             for t in (a - d, b - 1 + d):
-                if 0 <= t < T and not both[t]:
-                    dy = np.arctan2(np.sin(own[t, 2] - mean[2]), np.cos(own[t, 2] - mean[2]))
-                    h = (1 - w) * mean + w * own[t]
-                    h[2] = mean[2] + w * dy
-                    if np.isfinite(out[t, 0]):  # between two runs: the nearer's
-                        continue
-                    out[t] = h
+                if 0 <= t < T and not both[t] and not np.isfinite(out[t, 0]):
+                    out[t] = blend_places(place, own[t], d / (release + 1.0))
     return out
 
 
@@ -315,15 +327,13 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     # neighbouring frames can land on different corrections (the steps are linearised):
     # the corrections averaged over SMOOTH_S within each run of one support, then every
     # frame corrected again from there (only as far as it still needs)
-    # both feet down: neither slides. The soles' placement held at its mean over each run
-    # of double support, and blended into the lifted foot's own over RELEASE_S either side
+    # both feet down: neither slides. The soles' placement held from where they came down
+    # over each run of double support, and blended into the lifted foot's own over
+    # RELEASE_S either side
     if hold_feet:
         stance = None
         if home is not None:  # the robot stands as at home until its first step
-            body.update(body.angles_of(traj.replace(positions=home[None, :],
-                                                    time=traj.time[:1], velocities=None,
-                                                    accelerations=None, source_time=None,
-                                                    flags={}))[0])
+            body.update(body_angles(body, traj.joint_names, home))
             stance = placement(body)
         holds[:] = _holds(body, res, supports, int(round(RELEASE_S * traj.rate)), stance)
     w = max(1, int(round(SMOOTH_S * traj.rate)))
@@ -395,10 +405,7 @@ def approach(traj: JointTrajectory, robot, supports: np.ndarray, limits, home: n
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
     angles = body.angles_of(traj)
     col = np.array([body.names.index(j) if j in body.names else -1 for j in traj.joint_names])
-    h = np.zeros(len(body.names))
-    for k, i in enumerate(col):
-        if i >= 0:
-            h[i] = home[k]
+    h = body_angles(body, traj.joint_names, home)
     kw = dict(weights=weights, free=free, lower=lower, upper=upper)
     body.update(h)
     stance = placement(body)  # the frames at either end stand as home does

@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import support as sp
-from .correct import BETWEEN, MARGIN, STEP_DEG, correct_pose, placement, setup
+from .correct import BETWEEN, MARGIN, STEP_DEG, blend_places, correct_pose, placement, setup
 from .zmp import zmp_margins
 
 PROBES = 4       # points of the spline checked between two frames
@@ -100,12 +100,8 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
                 # the nearer frame keeps the weight on (both, if it does)
                 overs[k] = label if label != sp.BOTH else (held[i] if w < 0.5 else held[i + 1])
                 over = sp.NAMES[int(overs[k])]
-                hold = None
-                if label == sp.BOTH:  # both feet down: in their place
-                    hold = (1 - w) * places[i] + w * places[i + 1]
-                    hold[2] = places[i, 2] + w * np.arctan2(
-                        np.sin(places[i + 1, 2] - places[i, 2]),
-                        np.cos(places[i + 1, 2] - places[i, 2]))
+                # both feet down: in their place
+                hold = blend_places(places[i], places[i + 1], w) if label == sp.BOTH else None
                 q, _ = correct_pose(body, (1 - w) * a + w * b, over,
                                     margin_m=margin_m + BETWEEN,
                                     other_down=bool(label == sp.BOTH), hold=hold, **kw)

@@ -12,6 +12,7 @@ moves faster than ``max_speed`` (0.4 m/s: its slowest marker, so that a foot rol
 over its heel or toes counts as still), stands on the other foot; unless that leaves the
 weight less than :data:`CROSS_S` of double support to cross from one leg to the other,
 where the heights' own double support is kept.
+
 A foot's height is that of its lowest marker (heel, toe, fifth metatarsal) in the lab's
 z, or of its lowest landmark (heel, foot index) from MediaPipe's world landmarks (y down).
 """

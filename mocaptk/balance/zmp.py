@@ -12,8 +12,9 @@ limbs turning about the centre of mass move it too (a leg swung fast tipped NAO 
 MuJoCo with the cart-table ZMP inside): with the rate L' of the angular momentum about
 the centre of mass (Pinocchio's centroidal momentum, the standing sole held still),
 
-    p_x -= L'_y / (m (g + c''_z)),    p_y += L'_x / (m (g + c''_z)). A
-static balance (the centre of mass over the feet) is not enough once the robot moves
+    p_x -= L'_y / (m (g + c''_z)),    p_y += L'_x / (m (g + c''_z)).
+
+A static balance (the centre of mass over the feet) is not enough once the robot moves
 fast: the ZMP then leaves the polygon and the robot tips over a foot's edge. Slowing the
 motion down by k divides c'' by k^2, so where the ZMP leaves the polygon,
 :func:`slow_down` stretches the timing locally until it is back inside.
@@ -44,7 +45,8 @@ def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
     (:func:`slow_down` interpolates them along the path it re-times)."""
     body = body or Body(robot)
     rects = body.soles_rects if soles else body.rects
-    com, pos, rot = body.placements(body.angles_of(traj))
+    angles = body.angles_of(traj)
+    com, pos, rot = body.placements(angles)
     n = traj.n_frames
     supports = np.asarray(supports)
     anchor_right = supports == sp.RIGHT
@@ -59,7 +61,7 @@ def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
         c[mine], acc[mine] = cs[mine], a[mine]
     p = c[:, :2] - c[:, 2:3] * acc[:, :2] / (G + acc[:, 2:3])
     if n > 2 and momentum:  # the limbs' own turning too: the rate of angular momentum
-        dL = _momentum_rate(body, body.angles_of(traj), time, anchor_right, maps)
+        dL = _momentum_rate(body, angles, time, anchor_right, maps)
         mass = body.mass
         p[:, 0] -= dL[:, 1] / (mass * (G + acc[:, 2]))
         p[:, 1] += dL[:, 0] / (mass * (G + acc[:, 2]))
