@@ -41,19 +41,39 @@ def between_labels(supports: np.ndarray, after: np.ndarray) -> np.ndarray:
     return sp.shared(supports[after], supports[np.maximum(after - 1, 0)])
 
 
-def probe_margins(traj, robot, supports, body, probes: int = PROBES):
+def probe_margins(traj, robot, supports, body, probes: int = PROBES, bounds=None):
     """(the interval of each probe (N,), the centre of mass's margin [m] at each probe
-    (N,)) of ``traj``'s spline, ``probes`` points inside every interval between frames."""
+    (N,)) of ``traj``'s spline, ``probes`` points inside every interval between frames.
+    ``bounds``: (lower, upper) (J,) the joints' ranges, where the timing clamps a spline
+    that bulges past them (:func:`mocaptk.timing.retime._sample`): the probes are
+    clamped the same way."""
     s = traj.time
     u = (np.arange(probes) + 1.0) / (probes + 1.0)
     at = (s[:-1, None] + u[None, :] * np.diff(s)[:, None]).ravel()
     interval = np.repeat(np.arange(len(s) - 1), probes)
     q = path_spline(s, traj.positions)(at - s[0])
+    if bounds is not None:
+        q = np.clip(q, *bounds)
     probe = traj.replace(positions=q, time=at, velocities=None, accelerations=None,
                          source_time=None, flags={})
     m, _ = zmp_margins(probe, robot, between_labels(supports, interval + 1), body,
                        momentum=False)
     return interval, m
+
+
+def _spread(t: np.ndarray, origin: np.ndarray, frame_time: np.ndarray) -> np.ndarray:
+    """The instants ``t`` (sorted) with the rows inserted after each frame (``origin``:
+    the frame each row follows) spread evenly over that frame's interval: rounds of
+    insertion between inserted poses would otherwise leave knots 0.1 us apart, which
+    toppra cannot time."""
+    out = t.copy()
+    starts = np.flatnonzero(np.r_[True, origin[1:] != origin[:-1]])
+    counts = np.diff(np.r_[starts, len(t)])
+    for a, k in zip(starts, counts):
+        o = origin[a]
+        if k > 1 and o + 1 < len(frame_time):
+            out[a:a + k] = frame_time[o] + np.arange(k) / k * (frame_time[o + 1] - frame_time[o])
+    return out
 
 
 def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARGIN,
@@ -72,9 +92,11 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
     target = margin_m + SLACK
     inserted, mended, first, least, r = 0, 0, None, np.inf, 0
     origin = np.arange(traj.n_frames)  # the frame each row's flags come from
+    frame_time = traj.time.copy()
     flags = traj.flags
+    sel = limits.select(traj.joint_names)
     for r in range(rounds + 1):
-        interval, m = probe_margins(traj, robot, supports, body)
+        interval, m = probe_margins(traj, robot, supports, body, bounds=(sel.lower, sel.upper))
         least = float(m.min()) if len(m) else np.inf
         first = least if first is None else first
         bad = np.unique(interval[m < target])
@@ -117,7 +139,8 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
         t = np.concatenate(times)
         order = np.argsort(t, kind="stable")
         origin = np.concatenate(origins)[order]
-        traj = traj.replace(time=t[order], positions=np.vstack(poses)[order],
+        traj = traj.replace(time=_spread(t[order], origin, frame_time),
+                            positions=np.vstack(poses)[order],
                             velocities=None, accelerations=None, source_time=None,
                             flags={k: np.asarray(v)[origin] for k, v in flags.items()})
         supports, held = np.concatenate(labels)[order], np.concatenate(helds)[order]

@@ -195,3 +195,64 @@ def test_the_path_between_balanced_frames_is_balanced_too(monkeypatch):
     # the probes between the frames saw the dip the exported samples show
     probe = unmended.fidelity["balance"]["path"]["probe_margin_min_mm"]["before"]
     assert probe == pytest.approx(1e3 * m_off.min(), abs=0.5)
+
+
+def test_the_path_check_probes_the_joints_clamped_as_the_timing_clamps_them():
+    """Where the spline through the frames bulges past a joint's range, the timing clamps
+    it (``mocaptk.timing.retime._sample``), and the robot plays the clamped pose: the path
+    check must probe that one. Synthetic: NAO standing on both feet at home, its right hip
+    roll swinging out and back over five frames, its range cut below the swing's peak.
+    The probes' margins are those of the clamped spline's poses (recomputed here with
+    Pinocchio), which differ from the unclamped spline's."""
+    from scipy.interpolate import CubicSpline
+
+    from mocaptk.balance import BOTH
+    from mocaptk.balance.com import Body
+    from mocaptk.balance.correct import support_flags
+    from mocaptk.balance.path import PROBES, probe_margins
+    from mocaptk.timing import home_pose
+    from mocaptk.trajectory import JointTrajectory
+
+    lim = NAO.limits()
+    names = list(lim.joint_names)
+    home = home_pose(NAO, lim, names)
+    j = names.index("RHipRoll")
+    swing = np.array([0.0, 0.08, 0.3, 0.08, 0.0])
+    pos = np.tile(home, (len(swing), 1))
+    pos[:, j] = home[j] + swing
+    time = np.arange(len(swing)) / 120.0
+    supports = np.full(len(swing), BOTH, dtype=np.int8)
+    traj = JointTrajectory(pos, names, time, flags=support_flags(supports))
+    lower, upper = lim.lower.copy(), lim.upper.copy()
+    upper[j] = home[j] + 0.2  # below the swing's peak: the timing clamps the bulge
+    body = Body(NAO)
+    _, clamped = probe_margins(traj, NAO, supports, body, bounds=(lower, upper))
+    _, free = probe_margins(traj, NAO, supports, body)
+    u = (np.arange(PROBES) + 1.0) / (PROBES + 1.0)
+    at = (time[:-1, None] + u * np.diff(time)[:, None]).ravel()
+    q = np.clip(CubicSpline(time, pos, axis=0, bc_type="not-a-knot")(at), lower, upper)
+    probes = JointTrajectory(q, names, at, flags=support_flags(np.full(len(at), BOTH)))
+    expected, _ = independent_margins(probes, holdable())
+    assert (q[:, j] == upper[j]).any()                      # the bulge was clamped
+    np.testing.assert_allclose(clamped, expected, atol=1e-6)
+    assert np.abs(free - expected).max() > 5e-4               # unclamped, it is not so
+
+
+def test_poses_inserted_in_rounds_stay_apart_for_the_timing():
+    """Each round of the path check inserts poses between the last round's, and the
+    intervals shrink (0.1 us apart on cmu_135_02 from 37.0 to 39.5 s with a 0.75 torque
+    share, where toppra found no timing): the rows after each frame are spread evenly
+    over its interval. That window is retargeted, every exported sample 10 mm inside
+    where the ankles can hold the body (recomputed here)."""
+    from mocaptk.balance.path import _spread
+
+    t = np.array([0.0, 0.5, 0.5 + 1e-7, 0.5 + 2e-7, 1.0, 1.5])
+    origin = np.array([0, 1, 1, 1, 2, 3])
+    np.testing.assert_allclose(_spread(t, origin, np.array([0.0, 0.5, 1.0, 1.5])),
+                               [0.0, 0.5, 0.5 + 1 / 6, 0.5 + 2 / 6, 1.0, 1.5])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = retarget(_cut(read_markers(C3D / "cmu_135_02.c3d"), 37.0, 39.5), NAO)
+    assert res.fidelity["balance"]["path"]["poses_inserted"] > 0
+    m_com, _ = independent_margins(res.final, holdable())
+    assert m_com.min() >= 0.010 - 1e-6
