@@ -85,7 +85,7 @@ enabled = "auto"        # auto | on | off. A robot with a [balance] table (NAO):
                         # them, balanced moves from and to home. auto: where it can (a
                         # full-body recording, z up, toppra timing), else a warning
 margin_mm = 10.0        # the centre of mass's ground projection this far inside the soles
-zmp_margin_mm = 5.0     # the moving robot's ZMP (every link's motion) this far inside:
+zmp_margin_mm = 10.0    # the moving robot's ZMP (every link's motion) this far inside:
                         # slower there
 threshold_mm = 35.0     # feet heights within this of each other: both feet support...
 foot_speed_mps = 0.4    # ...unless one moves faster than this over the floor (stepping;
