@@ -114,6 +114,14 @@ def run(args: argparse.Namespace) -> int:
               + (f"; where the ankles can hold it, {e['holdable_min']:.1f} mm (ZMP "
                  f"{e['holdable_zmp_min']:.1f} mm)" if "holdable_min" in e else ""),
               file=sys.stderr)
+        h = bal.get("holding_torque")
+        if h and h["share_over_effort"] > 0:
+            at = h["worst_source_time_s"]
+            print(f"balance: holding the poses still needs more than a leg joint's torque "
+                  f"limit on {100 * h['share_over_effort']:.1f} % of them (worst "
+                  f"{h['worst_joint']}, {h['worst_ratio']:.2f}x its effort"
+                  + (f", capture time {at:.2f} s" if at is not None else "")
+                  + "): the robot may give way there", file=sys.stderr)
     if physics is not None:
         print(f"physics (MuJoCo): {physics.summary()}", file=sys.stderr)
     total = sum(result.seconds.values())

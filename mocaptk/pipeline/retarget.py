@@ -237,6 +237,11 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         if c.moves.home:  # shifts the clock and marks the moves: the margins stay
             traj = _approach_flags(traj, kept["balanced"])
         balanced["exported_margin_mm"] = exported_margins(traj, rob, margins)
+        from ..balance.torque import holding
+
+        # what the legs must give to hold the poses still: where it is more than their
+        # torque limits, no timing helps
+        balanced["holding_torque"] = stage("balance", holding, traj, rob, support_of(traj))
     series: dict = {}
     report = stage("fidelity", fidelity, ik, traj, limits, segments=segs, series=series)
     if balanced is not None:

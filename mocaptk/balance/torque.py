@@ -1,0 +1,100 @@
+"""The legs' joint torques while the robot stands on its feet, by inverse dynamics, and
+how hard they work to hold the exported poses up.
+
+NAO's servos are weak for its weight (the knee pitch's effort holds its 5.3 kg only 58 mm
+away from the knee). The balance keeps the centre of mass where the ankles and the knees
+can hold it (:mod:`.com`), but not every joint: on cmu_135_02 the export asks the right
+knee for 1.15 times its effort at capture time 9.3-9.9 s and the right hip pitch for 1.14
+times at 12.5-12.6 s just to hold the pose still, and NAO falls there in MuJoCo. The
+report says where (``balance.holding_torque``), so that a user knows which poses the
+robot cannot hold.
+
+Inverse dynamics with Pinocchio (RNEA) on the free-flying model, standing on its feet:
+the root turned so that the supporting sole (the left one in double support) lies flat,
+that sole still, which gives the root's velocity and acceleration from the joints'; the
+root's own six rows of the torques are what the floor pushes with through the sole (or
+both soles: the least wrench that does it), and that wrench's share of each joint is
+taken off. What remains is each joint's torque; at rest (no velocity, no acceleration)
+the part that holds the body up, which slowing down cannot lower.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..trajectory import JointTrajectory
+from . import support as sp
+from .com import SIDES, Body
+
+EVERY_S = 0.02    # [s] of capture between the poses checked
+
+
+def leg_joints(robot, body: Body) -> np.ndarray:
+    """Indices, in :attr:`Body.names`, of the joints of both legs."""
+    legs = {j for s in SIDES for j in robot.retarget["legs"][s]["joints"]}
+    return np.array([i for i, n in enumerate(body.names) if n in legs])
+
+
+def torques(body: Body, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, support: int
+            ) -> tuple[np.ndarray, np.ndarray]:
+    """(the joints' torques (n,), the part of them that holds the body up at rest (n,))
+    [N m] at joint angles ``q``, velocities ``qd`` and accelerations ``qdd`` (n,) in
+    :attr:`Body.names`' order, standing on ``support`` (BOTH, LEFT or RIGHT): see the
+    module's docstring."""
+    pin, m, d = body.pin, body.model, body.data
+    cfg = body.configuration(q)
+    iv = body.iv
+    feet = [body.soles["right" if support == sp.RIGHT else "left"]]
+    if support == sp.BOTH:
+        feet.append(body.soles["right"])
+    local = pin.ReferenceFrame.LOCAL
+    # the root turned so that the standing sole lies flat: gravity along its normal
+    pin.forwardKinematics(m, d, cfg)
+    R = pin.updateFramePlacement(m, d, feet[0]).rotation
+    cfg[3:7] = pin.Quaternion(R.T).coeffs()
+    pin.computeJointJacobians(m, d, cfg)
+    pin.updateFramePlacements(m, d)
+    J = [pin.getFrameJacobian(m, d, f, local) for f in feet]
+    Jb, Jj = J[0][:, :6], J[0][:, iv]
+    v = np.zeros(m.nv)
+    v[iv] = qd
+    v[:6] = -np.linalg.solve(Jb, Jj @ qd)  # the standing sole does not move
+    pin.forwardKinematics(m, d, cfg, v, np.zeros(m.nv))
+    drift = pin.getFrameAcceleration(m, d, feet[0], local).vector
+    a = np.zeros(m.nv)
+    a[iv] = qdd
+    a[:6] = -np.linalg.solve(Jb, Jj @ qdd + drift)
+    out = []
+    for vel, acc in ((v, a), (np.zeros(m.nv), np.zeros(m.nv))):
+        tau = pin.rnea(m, d, cfg, vel, acc).copy()
+        # the floor's wrench on the sole(s) takes the root's six rows
+        Jall = np.vstack(J)
+        f = np.linalg.lstsq(Jall[:, :6].T, tau[:6], rcond=None)[0]
+        out.append(tau[iv] - Jall[:, iv].T @ f)
+    return out[0], out[1]
+
+
+def holding(traj: JointTrajectory, robot, supports: np.ndarray, body: Body | None = None,
+            *, every: int = EVERY_S) -> dict:
+    """How hard the legs work to hold the exported poses up, at rest (the part of the
+    torques slowing down cannot lower), every ``every`` seconds of capture: the share of
+    those samples where a leg joint needs more than its effort, and the worst one
+    (joint, torque over effort, capture time or None)."""
+    body = body or Body(robot)
+    legs = leg_joints(robot, body)
+    effort = body.model.effortLimit[body.iv][legs]
+    src = traj.source_time if traj.source_time is not None else traj.time
+    ok = np.flatnonzero(np.isfinite(src))
+    if not len(ok):
+        return {"share_over_effort": 0.0, "worst_joint": None, "worst_ratio": 0.0,
+                "worst_source_time_s": None}
+    # one sample per ``every`` of capture (a slowed-down stretch plays the same poses)
+    keep = ok[np.r_[True, np.diff(np.floor(src[ok] / every)) != 0]]
+    angles = body.angles_of(traj)
+    zero = np.zeros(angles.shape[1])
+    ratios = np.array([np.abs(torques(body, angles[k], zero, zero, int(supports[k]))[1][legs])
+                       / effort for k in keep])
+    worst = np.unravel_index(np.argmax(ratios), ratios.shape)
+    return {"share_over_effort": float(np.mean(ratios.max(axis=1) > 1.0)),
+            "worst_joint": body.names[legs[worst[1]]], "worst_ratio": float(ratios[worst]),
+            "worst_source_time_s": float(src[keep[worst[0]]])}
