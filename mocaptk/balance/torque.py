@@ -4,7 +4,7 @@ how hard they work to hold the exported poses up.
 NAO's servos are weak for its weight (the knee pitch's effort holds its 5.3 kg only 58 mm
 away from the knee). The balance keeps the centre of mass where the ankles and the knees
 can hold it (:mod:`.com`), but not every joint: on cmu_135_02 the export asks the right
-knee for 1.15 times its effort at capture time 9.3-9.9 s and the right hip pitch for 1.14
+knee for 1.14 times its effort at capture time 9.3-9.9 s and the right hip pitch for 1.14
 times at 12.5-12.6 s just to hold the pose still, and NAO falls there in MuJoCo. The
 report says where (``balance.holding_torque``), so that a user knows which poses the
 robot cannot hold.
