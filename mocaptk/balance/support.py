@@ -11,7 +11,10 @@ flat on the floor, drags it and falls. So a frame the heights call both, whose o
 moves faster than ``max_speed`` (0.4 m/s: its slowest marker, so that a foot rolling
 over its heel or toes counts as still), stands on the other foot; unless that leaves the
 weight less than :data:`CROSS_S` of double support to cross from one leg to the other,
-where the heights' own double support is kept.
+where the heights' own double support is kept. A crossing still shorter than that (a hop
+from one foot onto the other: two frames on cmu_135_02 at 9.88 s, where NAO's knee gave
+way under the weight) is widened to :data:`CROSS_S`, half before it and half after
+(:func:`widen_crossings`; off-line only, the real-time queue cannot look ahead).
 
 A foot's height is that of its lowest marker (heel, toe, fifth metatarsal) in the lab's
 z, or of its lowest landmark (heel, foot index) from MediaPipe's world landmarks (y down).
@@ -190,7 +193,30 @@ def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW,
         return plain
     fast = through_both(majority(decide(heights, threshold, foot_speeds(markers), max_speed),
                                  window))
-    return _with_time_to_cross(fast, plain, int(round(CROSS_S * markers.rate)))
+    frames = int(round(CROSS_S * markers.rate))
+    return widen_crossings(_with_time_to_cross(fast, plain, frames), frames)
+
+
+def widen_crossings(labels: np.ndarray, frames: int) -> np.ndarray:
+    """``labels`` with every run of double support between stances on different legs
+    that is shorter than ``frames`` widened to that many, evenly on both sides (not
+    into another run of double support): the robot needs that long to carry its weight
+    across, however fast the person hopped from one foot onto the other."""
+    out = labels.copy()
+    both = labels == BOTH
+    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        if b - a >= frames or a == 0 or b == len(labels) or labels[a - 1] == labels[b]:
+            continue
+        more = frames - (b - a)
+        lo, hi = max(a - more // 2, 0), min(b + more - more // 2, len(labels))
+        # not across another double support: the stances around keep at least a frame
+        prev = np.flatnonzero(out[:a] == BOTH)  # as widened so far
+        nxt = np.flatnonzero(both[b:])
+        lo = max(lo, prev[-1] + 2 if prev.size else 0)
+        hi = min(hi, b + nxt[0] - 1 if nxt.size else len(labels))
+        out[lo:hi] = BOTH
+    return out
 
 
 def _with_time_to_cross(labels: np.ndarray, plain: np.ndarray, frames: int) -> np.ndarray:

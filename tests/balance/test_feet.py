@@ -129,6 +129,31 @@ def pycgm():
             retarget(m, NAO, config={"balance": {"hold_feet": False}}).final)
 
 
+def test_a_hop_from_foot_to_foot_gets_time_to_cross():
+    # the person hops from the right foot onto the left: the feet's heights differ by
+    # less than 35 mm for two frames only (cmu_135_02 at 9.88 s); NAO must carry its
+    # weight across on both feet for CROSS_S, half before the hop and half after
+    T = 240
+    left, right = np.zeros((T, 2)), np.zeros((T, 2))
+    left[:119, 1] = 0.10
+    right[121:, 1] = 0.10
+    m = feet(left, right)
+    plain = support_legs(m, max_speed=None)
+    got = support_legs(m)
+    assert (plain == BOTH).sum() <= 3                 # the heights: a frame or three
+    run = np.flatnonzero(got == BOTH)
+    assert len(run) == round(CROSS_S * RATE)          # widened to the time to cross...
+    assert np.all(np.diff(run) == 1)
+    assert abs(run.mean() - np.flatnonzero(plain == BOTH).mean()) <= 1.0  # ...about it
+    assert got[60] == RIGHT and got[180] == LEFT
+    # two hops close together: the stance between them keeps a frame
+    from mocaptk.balance.support import widen_crossings
+
+    x = np.array([RIGHT] * 5 + [BOTH] + [LEFT] * 2 + [BOTH] + [RIGHT] * 5, dtype=np.int8)
+    w = widen_crossings(x, 6)
+    assert (w == LEFT).sum() >= 1 and w[0] == RIGHT and w[-1] == RIGHT
+
+
 def test_the_feet_do_not_slide_while_both_are_down(pycgm):
     held, free = (slides(t) for t in pycgm)
     assert len(held) >= 3
