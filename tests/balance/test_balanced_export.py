@@ -133,6 +133,12 @@ def test_nao_plays_the_balanced_export_without_falling_and_falls_without_it(runs
     stood, fell = simulate(on.final, NAO), simulate(off.final, NAO)
     assert not stood.fell and stood.max_tilt_deg < 15.0
     assert fell.fell and fell.fall_time < off.final.time[-1]
+    # not by a hair: a slipperier floor, softer servos and a finer step stand it too (with
+    # the ZMP 5 mm inside, before hops got their time to cross, NAO fell at 7.0 s on
+    # this floor and with two of these)
+    for variant in ({"friction": 0.7}, {"kp": 1000.0}, {"timestep": 0.001}):
+        res = simulate(on.final, NAO, params=variant)
+        assert not res.fell, (variant, res.summary())
 
 
 def test_rerun_shows_the_support_and_the_margins(runs, tmp_path):
