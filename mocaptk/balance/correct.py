@@ -470,4 +470,11 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     if holdable is not None:
         out["holdable_min"] = 1e3 * float(holdable[0].min())
         out["holdable_zmp_min"] = 1e3 * float(holdable[1].min())
+    # how far the other sole's lowest corner goes into the floor (the spline through the
+    # frames can ring below it where a foot lands: NAO is pushed up on that side)
+    from .path import lowest_corner
+
+    low = lowest_corner(Body(robot), Body(robot).angles_of(traj), support_of(traj))
+    out["foot_into_floor_max"] = 1e3 * float(max(-low.min(), 0.0))
+    out["foot_into_floor_share_1mm"] = float(np.mean(low < -0.001))
     return out

@@ -12,6 +12,13 @@ margin although both frames keep it. :func:`densify` looks at the spline between
 two frames and, where it leaves the margin, inserts balanced poses between them (the
 straight line between the two frames, a pose per :data:`STEP_DEG` of the joint that
 moves most, each corrected as the frames are), until the whole spline keeps the margin.
+
+The spline also takes a foot into the floor between frames that keep it on or above the
+floor (where it lands: up to 14.6 mm on cmu_135_02, where NAO, pushed up on that side,
+rolled over its standing foot in MuJoCo). The report gives the probes' lowest corner
+(``probe_foot_min_mm``) and the export's (:func:`.correct.exported_margins`); mending it
+with inserted poses made them alternate between corrections and multiply, round after
+round, so it is not mended yet.
 """
 
 from __future__ import annotations
@@ -41,12 +48,15 @@ def between_labels(supports: np.ndarray, after: np.ndarray) -> np.ndarray:
     return sp.shared(supports[after], supports[np.maximum(after - 1, 0)])
 
 
-def probe_margins(traj, robot, supports, body, probes: int = PROBES, bounds=None):
+def probe_margins(traj, robot, supports, body, probes: int = PROBES, bounds=None,
+                  feet: bool = False):
     """(the interval of each probe (N,), the centre of mass's margin [m] at each probe
     (N,)) of ``traj``'s spline, ``probes`` points inside every interval between frames.
     ``bounds``: (lower, upper) (J,) the joints' ranges, where the timing clamps a spline
     that bulges past them (:func:`mocaptk.timing.retime._sample`): the probes are
-    clamped the same way."""
+    clamped the same way. ``feet``: also the other sole's lowest corner's height [m]
+    over the standing sole's floor at each probe (N,), a third array: negative, the
+    spline pushes that foot into the floor."""
     s = traj.time
     u = (np.arange(probes) + 1.0) / (probes + 1.0)
     at = (s[:-1, None] + u[None, :] * np.diff(s)[:, None]).ravel()
@@ -56,9 +66,32 @@ def probe_margins(traj, robot, supports, body, probes: int = PROBES, bounds=None
         q = np.clip(q, *bounds)
     probe = traj.replace(positions=q, time=at, velocities=None, accelerations=None,
                          source_time=None, flags={})
-    m, _ = zmp_margins(probe, robot, between_labels(supports, interval + 1), body,
-                       momentum=False)
-    return interval, m
+    labels = between_labels(supports, interval + 1)
+    m, _ = zmp_margins(probe, robot, labels, body, momentum=False)
+    if not feet:
+        return interval, m
+    return interval, m, lowest_corner(body, body.angles_of(probe), labels)
+
+
+def lowest_corner(body, angles: np.ndarray, labels: np.ndarray) -> np.ndarray:
+    """(T,) [m] the height of the other sole's lowest corner over the floor of the
+    standing one (the right's where ``labels`` is RIGHT, else the left's), at each pose."""
+    from .com import SIDES
+
+    _, pos, rot = body.placements(angles)
+    right = labels == sp.RIGHT
+    out = np.empty(len(angles))
+    for anchor in SIDES:
+        other = SIDES[1 - SIDES.index(anchor)]
+        mine = right if anchor == "right" else ~right
+        if not mine.any():
+            continue
+        ra, ro = rot[anchor][mine], rot[other][mine]
+        corners = np.hstack([body.soles_rects[other], np.zeros((4, 1))])
+        world = np.einsum("tij,kj->tki", ro, corners) + pos[other][mine][:, None, :]
+        rel = np.einsum("tji,tkj->tki", ra, world - pos[anchor][mine][:, None, :])
+        out[mine] = rel[..., 2].min(axis=1)
+    return out
 
 
 def _spread(t: np.ndarray, origin: np.ndarray, frame_time: np.ndarray) -> np.ndarray:
@@ -91,14 +124,21 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
     held = sp.held(supports)
     target = margin_m + SLACK
     inserted, mended, first, least, r = 0, 0, None, np.inf, 0
+    low_first, low = None, 0.0
     origin = np.arange(traj.n_frames)  # the frame each row's flags come from
     frame_time = traj.time.copy()
     flags = traj.flags
     sel = limits.select(traj.joint_names)
     for r in range(rounds + 1):
-        interval, m = probe_margins(traj, robot, supports, body, bounds=(sel.lower, sel.upper))
+        interval, m, foot = probe_margins(traj, robot, supports, body,
+                                          bounds=(sel.lower, sel.upper), feet=True)
         least = float(m.min()) if len(m) else np.inf
         first = least if first is None else first
+        low = float(foot.min()) if len(foot) else 0.0
+        low_first = low if low_first is None else low_first
+        # (where the spline takes a foot into the floor is reported, not mended: poses
+        # inserted for it alternated between corrections and multiplied, round after
+        # round, on cmu_135_02, until toppra found no timing)
         bad = np.unique(interval[m < target])
         if not len(bad) or r == rounds:
             break
@@ -156,5 +196,6 @@ def densify(traj, robot, supports: np.ndarray, limits, *, margin_m: float = MARG
                       MocaptkWarning, stacklevel=2)
     report = {"poses_inserted": inserted, "intervals_mended": mended, "rounds": r,
               "converged": converged,
-              "probe_margin_min_mm": {"before": 1e3 * first, "after": 1e3 * least}}
+              "probe_margin_min_mm": {"before": 1e3 * first, "after": 1e3 * least},
+              "probe_foot_min_mm": {"before": 1e3 * low_first, "after": 1e3 * low}}
     return traj, supports, report

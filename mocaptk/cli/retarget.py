@@ -114,6 +114,11 @@ def run(args: argparse.Namespace) -> int:
               + (f"; where the ankles can hold it, {e['holdable_min']:.1f} mm (ZMP "
                  f"{e['holdable_zmp_min']:.1f} mm)" if "holdable_min" in e else ""),
               file=sys.stderr)
+        if e.get("foot_into_floor_max", 0.0) > 1.0:
+            print(f"balance: between the balanced poses the played path takes a foot up to "
+                  f"{e['foot_into_floor_max']:.1f} mm into the floor "
+                  f"({100 * e['foot_into_floor_share_1mm']:.1f} % of the samples more than "
+                  f"1 mm): the robot is pushed up on that side there", file=sys.stderr)
         h = bal.get("holding_torque")
         if h and h["share_over_effort"] > 0:
             at = h["worst_source_time_s"]

@@ -262,3 +262,45 @@ def test_poses_inserted_in_rounds_stay_apart_for_the_timing():
     assert res.fidelity["balance"]["path"]["poses_inserted"] > 0
     m_com, _ = independent_margins(res.final, holdable())
     assert m_com.min() >= 0.010 - 1e-6
+
+
+def test_the_lowest_corner_of_the_other_foot():
+    """The other sole's lowest corner over the standing sole's floor, against Pinocchio's
+    frame placements directly: both feet flat at home (0), the left foot lifted with the
+    robot on its right leg (above), and pushed below the floor (under it)."""
+    from mocaptk.balance import BOTH, RIGHT
+    from mocaptk.balance.com import Body
+    from mocaptk.balance.path import lowest_corner
+    from mocaptk.timing import home_pose
+
+    body = Body(NAO)
+    lim = NAO.limits()
+    home = home_pose(NAO, lim, list(lim.joint_names))
+    base = np.zeros(len(body.names))
+    for j, n in enumerate(lim.joint_names):
+        if n in body.names:
+            base[body.names.index(n)] = home[j]
+    lifted, pushed = base.copy(), base.copy()
+    # the left knee bent lifts the left foot; the standing right knee bent lowers the
+    # body, and the straight left leg goes into the floor
+    for pose, side in ((lifted, "L"), (pushed, "R")):
+        for n, v in (("HipPitch", -0.2), ("KneePitch", 0.4), ("AnklePitch", -0.2)):
+            pose[body.names.index(side + n)] += v
+    angles = np.stack([base, lifted, pushed])
+    got = lowest_corner(body, angles, np.array([BOTH, RIGHT, RIGHT]))
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    want = []
+    for q in angles:
+        cfg = pin.neutral(model)
+        for i, n in enumerate(body.names):
+            cfg[model.joints[model.getJointId(n)].idx_q] = q[i]
+        pin.framesForwardKinematics(model, data, cfg)
+        stand = data.oMf[model.getFrameId("r_sole")]
+        other = data.oMf[model.getFrameId("l_sole")]
+        (x0, x1), (y0, y1) = SOLE["left"]
+        want.append(min(stand.actInv(other.act(np.array([x, y, 0.0])))[2]
+                        for x in (x0, x1) for y in (y0, y1)))
+    # at home, on both feet, the left sole is the anchor and the right one the other
+    np.testing.assert_allclose(got[1:], want[1:], atol=1e-9)
+    assert abs(got[0]) < 1e-3 and got[1] > 0.002 and got[2] < -0.002
