@@ -35,6 +35,43 @@ def leg_joints(robot, body: Body) -> np.ndarray:
     return np.array([i for i, n in enumerate(body.names) if n in legs])
 
 
+def _standing(body: Body, q: np.ndarray, support: int) -> tuple[np.ndarray, list]:
+    """(Pinocchio's configuration at joint angles ``q``, the root turned so that the
+    standing sole (the left one in double support) lies flat, so that gravity is along
+    its normal; the standing soles' Jacobians (6, nv) in their own frames), the
+    kinematics and the Jacobians computed."""
+    pin, m, d = body.pin, body.model, body.data
+    cfg = body.configuration(q)
+    feet = [body.soles["right" if support == sp.RIGHT else "left"]]
+    if support == sp.BOTH:
+        feet.append(body.soles["right"])
+    pin.forwardKinematics(m, d, cfg)
+    R = pin.updateFramePlacement(m, d, feet[0]).rotation
+    cfg[3:7] = pin.Quaternion(R.T).coeffs()
+    pin.computeJointJacobians(m, d, cfg)
+    pin.updateFramePlacements(m, d)
+    local = pin.ReferenceFrame.LOCAL
+    return cfg, [pin.getFrameJacobian(m, d, f, local) for f in feet]
+
+
+def _off_the_floor(body: Body, tau: np.ndarray, J: list) -> np.ndarray:
+    """The joints' part (n,) of the generalised forces ``tau`` (nv,), the floor's wrench
+    through the standing soles (Jacobians ``J``) taken off: the least wrench that takes
+    the root's six rows."""
+    Jall = np.vstack(J)
+    f = np.linalg.lstsq(Jall[:, :6].T, tau[:6], rcond=None)[0]
+    return tau[body.iv] - Jall[:, body.iv].T @ f
+
+
+def holding_torques(body: Body, q: np.ndarray, support: int) -> np.ndarray:
+    """The joints' torques (n,) [N m] that hold the body up at rest at joint angles ``q``
+    (in :attr:`Body.names`' order) standing on ``support`` (BOTH, LEFT or RIGHT):
+    Pinocchio's generalised gravity, the floor's wrench taken off."""
+    cfg, J = _standing(body, q, support)
+    return _off_the_floor(body, body.pin.computeGeneralizedGravity(body.model, body.data,
+                                                                   cfg), J)
+
+
 def torques(body: Body, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, support: int
             ) -> tuple[np.ndarray, np.ndarray]:
     """(the joints' torques (n,), the part of them that holds the body up at rest (n,))
@@ -42,40 +79,24 @@ def torques(body: Body, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, support:
     :attr:`Body.names`' order, standing on ``support`` (BOTH, LEFT or RIGHT): see the
     module's docstring."""
     pin, m, d = body.pin, body.model, body.data
-    cfg = body.configuration(q)
     iv = body.iv
-    feet = [body.soles["right" if support == sp.RIGHT else "left"]]
-    if support == sp.BOTH:
-        feet.append(body.soles["right"])
-    local = pin.ReferenceFrame.LOCAL
-    # the root turned so that the standing sole lies flat: gravity along its normal
-    pin.forwardKinematics(m, d, cfg)
-    R = pin.updateFramePlacement(m, d, feet[0]).rotation
-    cfg[3:7] = pin.Quaternion(R.T).coeffs()
-    pin.computeJointJacobians(m, d, cfg)
-    pin.updateFramePlacements(m, d)
-    J = [pin.getFrameJacobian(m, d, f, local) for f in feet]
+    cfg, J = _standing(body, q, support)
+    hold = _off_the_floor(body, pin.computeGeneralizedGravity(m, d, cfg), J)
     Jb, Jj = J[0][:, :6], J[0][:, iv]
     v = np.zeros(m.nv)
     v[iv] = qd
     v[:6] = -np.linalg.solve(Jb, Jj @ qd)  # the standing sole does not move
     pin.forwardKinematics(m, d, cfg, v, np.zeros(m.nv))
-    drift = pin.getFrameAcceleration(m, d, feet[0], local).vector
+    foot = body.soles["right" if support == sp.RIGHT else "left"]
+    drift = pin.getFrameAcceleration(m, d, foot, pin.ReferenceFrame.LOCAL).vector
     a = np.zeros(m.nv)
     a[iv] = qdd
     a[:6] = -np.linalg.solve(Jb, Jj @ qdd + drift)
-    out = []
-    for vel, acc in ((v, a), (np.zeros(m.nv), np.zeros(m.nv))):
-        tau = pin.rnea(m, d, cfg, vel, acc).copy()
-        # the floor's wrench on the sole(s) takes the root's six rows
-        Jall = np.vstack(J)
-        f = np.linalg.lstsq(Jall[:, :6].T, tau[:6], rcond=None)[0]
-        out.append(tau[iv] - Jall[:, iv].T @ f)
-    return out[0], out[1]
+    return _off_the_floor(body, pin.rnea(m, d, cfg, v, a).copy(), J), hold
 
 
 def holding(traj: JointTrajectory, robot, supports: np.ndarray, body: Body | None = None,
-            *, every: int = EVERY_S) -> dict:
+            *, every: float = EVERY_S) -> dict:
     """How hard the legs work to hold the exported poses up, at rest (the part of the
     torques slowing down cannot lower), every ``every`` seconds of capture: the share of
     those samples where a leg joint needs more than its effort, and the worst one
@@ -91,8 +112,7 @@ def holding(traj: JointTrajectory, robot, supports: np.ndarray, body: Body | Non
     # one sample per ``every`` of capture (a slowed-down stretch plays the same poses)
     keep = ok[np.r_[True, np.diff(np.floor(src[ok] / every)) != 0]]
     angles = body.angles_of(traj)
-    zero = np.zeros(angles.shape[1])
-    ratios = np.array([np.abs(torques(body, angles[k], zero, zero, int(supports[k]))[1][legs])
+    ratios = np.array([np.abs(holding_torques(body, angles[k], int(supports[k]))[legs])
                        / effort for k in keep])
     worst = np.unravel_index(np.argmax(ratios), ratios.shape)
     return {"share_over_effort": float(np.mean(ratios.max(axis=1) > 1.0)),

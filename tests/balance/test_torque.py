@@ -39,14 +39,12 @@ def ankle_roll_statics(body: Body, angles: np.ndarray, side: str) -> float:
 
 @pytest.mark.parametrize("side, support", [("left", LEFT), ("right", RIGHT)])
 def test_standing_torques_match_the_statics_of_the_body_above_the_ankle(side, support):
+    from mocaptk.balance.correct import body_angles
+
     body = Body(NAO)
     lim = NAO.limits()
     names = list(body.names)
-    pose = np.zeros(len(names))
-    home = home_pose(NAO, lim, list(lim.joint_names))
-    for j, n in enumerate(lim.joint_names):
-        if n in names:
-            pose[names.index(n)] = home[j]
+    pose = body_angles(body, lim.joint_names, home_pose(NAO, lim, list(lim.joint_names)))
     zero = np.zeros(len(names))
     roll = names.index(("L" if side == "left" else "R") + "AnkleRoll")
     for lean in (0.0, 0.1, -0.15):  # the body leaning over the ankle, sideways
