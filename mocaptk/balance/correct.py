@@ -462,7 +462,10 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     from .zmp import zmp_margins
 
     maps = holdable[2] if holdable is not None and len(holdable) > 2 else None
-    m, z = zmp_margins(traj, robot, support_of(traj), soles=True, maps=maps)
+    body = Body(robot)
+    placed = body.placements(body.angles_of(traj))  # once, for the margins and the feet
+    supports = support_of(traj)
+    m, z = zmp_margins(traj, robot, supports, body, soles=True, maps=maps, placed=placed)
     out = {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
            "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),
@@ -474,7 +477,7 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     # frames can ring below it where a foot lands: NAO is pushed up on that side)
     from .path import lowest_corner
 
-    low = lowest_corner(Body(robot), Body(robot).angles_of(traj), support_of(traj))
+    low = lowest_corner(body, placed, supports)
     out["foot_into_floor_max"] = 1e3 * float(max(-low.min(), 0.0))
     out["foot_into_floor_share_1mm"] = float(np.mean(low < -0.001))
     return out

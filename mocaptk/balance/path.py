@@ -67,20 +67,22 @@ def probe_margins(traj, robot, supports, body, probes: int = PROBES, bounds=None
     probe = traj.replace(positions=q, time=at, velocities=None, accelerations=None,
                          source_time=None, flags={})
     labels = between_labels(supports, interval + 1)
-    m, _ = zmp_margins(probe, robot, labels, body, momentum=False)
+    placed = body.placements(body.angles_of(probe))  # once, for both checks
+    m, _ = zmp_margins(probe, robot, labels, body, momentum=False, placed=placed)
     if not feet:
         return interval, m
-    return interval, m, lowest_corner(body, body.angles_of(probe), labels)
+    return interval, m, lowest_corner(body, placed, labels)
 
 
-def lowest_corner(body, angles: np.ndarray, labels: np.ndarray) -> np.ndarray:
+def lowest_corner(body, placed: tuple, labels: np.ndarray) -> np.ndarray:
     """(T,) [m] the height of the other sole's lowest corner over the floor of the
-    standing one (the right's where ``labels`` is RIGHT, else the left's), at each pose."""
+    standing one (the right's where ``labels`` is RIGHT, else the left's), at each pose
+    of ``placed`` (:meth:`.com.Body.placements`)."""
     from .com import SIDES
 
-    _, pos, rot = body.placements(angles)
+    _, pos, rot = placed
     right = labels == sp.RIGHT
-    out = np.empty(len(angles))
+    out = np.empty(len(labels))
     for anchor in SIDES:
         other = SIDES[1 - SIDES.index(anchor)]
         mine = right if anchor == "right" else ~right

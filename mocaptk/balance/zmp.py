@@ -35,18 +35,20 @@ MAX_ROUNDS = 8
 
 def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
                 body: Body | None = None, *, momentum: bool = True, soles: bool = False,
-                maps: dict | None = None) -> tuple[np.ndarray, np.ndarray]:
+                maps: dict | None = None, placed: tuple | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
     """(the centre of mass's margin, the ZMP's margin) [m] inside the support polygon at
     every sample (T,) of ``traj`` over ``supports`` (BOTH, LEFT or RIGHT per sample):
     positive inside, negative outside. ``momentum`` False: the cart-table ZMP alone (the
     limbs' turning left out; the centre of mass's margin is the same). ``soles``: in
     the soles themselves, not in the part of them the ankles can hold the body over
     (:class:`.com.Body`). ``maps``: :func:`momentum_maps` at these samples, when known
-    (:func:`slow_down` interpolates them along the path it re-times)."""
+    (:func:`slow_down` interpolates them along the path it re-times). ``placed``:
+    :meth:`.com.Body.placements` of these samples, when known."""
     body = body or Body(robot)
     rects = body.soles_rects if soles else body.rects
     angles = body.angles_of(traj)
-    com, pos, rot = body.placements(angles)
+    com, pos, rot = placed if placed is not None else body.placements(angles)
     n = traj.n_frames
     supports = np.asarray(supports)
     anchor_right = supports == sp.RIGHT

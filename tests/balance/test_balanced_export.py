@@ -270,16 +270,13 @@ def test_the_lowest_corner_of_the_other_foot():
     robot on its right leg (above), and pushed below the floor (under it)."""
     from mocaptk.balance import BOTH, RIGHT
     from mocaptk.balance.com import Body
+    from mocaptk.balance.correct import body_angles
     from mocaptk.balance.path import lowest_corner
     from mocaptk.timing import home_pose
 
     body = Body(NAO)
     lim = NAO.limits()
-    home = home_pose(NAO, lim, list(lim.joint_names))
-    base = np.zeros(len(body.names))
-    for j, n in enumerate(lim.joint_names):
-        if n in body.names:
-            base[body.names.index(n)] = home[j]
+    base = body_angles(body, lim.joint_names, home_pose(NAO, lim, list(lim.joint_names)))
     lifted, pushed = base.copy(), base.copy()
     # the left knee bent lifts the left foot; the standing right knee bent lowers the
     # body, and the straight left leg goes into the floor
@@ -287,7 +284,7 @@ def test_the_lowest_corner_of_the_other_foot():
         for n, v in (("HipPitch", -0.2), ("KneePitch", 0.4), ("AnklePitch", -0.2)):
             pose[body.names.index(side + n)] += v
     angles = np.stack([base, lifted, pushed])
-    got = lowest_corner(body, angles, np.array([BOTH, RIGHT, RIGHT]))
+    got = lowest_corner(body, body.placements(angles), np.array([BOTH, RIGHT, RIGHT]))
     model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
     data = model.createData()
     want = []
