@@ -19,7 +19,9 @@ up to 275 mm over the other within one double support on cmu_135_02, and it fell
 the other sole's place on the floor (x, y, heading) is held too, three more rows: where
 it came down, from the first frame of each run of double support; the runs at either end
 stand as home does (the moves from and to home then need no step); a foot that lifts
-leaves its held place over :data:`RELEASE_S`, one that comes down is led into it likewise.
+leaves its held place over :data:`RELEASE_S`, one that comes down is led into it likewise;
+and the whole leg that lands (lifts) is led into (out of) the pose it stands in over
+:data:`LAND_S` (:func:`_land`).
 Where the person's motion cannot be followed so (a deep lunge), the foot is let go for
 that frame.
 """
@@ -44,6 +46,7 @@ SMOOTH_S = 0.075   # [s] the frames' corrections are averaged over this much
 STEP_DEG = 1.0     # [deg] the moves from and to home: a pose per this much joint motion
 HOLD_TOL = 0.001   # [m] (and 0.01 rad) a held sole counts as in its place within this
 HOLD_GIVE = 0.005  # [m] a held sole further than this from its place is let go
+LAND_S = 0.1       # [s] a landing leg is led into the pose it lands in over this much
 MAX_STEP = 0.15    # [rad] the largest change of a joint in one step (the model is linearised)
 
 
@@ -245,9 +248,53 @@ def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
     return out
 
 
+def _land(body: Body, robot, res, inp, after, supports, effective, frames: int, target,
+          solve) -> None:
+    """Lead each landing leg into the pose it lands in, and each lifting leg out of the
+    one it stood in, in ``res`` (T, n) in place: over the ``frames`` frames on one leg
+    before a run of double support (after one), that leg's correction eased
+    (smoothstep) into (out of) the one of the run's first (last) frame, each frame then
+    balanced again from there (``solve``); a frame that then keeps less margin than
+    before (``after``) is left as it was. A sole is put flat on the floor from the first
+    frame the support detector counts it down, which is within 35 mm of the other foot's
+    height, heel or toe: on cmu_135_02, whose lunges land on the toes, NAO's copy of
+    the foot was 90-120 mm over the floor and tilted 60 deg one frame before, its hip
+    pitch moved 50-57 deg in that frame, and the spline the timing plays through the
+    frames rang up to 17 mm into the floor there."""
+    if frames < 1:
+        return
+    both = supports == sp.BOTH
+    T = len(res)
+    runs = [(a, -1) for a in np.flatnonzero(both[1:] & ~both[:-1]) + 1]     # landings
+    runs += [(b, 1) for b in np.flatnonzero(both[:-1] & ~both[1:])]         # lifts
+    for edge, way in runs:
+        stand = int(effective[edge + way])
+        if stand == sp.BOTH:
+            continue
+        side = "right" if stand == sp.LEFT else "left"
+        leg = np.array([body.names.index(j) for j in robot.retarget["legs"][side]["joints"]
+                        if j in body.names])
+        down = res[edge, leg] - inp[edge, leg]
+        span = []
+        t = edge + way
+        while len(span) < frames and 0 < t < T - 1 and not both[t]:
+            span.append(t)
+            t += way
+        for d, t in enumerate(span):
+            x = 1.0 - (d + 1.0) / (len(span) + 1.0)
+            w = x * x * (3.0 - 2.0 * x)
+            kept = res[t].copy(), after[t]
+            start = res[t].copy()
+            start[leg] += w * (down - (res[t, leg] - inp[t, leg]))
+            solve(t, start)
+            if after[t] < min(kept[1], target) - 1e-4:
+                res[t], after[t] = kept
+
+
 def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             margin_m: float = MARGIN, guard_margin: float = 0.0, hold_feet: bool = True,
-            home: np.ndarray | None = None) -> tuple[JointTrajectory, dict]:
+            home: np.ndarray | None = None, land_s: float | None = None
+            ) -> tuple[JointTrajectory, dict]:
     """``traj`` (NAO's joints) balanced frame by frame over ``supports`` (T,) (BOTH, LEFT,
     RIGHT: :mod:`.support`, one a frame), the corrections then smoothed over
     :data:`SMOOTH_S` and applied again; returns it and a report (frames changed, the
@@ -260,6 +307,7 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     if len(supports) != traj.n_frames:
         raise DataError(f"{len(supports)} support labels for {traj.n_frames} frames")
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
+    land_s = LAND_S if land_s is None else land_s
     col = {n: i for i, n in enumerate(traj.joint_names)}
     out = traj.positions.copy()
     before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
@@ -354,6 +402,9 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
                 solve(t, np.clip(res[t - 1] + inp[t] - inp[t - 1], lower, upper))
             else:
                 solve(t, np.clip(inp[t] + smooth[t], lower, upper))
+    if land_s > 0:
+        _land(body, robot, res, inp, after, supports, effective,
+              int(round(land_s * traj.rate)), target, solve)
     changed = np.any(res != inp, axis=1)
     for i, j in enumerate(body.names):
         if j in col:

@@ -14,8 +14,8 @@ straight line between the two frames, a pose per :data:`STEP_DEG` of the joint t
 moves most, each corrected as the frames are), until the whole spline keeps the margin.
 
 The spline also takes a foot into the floor between frames that keep it on or above the
-floor (where it lands: up to 14.6 mm on cmu_135_02, where NAO, pushed up on that side,
-rolled over its standing foot in MuJoCo). The report gives the probes' lowest corner
+floor where it lands (on cmu_135_02's export up to 17.3 mm, 14.3 mm since the landing
+leg is led into its pose: :func:`.correct._land`). The report gives the probes' lowest corner
 (``probe_foot_min_mm``) and the export's (:func:`.correct.exported_margins`); mending it
 with inserted poses made them alternate between corrections and multiply, round after
 round, so it is not mended yet.

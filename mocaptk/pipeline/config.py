@@ -91,6 +91,8 @@ threshold_mm = 35.0     # feet heights within this of each other: both feet supp
 foot_speed_mps = 0.4    # ...unless one moves faster than this over the floor (stepping;
                         # 0: the heights alone, paper 002's rule)
 hold_feet = true        # both feet down: neither slides (each stays where it came down)
+land_ms = 100.0         # a landing (lifting) leg is led into (out of) the pose it stands
+                        # in over this much (0: put flat from the frame it comes down)
 
 [timing]
 #~ method = "toppra"       # [mode] (timing: none) toppra | decimate | none (the capture's clock)

@@ -185,7 +185,8 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         home = home_pose(rob, limits, traj.joint_names) if c.moves.home else None
         traj, balanced = stage("balance", balance, traj, rob, supports, limits,
                                margin_m=c.balance.margin_mm / 1000.0, guard_margin=margin,
-                               hold_feet=c.balance.hold_feet, home=home)
+                               hold_feet=c.balance.hold_feet, home=home,
+                               land_s=c.balance.land_ms / 1000.0)
         kept["balanced"] = traj
         if c.moves.home:  # from home and back, balanced too, timed with the rest
             from ..balance.correct import approach

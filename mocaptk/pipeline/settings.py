@@ -109,6 +109,7 @@ class Balance:
     threshold_mm: float
     foot_speed_mps: float
     hold_feet: bool
+    land_ms: float
 
 
 @dataclass(frozen=True)

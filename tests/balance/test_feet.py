@@ -90,20 +90,22 @@ def test_the_weight_gets_time_to_cross():
 
 
 def relative_sole_places(traj):
-    """The right sole's (x, y, heading) on the left sole's floor at every sample, by
-    Pinocchio directly from the exported joint angles."""
+    """The right sole's (x, y, heading) on the left sole's floor at every sample, its
+    height [m] over that floor and its tilt from it [deg] (T, 5), by Pinocchio directly
+    from the exported joint angles."""
     model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
     data = model.createData()
     fl, fr = model.getFrameId("l_sole"), model.getFrameId("r_sole")
     idx = [model.joints[model.getJointId(n)].idx_q for n in traj.joint_names]
-    out = np.empty((traj.n_frames, 3))
+    out = np.empty((traj.n_frames, 5))
     for t in range(traj.n_frames):
         q = pin.neutral(model)
         q[idx] = traj.positions[t]
         pin.framesForwardKinematics(model, data, q)
         rel = data.oMf[fl].actInv(data.oMf[fr])
-        out[t] = rel.translation[0], rel.translation[1], np.arctan2(rel.rotation[1, 0],
-                                                                     rel.rotation[0, 0])
+        out[t] = (rel.translation[0], rel.translation[1],
+                  np.arctan2(rel.rotation[1, 0], rel.rotation[0, 0]), rel.translation[2],
+                  np.degrees(np.arccos(min(1.0, rel.rotation[2, 2]))))
     return out
 
 
@@ -121,12 +123,40 @@ def slides(traj):
 
 
 @pytest.fixture(scope="module")
-def pycgm():
+def pycgm_runs():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         m = read_markers(C3D / "pycgm_Movement_trial.c3d")
-    return (retarget(m, NAO).final,
-            retarget(m, NAO, config={"balance": {"hold_feet": False}}).final)
+        return (retarget(m, NAO), retarget(m, NAO, config={"balance": {"hold_feet": False}}),
+                retarget(m, NAO, config={"balance": {"land_ms": 0.0}}))
+
+
+@pytest.fixture(scope="module")
+def pycgm(pycgm_runs):
+    return pycgm_runs[0].final, pycgm_runs[1].final
+
+
+def touchdowns(traj):
+    """The height [m] and tilt [deg] each sole comes down by in the frame it lands flat
+    on the floor (level with the other within 0.5 mm and 0.5 deg), per landing."""
+    h = relative_sole_places(traj)[:, 3:]
+    flat = (np.abs(h[:, 0]) < 0.0005) & (h[:, 1] < 0.5)
+    land = np.flatnonzero(flat[1:] & ~flat[:-1]) + 1
+    return np.abs(h[land] - h[land - 1])
+
+
+def test_a_landing_foot_is_led_down_to_the_floor(pycgm_runs):
+    # the support detector counts a foot down within 35 mm of the other's height; put
+    # flat from that frame, pycgm's soles came down 60-64 mm and 19-20 deg in one frame
+    # (8 ms); led in over land_ms, at most half that, and the balance is kept
+    led, _, plain = (r.stages["balanced"] for r in pycgm_runs)
+    a, b = touchdowns(led), touchdowns(plain)
+    assert len(a) >= 3 and len(b) >= 3
+    assert b[:, 0].max() > 0.05                        # without the lead: a drop
+    assert a[:, 0].max() <= 0.5 * b[:, 0].max()
+    assert a[:, 1].max() <= 0.5 * b[:, 1].max()
+    m = pycgm_runs[0].fidelity["balance"]["exported_margin_mm"]
+    assert m["min"] >= 10.0 and m["zmp_share_inside"] == 1.0
 
 
 def test_a_hop_from_foot_to_foot_gets_time_to_cross():
