@@ -33,6 +33,7 @@ MAX_SPEED = 0.4    # [m/s] a foot whose every marker moves faster than this over
                    # floor is stepping, not supporting
 SPEED_S = 0.05     # [s] the feet's speeds are differences over this much
 CROSS_S = 0.1      # [s] the least double support between standing on one leg and the other
+TAP_S = 0.1        # [s] a foot down shorter than this, between stances on the other leg, taps
 WINDOW = 5         # decisions in the majority window
 BOTH, LEFT, RIGHT = 0, 1, 2
 NAMES = ("both", "left", "right")
@@ -194,7 +195,23 @@ def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW,
     fast = through_both(majority(decide(heights, threshold, foot_speeds(markers), max_speed),
                                  window))
     frames = int(round(CROSS_S * markers.rate))
-    return widen_crossings(_with_time_to_cross(fast, plain, frames), frames)
+    return drop_taps(widen_crossings(_with_time_to_cross(fast, plain, frames), frames),
+                     int(round(TAP_S * markers.rate)))
+
+
+def drop_taps(labels: np.ndarray, frames: int) -> np.ndarray:
+    """``labels`` with every run of double support shorter than ``frames`` between two
+    stances on the same leg given to that leg: a foot that only taps the floor (the
+    weight stays on the other) is not put down. On cmu_135_02 at 12.43 s the left foot
+    touches for three frames while NAO stands on the right; put flat on the floor there,
+    it pushed NAO over the right sole's outer edge in MuJoCo."""
+    out = labels.copy()
+    both = labels == BOTH
+    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
+    for a, b in zip(edges[::2], edges[1::2]):
+        if b - a < frames and a > 0 and b < len(labels) and labels[a - 1] == labels[b]:
+            out[a:b] = labels[a - 1]
+    return out
 
 
 def widen_crossings(labels: np.ndarray, frames: int) -> np.ndarray:

@@ -184,6 +184,28 @@ def test_a_hop_from_foot_to_foot_gets_time_to_cross():
     assert (w == LEFT).sum() >= 1 and w[0] == RIGHT and w[-1] == RIGHT
 
 
+def test_a_foot_that_only_taps_the_floor_is_not_put_down():
+    # NAO stands on the right foot; the left comes down for 50 ms and lifts again
+    # (cmu_135_02 at 12.43 s): not a step, the weight never leaves the right foot
+    from mocaptk.balance.support import TAP_S, drop_taps
+
+    T = 240
+    left, right = np.zeros((T, 2)), np.zeros((T, 2))
+    left[:, 1] = 0.10
+    left[100:106, 1] = 0.0
+    m = feet(left, right)
+    plain = support_legs(m, max_speed=None)
+    assert (plain[95:111] == BOTH).sum() >= 4          # the heights: a touch
+    got = support_legs(m)
+    assert np.all(got == RIGHT)
+    # a longer touch is a stance on both feet; a run between different legs is kept
+    x = np.array([RIGHT] * 5 + [BOTH] * 3 + [RIGHT] * 5, dtype=np.int8)
+    assert np.array_equal(drop_taps(x, 3), x)
+    assert np.all(drop_taps(x, 4) == RIGHT)
+    y = np.array([RIGHT] * 5 + [BOTH] * 3 + [LEFT] * 5, dtype=np.int8)
+    assert np.array_equal(drop_taps(y, round(TAP_S * RATE)), y)
+
+
 def test_the_feet_do_not_slide_while_both_are_down(pycgm):
     held, free = (slides(t) for t in pycgm)
     assert len(held) >= 3
