@@ -31,6 +31,9 @@ import numpy as np
 from ..errors import MocaptkError
 
 SETTLE = 1.0  # [s] the first pose held before, the last one after the trajectory
+LAG_DEG = 5.0  # [deg] a servo this far behind its set-point is named in the summary
+LAG_WINDOW = 2.0  # [s] before a fall, where the servo furthest behind is looked for
+FLAT_DEG = 2.0    # [deg] (the standing sole still this flat: the fall has not begun)
 SERVOS = ("stiff", "compliant")
 DEFAULTS = {"timestep": 0.002, "friction": 1.0, "fall_tilt_deg": 30.0, "fall_height": 0.35,
             "stiff": {"kp": 2000.0, "damping": 1.084, "armature": 0.045, "frictionloss": 0.03},
@@ -54,6 +57,14 @@ class PhysicsResult:
         min_height_ratio: The torso's lowest height over its starting height (likewise).
         tracking_rms_deg: RMS over joints and time of the servos' error from the
             set-points, up to the fall.
+        lag_deg: The largest error of one servo from its set-point over the
+            ``LAG_WINDOW`` before the robot began to fall (or the whole run): where
+            a servo saturates (a pose held or a speed asked beyond its torque: the
+            torque limit and the joint damping of the servo model cap its speed at
+            about effort / damping), it falls behind.
+        lag_joint: That servo's joint.
+        lag_time: [s] on the trajectory's clock when it lagged most.
+        lag_source_time: [s] the capture's time then (None: not a capture sample).
         simulated_s: Simulated time [s], the holds included.
         seconds: Wall-clock time of the simulation [s].
     """
@@ -67,6 +78,10 @@ class PhysicsResult:
     tracking_rms_deg: float
     simulated_s: float
     seconds: float
+    lag_deg: float = 0.0
+    lag_joint: str | None = None
+    lag_time: float | None = None
+    lag_source_time: float | None = None
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -75,7 +90,7 @@ class PhysicsResult:
         """One line for a user."""
         if not self.fell:
             return (f"stood through {self.simulated_s:.1f} s (the standing foot tilted at "
-                    f"most {self.max_tilt_deg:.1f} deg)")
+                    f"most {self.max_tilt_deg:.1f} deg){self._lag()}")
         at = f"{self.fall_time:.2f} s"
         if self.fall_source_time is not None:
             at += f" (capture time {self.fall_source_time:.2f} s)"
@@ -85,7 +100,17 @@ class PhysicsResult:
             how = f"tipped over the edge of its standing foot ({self.max_tilt_deg:.0f} deg)"
         else:
             how = f"its torso dropped to {100 * self.min_height_ratio:.0f} % of its height"
-        return f"fell at {at}: {how}"
+        return f"fell at {at}: {how}{self._lag()}"
+
+    def _lag(self) -> str:
+        """The servo furthest behind, where one fell LAG_DEG or more behind."""
+        if self.lag_joint is None or self.lag_deg < LAG_DEG:
+            return ""
+        at = f"{self.lag_time:.2f} s"
+        if self.lag_source_time is not None:
+            at += f" (capture time {self.lag_source_time:.2f} s)"
+        return (f"; the servo furthest behind its set-point: {self.lag_joint} by "
+                f"{self.lag_deg:.0f} deg at {at}")
 
 
 def parameters(robot, servo: str = "stiff") -> dict:
@@ -186,6 +211,8 @@ def simulate(traj, robot, *, settle: float = SETTLE, servo: str = "stiff",
     soles = [model.site(f"mocaptk_sole_{s}").id for s in ("left", "right")]
     h0 = float(data.site_xpos[root][2])
     fell_at, cause, tilt_max, h_min, sq, n = None, None, 0.0, 1.0, 0.0, 0
+    worst, worst_j = np.zeros(len(times)), np.zeros(len(times), dtype=np.int64)
+    tilts = np.zeros(len(times))
     start = time.perf_counter()
     for k in range(len(times)):
         data.ctrl[:] = ctrl[k]
@@ -196,21 +223,38 @@ def simulate(traj, robot, *, settle: float = SETTLE, servo: str = "stiff",
         tilt = float(np.degrees(np.arccos(min(1.0, max(-1.0, z)))))
         h = float(data.site_xpos[root][2]) / h0
         tilt_max, h_min = max(tilt_max, tilt), min(h_min, h)
+        tilts[k] = tilt
         err = data.qpos[qadr] - ctrl[k]
         sq, n = sq + float(err @ err), n + len(err)
+        worst_j[k] = j = int(np.argmax(np.abs(err)))
+        worst[k] = abs(err[j])
         if tilt > p["fall_tilt_deg"] or h < p["fall_height"]:
             fell_at, cause = float(times[k]), "tipped" if tilt > p["fall_tilt_deg"] else "dropped"
             break
     seconds = time.perf_counter() - start
-    source = None
-    if fell_at is not None and traj.source_time is not None and t0 <= fell_at <= t1:
-        s = float(np.interp(fell_at, traj.time, traj.source_time))
-        source = s if np.isfinite(s) else None
+    def capture_time(t):
+        if traj.source_time is None or not t0 <= t <= t1:
+            return None
+        s = float(np.interp(t, traj.time, traj.source_time))
+        return s if np.isfinite(s) else None
+
+    source = capture_time(fell_at) if fell_at is not None else None
+    # the servo furthest behind: over the LAG_WINDOW before the robot began to tip (its
+    # standing sole last flat within FLAT_DEG before the fall; the servos lag behind a
+    # falling body as it goes), else over the whole run
+    last, first = k + 1, 0
+    if fell_at is not None:
+        flat = np.flatnonzero(tilts[:last] < FLAT_DEG)
+        last = int(flat[-1]) + 1 if flat.size else last
+        first = max(0, last - int(round(LAG_WINDOW / dt)))
+    lag_k = first + int(np.argmax(worst[first:last]))
     return PhysicsResult(
         fell=fell_at is not None, cause=cause, fall_time=None if fell_at is None else fell_at - t0,
         fall_source_time=source, max_tilt_deg=tilt_max, min_height_ratio=h_min,
         tracking_rms_deg=float(np.degrees(np.sqrt(sq / max(n, 1)))),
-        simulated_s=float(len(times) * dt), seconds=seconds)
+        simulated_s=float(len(times) * dt), seconds=seconds,
+        lag_deg=float(np.degrees(worst[lag_k])), lag_joint=names[int(worst_j[lag_k])],
+        lag_time=float(times[lag_k]) - t0, lag_source_time=capture_time(float(times[lag_k])))
 
 
 def _first_support(traj) -> str:

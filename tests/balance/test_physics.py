@@ -61,6 +61,23 @@ def test_the_home_pose_stands():
     assert not res.fell and res.max_tilt_deg < 1.0
 
 
+def test_a_servo_asked_too_fast_falls_behind_and_is_named():
+    # the left shoulder pitch from 0 to 90 deg in 0.1 s (900 deg/s): its servo's torque
+    # (1.33 N m) against the joint damping (1.084 N m s) caps it near 70 deg/s, so at the
+    # end of the move it is more than 60 deg behind; holding home, no servo lags 1 deg
+    home = home_pose(NAO, LIM, JOINTS)
+    still = physics.simulate(held(home, 2.0), NAO)
+    assert still.lag_deg < 1.0 and "furthest behind" not in still.summary()
+    traj = held(home, 2.0)
+    j = JOINTS.index("LShoulderPitch")
+    q = traj.positions.copy()
+    q[:, j] = np.interp(traj.time, [0.5, 0.6], [0.0, np.pi / 2])
+    res = physics.simulate(traj.replace(positions=q), NAO)
+    assert res.lag_joint == "LShoulderPitch" and res.lag_deg > 60.0
+    assert 0.5 <= res.lag_time <= 0.8
+    assert "LShoulderPitch" in res.summary()
+
+
 def test_the_check_fails_a_one_leg_stance_that_is_not_balanced():
     raw, bal = one_leg(False), one_leg(True)
     assert margin_left(raw) < -0.01 and margin_left(bal) > 0.02  # known answers, statically
