@@ -7,7 +7,12 @@ damping, armature and friction loss of one of two servo models in ``[physics]`` 
 robot's ``retarget.toml``: ``stiff`` (a servo that holds its set-point within 0.1 deg up
 to the joint's torque limit, as Webots' NAO does) or ``compliant`` (the soft servos HULKs
 identified on NAO V6). The torque limits are the URDF's ``effort`` (MuJoCo reads them as
-the joints' actuator force range). The robot starts in the
+the joints' actuator force range). ``damping = "motor"`` gives each joint its motor's
+line instead: the effort at rest and none at the no-load speed (the ``no_load`` velocity
+profile), a damping of effort / no-load speed (0.16 N m s for NAO's shoulder pitch, 0.47
+for its knee). With both models' 1.084 N m s a shoulder's 1.33 N m drive it at about
+70 deg/s at most, a fifth of its nominal speed: the variant tells a fall from a speed
+the servo model cannot drive from one the robot's own motors could. The robot starts in the
 trajectory's first pose with its supporting sole flat on the floor, holds that pose for
 ``settle`` seconds, plays the trajectory at its own timing (each servo's set-point
 interpolated between the samples), and holds the last pose for ``settle`` seconds.
@@ -167,10 +172,18 @@ def build_model(robot, params: dict | None = None):
                       contype=2, conaffinity=1)
         body.add_site(name=f"mocaptk_sole_{side}")
     names = []
+    motor = p["damping"] == "motor"
+    if motor:  # each joint's motor line: its effort at rest, none at its no-load speed
+        lim = robot.limits(velocity="no_load")
+        no_load = dict(zip(lim.joint_names, lim.velocity))
     for j in spec.joints:
         if j.type != mujoco.mjtJoint.mjJNT_HINGE:
             continue
-        _set(j, "damping", float(p["damping"]))
+        if motor:
+            damping = float(j.actfrcrange[1]) / no_load[j.name]
+        else:
+            damping = float(p["damping"])
+        _set(j, "damping", damping)
         _set(j, "armature", float(p["armature"]))
         _set(j, "frictionloss", float(p["frictionloss"]))
         a = spec.add_actuator(name=j.name, target=j.name, trntype=mujoco.mjtTrn.mjTRN_JOINT)

@@ -78,6 +78,31 @@ def test_a_servo_asked_too_fast_falls_behind_and_is_named():
     assert "LShoulderPitch" in res.summary()
 
 
+def test_the_motor_line_damping_from_the_urdf():
+    # damping = "motor": each joint's effort (the URDF's) over its no-load speed (the
+    # manufacturer's, robots/nao/limits.toml), both read here directly; the shoulder
+    # asked for 150 deg/s (over 0.6 s: its armature does not decide) then lags far less
+    import tomllib
+    import xml.etree.ElementTree as ET
+
+    root = ET.parse(NAO.urdf).getroot()
+    effort = {j.get("name"): float(j.find("limit").get("effort")) for j in root.iter("joint")
+              if j.find("limit") is not None}
+    no_load = tomllib.loads((NAO.urdf.parent / "limits.toml").read_text())["velocity"]["no_load"]
+    p = physics.parameters(NAO) | {"damping": "motor"}
+    model, names = physics.build_model(NAO, p)
+    for n in ("RShoulderPitch", "LKneePitch", "RHipRoll"):
+        want = effort[n] / no_load[n]
+        assert model.dof_damping[model.joint(n).dofadr[0]] == pytest.approx(want, rel=1e-6)
+    traj = held(home_pose(NAO, LIM, JOINTS), 2.0)
+    q = traj.positions.copy()
+    q[:, JOINTS.index("LShoulderPitch")] = np.interp(traj.time, [0.5, 1.1], [0.0, np.pi / 2])
+    fast = traj.replace(positions=q)
+    plain, motor = physics.simulate(fast, NAO), physics.simulate(fast, NAO,
+                                                                 params={"damping": "motor"})
+    assert plain.lag_deg > 30.0 and motor.lag_deg < 0.5 * plain.lag_deg
+
+
 def test_the_check_fails_a_one_leg_stance_that_is_not_balanced():
     raw, bal = one_leg(False), one_leg(True)
     assert margin_left(raw) < -0.01 and margin_left(bal) > 0.02  # known answers, statically
