@@ -173,6 +173,11 @@ def build_model(robot, params: dict | None = None):
         body.add_site(name=f"mocaptk_sole_{side}")
     names = []
     motor = p["damping"] == "motor"
+    if isinstance(p["damping"], str) and not motor:
+        from ..errors import ConfigError
+
+        raise ConfigError(f"[physics] damping is a number [N m s] or \"motor\", not "
+                          f"{p['damping']!r}")
     if motor:  # each joint's motor line: its effort at rest, none at its no-load speed
         lim = robot.limits(velocity="no_load")
         no_load = dict(zip(lim.joint_names, lim.velocity))

@@ -101,6 +101,10 @@ def test_the_motor_line_damping_from_the_urdf():
     plain, motor = physics.simulate(fast, NAO), physics.simulate(fast, NAO,
                                                                  params={"damping": "motor"})
     assert plain.lag_deg > 30.0 and motor.lag_deg < 0.5 * plain.lag_deg
+    from mocaptk.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="motor"):
+        physics.build_model(NAO, p | {"damping": "motors"})
 
 
 def test_the_check_fails_a_one_leg_stance_that_is_not_balanced():
