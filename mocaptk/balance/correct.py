@@ -248,13 +248,14 @@ def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
     return out
 
 
-def _land(body: Body, robot, res, inp, after, supports, effective, frames: int, target,
-          solve) -> None:
+def _land(body: Body, robot, res, inp, after, supports, frames: int, target, solve, lower,
+          upper) -> None:
     """Lead each landing leg into the pose it lands in, and each lifting leg out of the
     one it stood in, in ``res`` (T, n) in place: over the ``frames`` frames on one leg
     before a run of double support (after one), that leg's correction eased
     (smoothstep) into (out of) the one of the run's first (last) frame, each frame then
-    balanced again from there (``solve``); a frame that then keeps less margin than
+    balanced again from there (``solve``, the start inside [``lower``, ``upper``]); a
+    frame that then keeps less margin than
     before (``after``) is left as it was. A sole is put flat on the floor from the first
     frame the support detector counts it down, which is within 35 mm of the other foot's
     height, heel or toe: on cmu_135_02, whose lunges land on the toes, NAO's copy of
@@ -267,13 +268,11 @@ def _land(body: Body, robot, res, inp, after, supports, effective, frames: int, 
     T = len(res)
     runs = [(a, -1) for a in np.flatnonzero(both[1:] & ~both[:-1]) + 1]     # landings
     runs += [(b, 1) for b in np.flatnonzero(both[:-1] & ~both[1:])]         # lifts
+    legs = {side: np.array([body.names.index(j) for j in robot.retarget["legs"][side]["joints"]
+                            if j in body.names], dtype=int) for side in SIDES}
     for edge, way in runs:
-        stand = int(effective[edge + way])
-        if stand == sp.BOTH:
-            continue
-        side = "right" if stand == sp.LEFT else "left"
-        leg = np.array([body.names.index(j) for j in robot.retarget["legs"][side]["joints"]
-                        if j in body.names])
+        # the leg that lands (lifts): not the one the frame next to the run stands on
+        leg = legs["right" if supports[edge + way] == sp.LEFT else "left"]
         down = res[edge, leg] - inp[edge, leg]
         span = []
         t = edge + way
@@ -286,7 +285,7 @@ def _land(body: Body, robot, res, inp, after, supports, effective, frames: int, 
             kept = res[t].copy(), after[t]
             start = res[t].copy()
             start[leg] += w * (down - (res[t, leg] - inp[t, leg]))
-            solve(t, start)
+            solve(t, np.clip(start, lower, upper))
             if after[t] < min(kept[1], target) - 1e-4:
                 res[t], after[t] = kept
 
@@ -301,13 +300,18 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     largest change per joint, margins before and after). The joints stay
     ``guard_margin`` [rad] inside their ranges, as the guard keeps them. ``hold_feet``:
     in double support neither sole slides (the module's docstring); ``home`` (the
-    trajectory's joints, or None): the double support at either end stands as it does."""
-    from ..errors import DataError
+    trajectory's joints, or None): the double support at either end stands as it does;
+    ``land_s`` [s] (default :data:`LAND_S`, 0 off): a landing (lifting) leg is led into
+    (out of) the pose it stands in over this much (:func:`_land`)."""
+    from ..errors import ConfigError, DataError
 
     if len(supports) != traj.n_frames:
         raise DataError(f"{len(supports)} support labels for {traj.n_frames} frames")
     body, weights, free, lower, upper = setup(robot, traj.joint_names, limits, guard_margin)
-    land_s = LAND_S if land_s is None else land_s
+    land_s = LAND_S if land_s is None else float(land_s)
+    if not 0.0 <= land_s < np.inf:
+        raise ConfigError(f"[balance] land_ms must be 0 (off) or a positive duration, not "
+                          f"{1e3 * land_s!r} ms")
     col = {n: i for i, n in enumerate(traj.joint_names)}
     out = traj.positions.copy()
     before, after = np.empty(traj.n_frames), np.empty(traj.n_frames)
@@ -403,8 +407,8 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             else:
                 solve(t, np.clip(inp[t] + smooth[t], lower, upper))
     if land_s > 0:
-        _land(body, robot, res, inp, after, supports, effective,
-              int(round(land_s * traj.rate)), target, solve)
+        _land(body, robot, res, inp, after, supports, int(round(land_s * traj.rate)),
+              target, solve, lower, upper)
     changed = np.any(res != inp, axis=1)
     for i, j in enumerate(body.names):
         if j in col:

@@ -63,7 +63,9 @@ class PhysicsResult:
         tracking_rms_deg: RMS over joints and time of the servos' error from the
             set-points, up to the fall.
         lag_deg: The largest error of one servo from its set-point over the
-            ``LAG_WINDOW`` before the robot began to fall (or the whole run): where
+            ``LAG_WINDOW`` before the robot began to tip (its standing sole last within
+            ``FLAT_DEG`` of flat, or the fall itself if it never was in the
+            ``LAG_WINDOW`` before; else the whole run): where
             a servo saturates (a pose held or a speed asked beyond its torque: the
             torque limit and the joint damping of the servo model cap its speed at
             about effort / damping), it falls behind.
@@ -114,6 +116,8 @@ class PhysicsResult:
         at = f"{self.lag_time:.2f} s"
         if self.lag_source_time is not None:
             at += f" (capture time {self.lag_source_time:.2f} s)"
+        elif self.lag_time is not None and self.lag_time < 0:
+            at += " (holding the first pose)"
         return (f"; the servo furthest behind its set-point: {self.lag_joint} by "
                 f"{self.lag_deg:.0f} deg at {at}")
 
@@ -179,13 +183,23 @@ def build_model(robot, params: dict | None = None):
         raise ConfigError(f"[physics] damping is a number [N m s] or \"motor\", not "
                           f"{p['damping']!r}")
     if motor:  # each joint's motor line: its effort at rest, none at its no-load speed
-        lim = robot.limits(velocity="no_load")
+        from ..errors import ConfigError
+
+        try:
+            lim = robot.limits(velocity="no_load")
+        except MocaptkError as exc:
+            raise ConfigError(f"[physics] damping = \"motor\" needs robot {robot.name!r}'s "
+                              f"no_load velocity profile: {exc}") from exc
         no_load = dict(zip(lim.joint_names, lim.velocity))
     for j in spec.joints:
         if j.type != mujoco.mjtJoint.mjJNT_HINGE:
             continue
         if motor:
-            damping = float(j.actfrcrange[1]) / no_load[j.name]
+            effort, speed = float(j.actfrcrange[1]), no_load.get(j.name, np.nan)
+            if not (effort > 0 and np.isfinite(speed) and speed > 0):
+                raise ConfigError(f"[physics] damping = \"motor\": joint {j.name!r} of "
+                                  f"robot {robot.name!r} has no effort or no no-load speed")
+            damping = effort / speed
         else:
             damping = float(p["damping"])
         _set(j, "damping", damping)
@@ -258,14 +272,16 @@ def simulate(traj, robot, *, settle: float = SETTLE, servo: str = "stiff",
 
     source = capture_time(fell_at) if fell_at is not None else None
     # the servo furthest behind: over the LAG_WINDOW before the robot began to tip (its
-    # standing sole last flat within FLAT_DEG before the fall; the servos lag behind a
-    # falling body as it goes), else over the whole run
-    last, first = k + 1, 0
+    # standing sole last flat within FLAT_DEG, no earlier than LAG_WINDOW before the fall:
+    # the servos lag behind a falling body as it goes), else over the whole run
+    last, first = len(times), 0
     if fell_at is not None:
-        flat = np.flatnonzero(tilts[:last] < FLAT_DEG)
-        last = int(flat[-1]) + 1 if flat.size else last
-        first = max(0, last - int(round(LAG_WINDOW / dt)))
-    lag_k = first + int(np.argmax(worst[first:last]))
+        window = int(round(LAG_WINDOW / dt))
+        last = k + 1
+        flat = np.flatnonzero(tilts[max(0, last - window):last] < FLAT_DEG)
+        last = max(0, last - window) + int(flat[-1]) + 1 if flat.size else last
+        first = max(0, last - window)
+    lag_k = first + int(np.argmax(worst[first:last])) if last > first else 0
     return PhysicsResult(
         fell=fell_at is not None, cause=cause, fall_time=None if fell_at is None else fell_at - t0,
         fall_source_time=source, max_tilt_deg=tilt_max, min_height_ratio=h_min,

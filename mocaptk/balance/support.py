@@ -195,8 +195,9 @@ def support_legs(markers, *, threshold: float = THRESHOLD, window: int = WINDOW,
     fast = through_both(majority(decide(heights, threshold, foot_speeds(markers), max_speed),
                                  window))
     frames = int(round(CROSS_S * markers.rate))
-    return drop_taps(widen_crossings(_with_time_to_cross(fast, plain, frames), frames),
-                     int(round(TAP_S * markers.rate)))
+    # taps first: a crossing is then widened knowing every double support that stays
+    taps = drop_taps(_with_time_to_cross(fast, plain, frames), int(round(TAP_S * markers.rate)))
+    return widen_crossings(taps, frames)
 
 
 def drop_taps(labels: np.ndarray, frames: int) -> np.ndarray:

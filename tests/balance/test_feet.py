@@ -127,8 +127,8 @@ def pycgm_runs():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         m = read_markers(C3D / "pycgm_Movement_trial.c3d")
-        return (retarget(m, NAO), retarget(m, NAO, config={"balance": {"hold_feet": False}}),
-                retarget(m, NAO, config={"balance": {"land_ms": 0.0}}))
+    return (retarget(m, NAO), retarget(m, NAO, config={"balance": {"hold_feet": False}}),
+            retarget(m, NAO, config={"balance": {"land_ms": 0.0}}))
 
 
 @pytest.fixture(scope="module")
@@ -148,7 +148,8 @@ def touchdowns(traj):
 def test_a_landing_foot_is_led_down_to_the_floor(pycgm_runs):
     # the support detector counts a foot down within 35 mm of the other's height; put
     # flat from that frame, pycgm's soles came down 60-64 mm and 19-20 deg in one frame
-    # (8 ms); led in over land_ms, at most half that, and the balance is kept
+    # (8 ms); led in over land_ms, at most half that (19 mm and 8 deg when measured),
+    # and the balance is kept
     led, _, plain = (r.stages["balanced"] for r in pycgm_runs)
     a, b = touchdowns(led), touchdowns(plain)
     assert len(a) >= 3 and len(b) >= 3
@@ -157,6 +158,11 @@ def test_a_landing_foot_is_led_down_to_the_floor(pycgm_runs):
     assert a[:, 1].max() <= 0.5 * b[:, 1].max()
     m = pycgm_runs[0].fidelity["balance"]["exported_margin_mm"]
     assert m["min"] >= 10.0 and m["zmp_share_inside"] == 1.0
+    from mocaptk.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="land_ms"):
+        retarget(read_markers(C3D / "pycgm_Movement_trial.c3d"), NAO,
+                 config={"balance": {"land_ms": -5.0}})
 
 
 def test_a_hop_from_foot_to_foot_gets_time_to_cross():

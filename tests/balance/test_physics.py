@@ -113,6 +113,7 @@ def test_the_check_fails_a_one_leg_stance_that_is_not_balanced():
     fell = physics.simulate(held(raw, support="left"), NAO)
     stood = physics.simulate(held(bal, support="left"), NAO)
     assert fell.fell and fell.cause == "tipped" and fell.fall_time < 1.0
+    assert fell.lag_time <= fell.fall_time  # the servo that lagged: before it tipped
     assert not stood.fell and stood.max_tilt_deg < 3.0
 
 
