@@ -15,15 +15,11 @@ from scipy import signal
 
 from .butter import lowpass_sos
 from .errors import MocaptkError
+from .gaps import runs
 from .markers import Markers
 
 CUTOFF_HZ = 6.0
 ORDER = 2  # forward-backward: 4th order in effect, as the biomechanics default
-
-
-def _runs(ok: np.ndarray):
-    edges = np.flatnonzero(np.diff(np.r_[0, ok.astype(np.int8), 0]))
-    return zip(edges[::2], edges[1::2])
 
 
 def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
@@ -47,7 +43,7 @@ def lowpass(markers: Markers, *, cutoff: float = CUTOFF_HZ, order: int = ORDER,
             out[:, cols] = signal.sosfiltfilt(sos, x, axis=0, padlen=pad)
     else:
         for k, m in enumerate(cols):
-            for a, b in _runs(ok[:, k]):
+            for a, b in runs(ok[:, k]):
                 if b - a > pad:
                     out[a:b, m] = signal.sosfiltfilt(sos, x[a:b, k], axis=0, padlen=pad)
     return markers.with_stage("denoise", {

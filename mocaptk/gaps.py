@@ -1,8 +1,16 @@
-"""Runs of missing samples ("gaps"), found with array operations over all markers."""
+"""Runs of missing samples ("gaps"), found with array operations over all markers, and
+runs of True in one mask."""
 
 from __future__ import annotations
 
 import numpy as np
+
+
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """(start, stop) of every run of True in a 1-D boolean ``mask``, in order (``stop``
+    past the run's last index)."""
+    edges = np.flatnonzero(np.diff(np.r_[0, np.asarray(mask).astype(np.int8), 0]))
+    return [(int(a), int(b)) for a, b in zip(edges[::2], edges[1::2])]
 
 
 def gap_runs(missing: np.ndarray) -> list[tuple[int, int, int]]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..gaps import runs
 from ..trajectory import JointTrajectory
 
 
@@ -15,9 +16,8 @@ def require_finite(traj: JointTrajectory, stage: str) -> None:
 def split_finite(traj: JointTrajectory, *, min_frames: int = 2) -> list[JointTrajectory]:
     """The runs of frames where every joint angle is finite, as separate trajectories."""
     ok = np.isfinite(traj.positions).all(1)
-    edges = np.flatnonzero(np.diff(np.r_[0, ok.astype(np.int8), 0]))
     out = []
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in runs(ok):
         if b - a >= min_frames:
             out.append(traj.slice(slice(a, b)))
     return out

@@ -30,9 +30,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..gaps import runs
 from ..trajectory import JointTrajectory
 from . import support as sp
 from .com import SIDES, Body, anchor_of, planar
+from .torque import leg_joints
 
 MARGIN = 0.010     # [m] the centre of mass this far inside the support polygon
 AIM = 0.003        # [m] aimed further inside than the margin (the steps are linear)
@@ -235,8 +237,7 @@ def _holds(body: Body, res: np.ndarray, supports: np.ndarray, release: int,
         own[t] = placement(body)
     out = np.full((T, 3), np.nan)
     both = supports == sp.BOTH
-    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in runs(both):
         place = own[a]  # where the foot came down
         if stance is not None and (a == 0 or b == T):  # from home, or back to it
             place = stance
@@ -255,22 +256,21 @@ def _land(body: Body, robot, res, inp, after, supports, frames: int, target, sol
     before a run of double support (after one), that leg's correction eased
     (smoothstep) into (out of) the one of the run's first (last) frame, each frame then
     balanced again from there (``solve``, the start inside [``lower``, ``upper``]); a
-    frame that then keeps less margin than
-    before (``after``) is left as it was. A sole is put flat on the floor from the first
-    frame the support detector counts it down, which is within 35 mm of the other foot's
-    height, heel or toe: on cmu_135_02, whose lunges land on the toes, NAO's copy of
-    the foot was 90-120 mm over the floor and tilted 60 deg one frame before, its hip
-    pitch moved 50-57 deg in that frame, and the spline the timing plays through the
-    frames rang up to 17 mm into the floor there."""
+    frame that then keeps less margin than before (``after``) is left as it was. A sole
+    is put flat on the floor from the first frame the support detector counts it down,
+    which is within 35 mm of the other foot's height, heel or toe: on cmu_135_02, whose
+    lunges land on the toes, NAO's copy of the foot was 90-120 mm over the floor and
+    tilted 60 deg one frame before, its hip pitch moved 50-57 deg in that frame, and the
+    spline the timing plays through the frames rang up to 17 mm into the floor there."""
     if frames < 1:
         return
     both = supports == sp.BOTH
     T = len(res)
-    runs = [(a, -1) for a in np.flatnonzero(both[1:] & ~both[:-1]) + 1]     # landings
-    runs += [(b, 1) for b in np.flatnonzero(both[:-1] & ~both[1:])]         # lifts
-    legs = {side: np.array([body.names.index(j) for j in robot.retarget["legs"][side]["joints"]
-                            if j in body.names], dtype=int) for side in SIDES}
-    for edge, way in runs:
+    double = runs(both)
+    edges = [(a, -1) for a, _ in double if a > 0]          # landings: the run's first frame
+    edges += [(b - 1, 1) for _, b in double if b < T]      # lifts: its last
+    legs = {side: leg_joints(robot, body, (side,)) for side in SIDES}
+    for edge, way in edges:
         # the leg that lands (lifts): not the one the frame next to the run stands on
         leg = legs["right" if supports[edge + way] == sp.LEFT else "left"]
         down = res[edge, leg] - inp[edge, leg]
@@ -363,8 +363,7 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     # double support: the correction moves linearly between those of the single-support
     # frames around (the weight shifts across the phase, not in one frame), then each
     # frame is corrected from there as far as the hull of both soles requires
-    edges = np.flatnonzero(np.diff(np.r_[0, (effective == sp.BOTH).astype(np.int8), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in runs(effective == sp.BOTH):
         da = res[a - 1] - inp[a - 1] if a > 0 else None
         db = res[b] - inp[b] if b < traj.n_frames else None
         da = db if da is None else da
@@ -392,9 +391,9 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
     if w > 1 or hold_feet:
         from scipy.ndimage import uniform_filter1d
 
-        runs = np.flatnonzero(np.diff(np.r_[-1, effective, -1]) != 0)
+        cuts = np.flatnonzero(np.diff(np.r_[-1, effective, -1]) != 0)
         smooth = res - inp
-        for a, b in zip(runs[:-1], runs[1:]):
+        for a, b in zip(cuts[:-1], cuts[1:]):
             if b - a >= 3:
                 smooth[a:b] = uniform_filter1d(smooth[a:b], size=min(w, b - a), axis=0,
                                                mode="nearest")

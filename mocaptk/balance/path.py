@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import support as sp
+from .com import SIDES
 from .correct import BETWEEN, MARGIN, STEP_DEG, blend_places, correct_pose, placement, setup
 from .zmp import zmp_margins
 
@@ -78,8 +79,6 @@ def lowest_corner(body, placed: tuple, labels: np.ndarray) -> np.ndarray:
     """(T,) [m] the height of the other sole's lowest corner over the floor of the
     standing one (the right's where ``labels`` is RIGHT, else the left's), at each pose
     of ``placed`` (:meth:`.com.Body.placements`)."""
-    from .com import SIDES
-
     _, pos, rot = placed
     right = labels == sp.RIGHT
     out = np.empty(len(labels))

@@ -33,7 +33,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from ..errors import MocaptkError
+from ..errors import ConfigError, MocaptkError
 
 SETTLE = 1.0  # [s] the first pose held before, the last one after the trajectory
 LAG_DEG = 5.0  # [deg] a servo this far behind its set-point is named in the summary
@@ -125,8 +125,6 @@ class PhysicsResult:
 def parameters(robot, servo: str = "stiff") -> dict:
     """The simulation's parameters, flat: :data:`DEFAULTS` updated by the robot's
     ``[physics]``, with the ``servo`` model's gain, damping, armature and friction loss."""
-    from ..errors import ConfigError
-
     if servo not in SERVOS:
         raise ConfigError(f"the servo model is one of {', '.join(SERVOS)}, not {servo!r}")
     table = dict(robot.retarget.get("physics") or {})
@@ -178,13 +176,9 @@ def build_model(robot, params: dict | None = None):
     names = []
     motor = p["damping"] == "motor"
     if isinstance(p["damping"], str) and not motor:
-        from ..errors import ConfigError
-
         raise ConfigError(f"[physics] damping is a number [N m s] or \"motor\", not "
                           f"{p['damping']!r}")
     if motor:  # each joint's motor line: its effort at rest, none at its no-load speed
-        from ..errors import ConfigError
-
         try:
             lim = robot.limits(velocity="no_load")
         except MocaptkError as exc:
@@ -264,6 +258,7 @@ def simulate(traj, robot, *, settle: float = SETTLE, servo: str = "stiff",
             fell_at, cause = float(times[k]), "tipped" if tilt > p["fall_tilt_deg"] else "dropped"
             break
     seconds = time.perf_counter() - start
+
     def capture_time(t):
         if traj.source_time is None or not t0 <= t <= t1:
             return None

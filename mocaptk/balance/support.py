@@ -27,6 +27,7 @@ from collections import deque
 import numpy as np
 
 from ..errors import DataError
+from ..gaps import runs
 
 THRESHOLD = 0.035  # [m] lambda
 MAX_SPEED = 0.4    # [m/s] a foot whose every marker moves faster than this over the
@@ -207,9 +208,7 @@ def drop_taps(labels: np.ndarray, frames: int) -> np.ndarray:
     touches for three frames while NAO stands on the right; put flat on the floor there,
     it pushed NAO over the right sole's outer edge in MuJoCo."""
     out = labels.copy()
-    both = labels == BOTH
-    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in runs(labels == BOTH):
         if b - a < frames and a > 0 and b < len(labels) and labels[a - 1] == labels[b]:
             out[a:b] = labels[a - 1]
     return out
@@ -222,8 +221,7 @@ def widen_crossings(labels: np.ndarray, frames: int) -> np.ndarray:
     across, however fast the person hopped from one foot onto the other."""
     out = labels.copy()
     both = labels == BOTH
-    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    for a, b in runs(both):
         if b - a >= frames or a == 0 or b == len(labels) or labels[a - 1] == labels[b]:
             continue
         more = frames - (b - a)
@@ -243,13 +241,11 @@ def _with_time_to_cross(labels: np.ndarray, plain: np.ndarray, frames: int) -> n
     double support of ``plain`` that it lies in or touches."""
     out = labels.copy()
     both = labels == BOTH
-    edges = np.flatnonzero(np.diff(np.r_[0, both.astype(np.int8), 0]))
-    p_both = plain == BOTH
-    p_edges = np.flatnonzero(np.diff(np.r_[0, p_both.astype(np.int8), 0]))
-    for a, b in zip(edges[::2], edges[1::2]):
+    p_runs = runs(plain == BOTH)
+    for a, b in runs(both):
         if b - a >= frames or a == 0 or b == len(labels) or labels[a - 1] == labels[b]:
             continue
-        for pa, pb in zip(p_edges[::2], p_edges[1::2]):  # the one it lies in or next to
+        for pa, pb in p_runs:  # the one it lies in or next to
             if pa <= b + 1 and pb >= a - 1:
                 out[min(pa, a):max(pb, b)] = BOTH
     return out

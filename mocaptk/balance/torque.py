@@ -29,10 +29,10 @@ from .com import SIDES, Body
 EVERY_S = 0.02    # [s] of capture between the poses checked
 
 
-def leg_joints(robot, body: Body) -> np.ndarray:
-    """Indices, in :attr:`Body.names`, of the joints of both legs."""
-    legs = {j for s in SIDES for j in robot.retarget["legs"][s]["joints"]}
-    return np.array([i for i, n in enumerate(body.names) if n in legs])
+def leg_joints(robot, body: Body, sides=SIDES) -> np.ndarray:
+    """Indices, in :attr:`Body.names`, of the joints of the legs of ``sides`` (both)."""
+    legs = {j for s in sides for j in robot.retarget["legs"][s]["joints"]}
+    return np.array([i for i, n in enumerate(body.names) if n in legs], dtype=int)
 
 
 def _standing(body: Body, q: np.ndarray, support: int) -> tuple[np.ndarray, list]:

@@ -11,7 +11,7 @@ import pytest
 from conftest import C3D
 
 from mocaptk.errors import FormatError, MocaptkWarning
-from mocaptk.gaps import gap_runs, longest_gaps
+from mocaptk.gaps import gap_runs, longest_gaps, runs
 from mocaptk.io import read_markers
 from mocaptk.io.c3d_read import read_c3d
 
@@ -120,8 +120,15 @@ def test_tennis_pair_differs_only_in_rsho_gaps():
     np.testing.assert_array_equal(full.positions[:, others], gaps.positions[:, others])
     seen = ~gaps.missing[:, j]
     np.testing.assert_array_equal(full.positions[seen, j], gaps.positions[seen, j])
-    runs = [(s, n) for m, s, n in gap_runs(gaps.missing) if m == j]
-    assert len(runs) == 10 and min(n for _, n in runs) == 4 and max(n for _, n in runs) == 42
+    found = [(s, n) for m, s, n in gap_runs(gaps.missing) if m == j]
+    assert len(found) == 10 and min(n for _, n in found) == 4 and max(n for _, n in found) == 42
+    # one marker's runs of missing frames, as (start, stop): the same gaps
+    assert runs(gaps.missing[:, j]) == [(s, s + n) for s, n in found]
+
+
+def test_runs_of_a_mask():
+    assert runs(np.array([1, 1, 0, 0, 1, 0, 1, 1, 1], bool)) == [(0, 2), (4, 5), (6, 9)]
+    assert runs(np.zeros(4, bool)) == [] and runs(np.ones(3, bool)) == [(0, 3)]
 
 
 def test_events_model_outputs_and_subject():
