@@ -29,9 +29,15 @@ def test_mocap_sample_against_forward_model(make_samples):
 
 def test_generator_is_deterministic(make_samples, tmp_path):
     make_samples.main(tmp_path)
-    for name in ("wave_figure8.c3d", "arm_head_exercise.mediapipe.json",
-                 "wave_figure8.truth.parquet", "arm_head_exercise.truth.parquet"):
+    for name in ("wave_figure8.c3d", "arm_head_exercise.mediapipe.json"):
         assert (tmp_path / name).read_bytes() == (make_samples.HERE / name).read_bytes(), name
+    # Parquet: the same table, columns and types (its bytes also hold the writing pyarrow's
+    # and pandas' versions: the stored files were written by pyarrow 26.0.1)
+    import pyarrow.parquet as pq
+
+    for name in ("wave_figure8.truth.parquet", "arm_head_exercise.truth.parquet"):
+        got, want = pq.read_table(tmp_path / name), pq.read_table(make_samples.HERE / name)
+        assert got.equals(want), name
     data = [p for p in make_samples.HERE.iterdir()
             if p.is_file() and p.suffix in (".c3d", ".json", ".parquet")]
     assert sum(p.stat().st_size for p in data) < 2_000_000  # the data; not the README picture
