@@ -24,11 +24,12 @@ ELBOW_YAW_DEG = 20.0
 
 def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causal=False,
                prev=None):
-    """(q (T, 4), singular (T,)) of a pitch-roll-yaw-roll arm from body-frame unit
-    directions of the upper arm ``u`` and forearm ``f`` (the steps of
+    """(q (T, 4), singular (T,), out of reach (T,)) of a pitch-roll-yaw-roll arm from
+    body-frame unit directions of the upper arm ``u`` and forearm ``f`` (the steps of
     :mod:`.kernels.arm4`). Off-line an undefined angle is interpolated from the
     neighbouring frames; ``causal``: held from the last good frame (``prev``: the frame
-    before), frame by frame as in real time."""
+    before), frame by frame as in real time. Where no exact solution lies inside the
+    ranges (out of reach), the nearest pose inside them (:func:`.kernels.arm4.reach`)."""
     w, L, lim = arm4.consts(axes, p_u, p_f, lo, hi)
     U, F = (np.ascontiguousarray(v, dtype=np.float64) for v in (u, f))
     s_sh = float(np.sin(np.radians(singular_deg)))
@@ -48,6 +49,7 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
     if el_sing.any():
         q[:, 2] = fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2])
         arm4.given_first_all(w, L, lim, FB, q, el_sing, True)
+    fitted = arm4.reach_all(w, L, lim, U, F, q, el_sing)
     bad = ~(np.isfinite(U).all(1) & np.isfinite(F).all(1))
     q[bad] = np.nan
-    return q, (sh_sing | el_sing) & ~bad
+    return q, (sh_sing | el_sing) & ~bad, fitted & ~bad

@@ -220,7 +220,9 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
 
     Returns:
         Joints in NAO's order (``HeadYaw`` ... ``RElbowRoll``, ``*HipYawPitch`` and
-        ``*WristYaw`` at 0), flags ``singular`` and ``out_of_range``.
+        ``*WristYaw`` at 0), flags ``singular``, ``out_of_range`` and ``out_of_reach``
+        (per arm too, ``left_out_of_reach``: the person's arm beyond NAO's ranges, its
+        angles the nearest pose inside them).
     """
     from ..robot import load_robot
 
@@ -233,14 +235,16 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
     lim = rob.limits()
     q = {}
     singular = np.zeros(T, dtype=bool)
+    flags = {}
     for side, k in (("left", "l"), ("right", "r")):
         joints, axes, p_u, p_f = arm4_geometry(rob, side)
         sel = lim.select(joints)
         u = unit(to_frame(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
         f = unit(to_frame(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
-        qa, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
-                              singular_deg=singular_deg, causal=causal)
+        qa, sing, reach = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
+                                     singular_deg=singular_deg, causal=causal)
         singular |= sing
+        flags[f"{side}_out_of_reach"] = reach
         q.update(zip(joints, qa.T))
         leg_joints = rob.retarget["legs"][side]["joints"]
         if legs:
@@ -256,7 +260,8 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
         q[j] = q[src]
     names = [j for j in rob.joint_names if j in q]
     Q = np.stack([q[j] for j in names], axis=1)
-    return trajectory(markers, rob, names, Q, lim, singular=singular,
+    flags["out_of_reach"] = flags["left_out_of_reach"] | flags["right_out_of_reach"]
+    return trajectory(markers, rob, names, Q, lim, singular=singular, flags=flags,
                       stage={"method": "vector angles (paper 002)", "input": space,
                              "singular_deg": singular_deg, "causal": causal,
                              "leg_centres": leg_centres_source(markers, legs),

@@ -103,7 +103,9 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     Returns:
         Joints ``LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll`` and the right
         arm's, ``HeadYaw, HeadPitch, HipRoll, HipPitch``; flags ``singular`` and
-        ``out_of_range``.
+        ``out_of_range``, and with ``method="model"`` ``out_of_reach`` (per arm too,
+        ``left_out_of_reach``: the person's arm beyond Pepper's ranges, its angles the
+        nearest pose inside them).
     """
     from ..robot import load_robot
 
@@ -114,14 +116,17 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     seg, head, hip, space = _segments(markers, image_size)
     lim = rob.limits()
     names, cols, singular = [], [], np.zeros(markers.n_frames, dtype=bool)
+    flags = {}
     for side in ("left", "right"):
         u, f = seg[side]
         if method == "model":
             joints, axes, p_u, p_f = arm4_geometry(rob, side)
             sel = lim.select(joints)
-            q, sing = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, unit(u) @ R_bt.T,
-                                 unit(f) @ R_bt.T, singular_deg=singular_deg, causal=causal)
+            q, sing, reach = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper,
+                                        unit(u) @ R_bt.T, unit(f) @ R_bt.T,
+                                        singular_deg=singular_deg, causal=causal)
             singular |= sing
+            flags[f"{side}_out_of_reach"] = reach
         else:
             joints = tuple(rob.retarget["arms"][side]["joints"])
             q = _paper_arm(side, u, f)
@@ -130,7 +135,9 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     names += list(rob.retarget["head"]["joints"]) + list(rob.retarget["hip"]["joints"])
     cols += [head, hip]
     q = np.concatenate(cols, axis=1)
-    return trajectory(markers, rob, names, q, lim, singular=singular,
+    if flags:
+        flags["out_of_reach"] = flags["left_out_of_reach"] | flags["right_out_of_reach"]
+    return trajectory(markers, rob, names, q, lim, singular=singular, flags=flags,
                       stage={"method": method, "input": space, "singular_deg": singular_deg,
                              "causal": causal})
 

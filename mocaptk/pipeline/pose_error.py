@@ -99,7 +99,8 @@ def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
     """A ``segments`` callable for :func:`~mocaptk.pipeline.fidelity.fidelity`: per arm
     segment (``left_upper_arm``, ...), the pose error [deg] of the IK, of the IK clamped
     into the range and of the final angles against ``markers`` (the human's segments),
-    and the reachable frames (the arm's IK inside the range). None when the robot's arms
+    and the reachable frames (the arm's IK inside the range, not fitted into it out of
+    reach). None when the robot's arms
     are not of a kind this module knows."""
     try:
         legs = follows_legs(robot, ik)
@@ -121,6 +122,8 @@ def segment_errors(markers, robot, ik, limits, *, shoulder_offset: float = 0.0,
             qf = q_final[:, [final_names.index(j) for j in joints]]
             qc = np.clip(qi, lo, hi)
             reach = ((qi >= lo) & (qi <= hi)).all(1)
+            if f"{side}_out_of_reach" in ik.flags:  # fitted inside the range: not reached
+                reach &= ~np.asarray(ik.flags[f"{side}_out_of_reach"], bool)[keep]
             links = [(link, n) for _, link, n, _ in segs]
             human = [h[rows] for _, _, _, h in segs]
             err = {k: np.degrees(link_angles(axes, q, links, human))

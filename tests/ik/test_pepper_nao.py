@@ -208,3 +208,68 @@ def test_nao_from_real_recordings():
         # bend forward
         assert 0.7 < np.median(tr.joint("LShoulderPitch")[good]) < 2.0
         assert np.median(tr.joint("LKneePitch")[good]) > 0.0
+
+
+
+def _arm_segments(robot, q_by_joint, side):
+    """The upper arm and forearm directions (T, 3) in the robot's torso frame that
+    ``q_by_joint`` gives by the robot's kinematics (:func:`world_landmarks`)."""
+    m = world_landmarks(robot, q_by_joint, arm_points(robot, ""))
+    p = {k: m.positions[:, m.labels.index(f"{side}_{k}")] @ BODY_TO_WORLD
+         for k in ("shoulder", "elbow", "wrist")}
+    return [v / np.linalg.norm(v, axis=1, keepdims=True)
+            for v in (p["elbow"] - p["shoulder"], p["wrist"] - p["elbow"])]
+
+
+@pytest.mark.parametrize("causal", [False, True])
+def test_nao_arm_out_of_reach_is_the_nearest_pose_inside_its_ranges(causal):
+    # the left elbow yaw swept from 40 deg past its 119.5 deg limit to 183, held there
+    # swinging +-4 deg, and back, the elbow bent 60 deg: the exact solution leaves the
+    # range, and the branch inside or least outside flips at 181.5 deg (yaw - 180 with the
+    # roll's sign turned is then less outside), where the exact solution clipped jumps
+    # 239 deg in one frame, each time the swing crosses it
+    from mocaptk.ik.arm4 import solve_arm4
+    from mocaptk.ik.kernels.arm4 import REACH_PULL
+    from mocaptk.robot.arm_chain import arm4_geometry
+
+    nao = load_robot("nao")
+    arm, axes, p_u, p_f = arm4_geometry(nao, "left")
+    arm = list(arm)
+    ramp = np.linspace(40.0, 183.0, 80)
+    yaw = np.radians(np.r_[ramp, 183.0 + 4.0 * np.sin(np.arange(80) * 2 * np.pi / 20), ramp[::-1]])
+    T = len(yaw)
+    truth = {arm[0]: np.full(T, 0.3), arm[1]: np.full(T, 0.4), arm[2]: yaw,
+             arm[3]: np.full(T, np.radians(-60.0))}
+    u, f = _arm_segments(nao, truth, "left")
+    lim = nao.limits().select(arm)
+    got, _, reached = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, u, f, causal=causal)
+    assert np.all(got >= lim.lower - 1e-12) and np.all(got <= lim.upper + 1e-12)
+    q_truth = np.stack([truth[j] for j in arm], 1)
+    inside = ((q_truth >= lim.lower) & (q_truth <= lim.upper)).all(1)
+    assert 0.2 < inside.mean() < 0.8
+    assert err(got, q_truth)[inside].max() < 1e-6  # inside the ranges: the exact solution
+    np.testing.assert_array_equal(reached, ~inside)  # and flagged out of reach outside
+
+    def misfit(q):  # the squared angles [rad^2] of both segments from the person's
+        a, b = _arm_segments(nao, dict(zip(arm, q.T)), "left")
+        return (np.arccos(np.clip((a * u).sum(1), -1, 1)) ** 2
+                + np.arccos(np.clip((b * f).sum(1), -1, 1)) ** 2)
+
+    # outside: never further from the person's arm than the exact solution clipped, but
+    # for the pull to the frame before that makes a far branch wait (REACH_PULL), and
+    # mostly nearer
+    fit, clipped = misfit(got), misfit(np.clip(q_truth, lim.lower, lim.upper))
+    wait = np.r_[0.0, REACH_PULL * ((np.clip(q_truth, lim.lower, lim.upper)[1:] - got[:-1]) ** 2
+                                   ).sum(1)]
+    assert np.all(fit <= clipped + wait + 1e-6)
+    assert np.mean(fit > clipped + 1e-6) < 0.05
+    assert np.mean(fit[~inside] < clipped[~inside] - 1e-4) > 0.5
+    # and without flipping: at most one swing across the range each way, where choosing
+    # the branch least outside and clipping it flipped at every crossing
+    jumps = (np.degrees(np.abs(np.diff(got, axis=0))) > 90.0).any(1).sum()
+    old = np.where(np.degrees(yaw) > 181.5, yaw - np.pi, yaw)
+    old_jumps = (np.degrees(np.abs(np.diff(np.clip(old, lim.lower[2], lim.upper[2])))) > 90.0).sum()
+    assert old_jumps >= 6
+    assert jumps <= 2, jumps
+    small = np.degrees(np.abs(np.diff(got, axis=0))).max(1)
+    assert np.sort(small)[-3] < 5.0  # otherwise as smooth as the person's arm (1.8 deg a frame)
