@@ -511,15 +511,17 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     polygon: of the centre of mass (min, 5th percentile, the share of samples at least
     :data:`MARGIN` (10 mm) inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the
     share inside). ``holdable``: the two margins (T,) [m] in the part of the soles the
-    ankles can hold the body over and the momentum maps (:func:`.zmp.slow_down` computes
-    them on its result): the margins' least, ``holdable_min`` and ``holdable_zmp_min``."""
+    ankles can hold the body over and the angular momenta (:func:`.zmp.slow_down`
+    computes them on its result): the margins' least, ``holdable_min`` and
+    ``holdable_zmp_min``."""
     from .zmp import zmp_margins
 
-    maps = holdable[2] if holdable is not None and len(holdable) > 2 else None
+    angular = holdable[2] if holdable is not None and len(holdable) > 2 else None
     body = Body(robot)
     placed = body.placements(body.angles_of(traj))  # once, for the margins and the feet
     supports = support_of(traj)
-    m, z = zmp_margins(traj, robot, supports, body, soles=True, maps=maps, placed=placed)
+    m, z = zmp_margins(traj, robot, supports, body, soles=True, angular=angular,
+                       placed=placed)
     out = {"min": 1e3 * float(m.min()), "p5": 1e3 * float(np.percentile(m, 5)),
            "share_at_10mm": float(np.mean(m >= MARGIN - 1e-9)),
            "zmp_min": 1e3 * float(z.min()), "zmp_p5": 1e3 * float(np.percentile(z, 5)),

@@ -35,15 +35,15 @@ MAX_ROUNDS = 8
 
 def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
                 body: Body | None = None, *, momentum: bool = True, soles: bool = False,
-                maps: dict | None = None, placed: tuple | None = None
+                angular: dict | None = None, placed: tuple | None = None
                 ) -> tuple[np.ndarray, np.ndarray]:
     """(the centre of mass's margin, the ZMP's margin) [m] inside the support polygon at
     every sample (T,) of ``traj`` over ``supports`` (BOTH, LEFT or RIGHT per sample):
     positive inside, negative outside. ``momentum`` False: the cart-table ZMP alone (the
     limbs' turning left out; the centre of mass's margin is the same). ``soles``: in
     the soles themselves, not in the part of them the ankles can hold the body over
-    (:class:`.com.Body`). ``maps``: :func:`momentum_maps` at these samples, when known
-    (:func:`slow_down` interpolates them along the path it re-times). ``placed``:
+    (:class:`.com.Body`). ``angular``: :func:`angular_momenta` at these samples, when
+    known (:func:`slow_down` carries them along the path it re-times). ``placed``:
     :meth:`.com.Body.placements` of these samples, when known."""
     body = body or Body(robot)
     rects = body.soles_rects if soles else body.rects
@@ -63,7 +63,10 @@ def zmp_margins(traj: JointTrajectory, robot, supports: np.ndarray,
         c[mine], acc[mine] = cs[mine], a[mine]
     p = c[:, :2] - c[:, 2:3] * acc[:, :2] / (G + acc[:, 2:3])
     if n > 2 and momentum:  # the limbs' own turning too: the rate of angular momentum
-        dL = _momentum_rate(body, angles, time, anchor_right, maps)
+        if angular is None:
+            angular = angular_momenta(body, angles, time)
+        L = np.where(anchor_right[:, None], angular["right"], angular["left"])
+        dL = np.gradient(L, time, axis=0)
         mass = body.mass
         p[:, 0] -= dL[:, 1] / (mass * (G + acc[:, 2]))
         p[:, 1] += dL[:, 0] / (mass * (G + acc[:, 2]))
@@ -112,23 +115,40 @@ def momentum_maps(body: Body, angles: np.ndarray) -> dict:
     return out
 
 
-def _momentum_rate(body: Body, angles: np.ndarray, time: np.ndarray,
-                   anchor_right: np.ndarray, maps: dict | None = None) -> np.ndarray:
-    """The rate (T, 3) of the robot's angular momentum about its centre of mass, in the
-    standing sole's frame (the right's where ``anchor_right``, else the left's), that
-    sole held still, by finite differences over ``time``."""
+def angular_momenta(body: Body, angles: np.ndarray, time: np.ndarray,
+                    maps: dict | None = None) -> dict:
+    """side -> (T, 3): the robot's angular momentum about its centre of mass at each
+    sample, in that side's sole frame, that sole held still (:func:`momentum_maps`, or
+    ``maps`` when known, times the joint velocities by finite differences over
+    ``time``)."""
     maps = maps if maps is not None else momentum_maps(body, angles)
     qd = np.gradient(angles, time, axis=0)
-    A = np.where(anchor_right[:, None, None], maps["right"], maps["left"])
-    return np.gradient(np.einsum("tij,tj->ti", A, qd), time, axis=0)
+    return {s: np.einsum("tij,tj->ti", A, qd) for s, A in maps.items()}
 
 
-def _along(maps: dict, time: np.ndarray, at: np.ndarray) -> dict:
-    """``maps`` (at the instants ``time``) interpolated linearly at the instants ``at``:
-    the pose changes little from one sample to the next."""
-    k = np.clip(np.searchsorted(time, at, side="right") - 1, 0, len(time) - 2)
-    w = np.clip((at - time[k]) / (time[k + 1] - time[k]), 0.0, 1.0)[:, None, None]
-    return {s: (1 - w) * A[k] + w * A[k + 1] for s, A in maps.items()}
+def _along_path(time: np.ndarray, placed: tuple, angular: dict):
+    """``placed`` (:meth:`.com.Body.placements`) and ``angular`` (:func:`angular_momenta`)
+    at the instants ``time`` as a function of instants along the same path, through a
+    cubic spline (C2: the ZMP reads the centre of mass's acceleration and the momentum's
+    rate): at the instants ``at`` of that path re-timed, ``(placed, angular)``, the
+    momentum scaled by the re-timing's speed (d at / dt over ``t``, the new clock). The
+    rotations are not re-orthonormalised: the samples are a few degrees apart at most."""
+    from scipy.interpolate import CubicSpline
+
+    com, pos, rot = placed
+    n0 = len(time)
+    cols = ([com] + [pos[s] for s in SIDES] + [rot[s].reshape(n0, 9) for s in SIDES]
+            + [angular[s] for s in SIDES])
+    f = CubicSpline(time, np.concatenate(cols, axis=1), axis=0)
+
+    def at(orig: np.ndarray, t: np.ndarray) -> tuple:
+        v = f(orig)
+        n = len(orig)
+        speed = np.gradient(orig, t)[:, None] if n > 1 else np.ones((n, 1))
+        return ((v[:, 0:3], {s: v[:, 3 + 3 * i:6 + 3 * i] for i, s in enumerate(SIDES)},
+                 {s: v[:, 9 + 9 * i:18 + 9 * i].reshape(n, 3, 3) for i, s in enumerate(SIDES)}),
+                {s: speed * v[:, 27 + 3 * i:30 + 3 * i] for i, s in enumerate(SIDES)})
+    return at
 
 
 def stretch_factors(m_com: np.ndarray, m_zmp: np.ndarray, time: np.ndarray, *,
@@ -193,27 +213,38 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
     ``target`` [m] inside everywhere the centre of mass allows it (at most
     :data:`MAX_ROUNDS` rounds). ``supports_of(traj)`` gives the support of each sample.
     Returns it, a report (rounds, the share of samples inside before and after, the
-    duration before and after) and (its :func:`zmp_margins`, its :func:`momentum_maps`
+    duration before and after) and (its :func:`zmp_margins`, its :func:`angular_momenta`
     or None)."""
     body = Body(robot)
     before = traj.time[-1] - traj.time[0]
     first = None
     rounds = 0
-    # the momentum maps depend on the pose only: computed once on the path, then carried
-    # along it through each re-timing (``orig``: each sample's instant on the first clock)
+    # the momentum maps, the centre of mass and the soles' placements depend on the pose
+    # only: computed once on the path, then carried along it through each re-timing
+    # (``orig``: each sample's instant on the first clock), and the placements computed
+    # again on the result
     time0 = traj.time.copy()
-    maps0 = momentum_maps(body, body.angles_of(traj)) if traj.n_frames > 2 else None
+    angles0 = body.angles_of(traj)
+    placed, angular = body.placements(angles0), None
+    along = None
+    if traj.n_frames > 3 and np.all(np.diff(time0) > 0):
+        angular = angular_momenta(body, angles0, time0)
+        along = _along_path(time0, placed, angular)
     orig = time0
     for rounds in range(MAX_ROUNDS + 1):
-        maps = None if maps0 is None else _along(maps0, time0, orig)
-        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, maps=maps)
+        if rounds and along is not None:
+            placed, angular = along(orig, traj.time)
+        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, angular=angular,
+                                   placed=placed)
         first = float(np.mean(m_zmp >= target)) if first is None else first
         k = stretch_factors(m_com, m_zmp, traj.time, target=target)
         if rounds == MAX_ROUNDS or k.max() <= 1.0:
             break
         tw = warped_times(traj.time, k)
         traj, orig = warp(traj, k, rate), np.interp(warp_grid(tw, rate), tw, orig)
+    if rounds > 0:  # the result's own kinematics
+        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, angular=angular)
     return traj, {"rounds": rounds, "inside_before": first,
                   "inside_after": float(np.mean(m_zmp >= target)),
                   "duration_before_s": float(before),
-                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp, maps)
+                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp, angular)

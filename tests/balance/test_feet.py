@@ -18,7 +18,7 @@ from mocaptk.balance import BOTH, LEFT, RIGHT, SupportQueue, support_legs
 from mocaptk.balance.com import Body
 from mocaptk.balance.correct import HOLD_GIVE
 from mocaptk.balance.support import CROSS_S, foot_speeds
-from mocaptk.balance.zmp import _momentum_rate
+from mocaptk.balance.zmp import _along_path, angular_momenta, warp, warp_grid, warped_times
 from mocaptk.io import read_markers
 from mocaptk.markers import Markers
 from mocaptk.pipeline import retarget
@@ -274,7 +274,7 @@ def test_the_angular_momentum_rate_against_a_sum_over_the_links():
     for name, amp, ph in (("LShoulderPitch", 1.0, 0.0), ("RShoulderPitch", 0.8, 1.0),
                           ("LElbowRoll", -0.6, 0.5), ("HeadYaw", 0.5, 0.3)):
         angles[:, body.names.index(name)] = amp * np.sin(2 * np.pi * t + ph)
-    got = _momentum_rate(body, angles, t, np.zeros(len(t), dtype=bool))
+    got = np.gradient(angular_momenta(body, angles, t)["left"], t, axis=0)
     model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
     data = model.createData()
     sole = model.getFrameId("l_sole")
@@ -307,3 +307,36 @@ def test_the_angular_momentum_rate_against_a_sum_over_the_links():
     scale = np.abs(want[inner]).max()
     assert scale > 0.01  # the arms' swing turns the body
     assert np.abs(got[inner] - want[inner]).max() < 0.03 * scale
+
+
+def test_the_kinematics_carried_along_a_re_timed_path_match_its_own():
+    # the arms and a leg swinging, the path then played up to 3x slower in its middle:
+    # the centre of mass, the soles and the angular momentum slow_down carries along the
+    # path (a spline through the first clock's samples) against Pinocchio's at the
+    # re-timed samples themselves
+    from mocaptk.trajectory import JointTrajectory
+
+    body = Body(NAO)
+    t = np.linspace(0.0, 2.0, 241)
+    angles = np.zeros((len(t), len(body.names)))
+    for name, amp, ph in (("LShoulderPitch", 1.0, 0.0), ("RElbowRoll", 0.6, 1.0),
+                          ("LHipPitch", -0.4, 0.5), ("LKneePitch", 0.5, 0.5)):
+        angles[:, body.names.index(name)] = amp * np.sin(2 * np.pi * t + ph)
+    traj = JointTrajectory(angles, tuple(body.names), t, "nao")
+    placed0 = body.placements(angles)
+    along = _along_path(t, placed0, angular_momenta(body, angles, t))
+    k = 1.0 + 2.0 * np.exp(-((t - 1.0) / 0.3) ** 2)
+    slow = warp(traj, k, 120.0)
+    tw = warped_times(t, k)
+    orig = np.interp(warp_grid(tw, 120.0), tw, t)
+    (com, pos, rot), ang = along(orig, slow.time)
+    com_x, pos_x, rot_x = body.placements(body.angles_of(slow))
+    ang_x = angular_momenta(body, body.angles_of(slow), slow.time)
+    assert np.abs(com - com_x).max() < 2e-5
+    for s in ("left", "right"):
+        assert np.abs(pos[s] - pos_x[s]).max() < 2e-5
+        assert np.abs(rot[s] - rot_x[s]).max() < 2e-4
+        inner = slice(2, -2)  # (finite differences at the ends)
+        scale = np.abs(ang_x[s]).max()
+        assert scale > 1e-3
+        assert np.abs(ang[s] - ang_x[s])[inner].max() < 0.01 * scale
