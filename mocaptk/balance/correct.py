@@ -397,14 +397,19 @@ def balance(traj: JointTrajectory, robot, supports: np.ndarray, limits, *,
             if b - a >= 3:
                 smooth[a:b] = uniform_filter1d(smooth[a:b], size=min(w, b - a), axis=0,
                                                mode="nearest")
+        guide = inp + smooth
         for t in range(traj.n_frames):
             if t > 0 and (supports[t] != supports[t - 1] or (
                     hold_feet and np.isfinite(holds[t, 0]) and np.isfinite(holds[t - 1, 0]))):
                 # a foot held in place, coming down or lifting: on from the previous
-                # frame's pose (which holds it) by the person's motion since
-                solve(t, np.clip(res[t - 1] + inp[t] - inp[t - 1], lower, upper))
+                # frame's pose (which holds it) by the person's motion since and the
+                # correction's. Across a double support the correction carries the
+                # weight from one leg to the other: with the person's motion alone the
+                # weight stayed behind, and the frame that lifts a foot moved it at once
+                # (pycgm_Movement_trial: a hip roll 18 deg in one frame)
+                solve(t, np.clip(res[t - 1] + guide[t] - guide[t - 1], lower, upper))
             else:
-                solve(t, np.clip(inp[t] + smooth[t], lower, upper))
+                solve(t, np.clip(guide[t], lower, upper))
     if land_s > 0:
         _land(body, robot, res, inp, after, supports, int(round(land_s * traj.rate)),
               target, solve, lower, upper)

@@ -301,3 +301,18 @@ def test_the_lowest_corner_of_the_other_foot():
     # at home, on both feet, the left sole is the anchor and the right one the other
     np.testing.assert_allclose(got[1:], want[1:], atol=1e-9)
     assert abs(got[0]) < 1e-3 and got[1] > 0.002 and got[2] < -0.002
+
+
+def test_nao_stands_through_the_martial_arts_recording():
+    # cmu_135_02: 43 s of kicks, lunges and a hop from foot to foot. Before each frame of
+    # a held double support carried the correction's shift of the weight along, NAO fell
+    # at capture time 14.79 s in all these (the right hip's roll 22 deg behind)
+    pytest.importorskip("mujoco")
+    from mocaptk.balance.physics import simulate
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        res = retarget(read_markers(C3D / "cmu_135_02.c3d"), NAO)
+    for variant in ({}, {"kp": 1000.0}, {"friction": 0.7}):
+        r = simulate(res.final, NAO, params=variant)
+        assert not r.fell, (variant, r.summary())

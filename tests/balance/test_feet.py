@@ -19,6 +19,7 @@ from mocaptk.balance.com import Body
 from mocaptk.balance.correct import HOLD_GIVE
 from mocaptk.balance.support import CROSS_S, foot_speeds
 from mocaptk.balance.zmp import _along_path, angular_momenta, warp, warp_grid, warped_times
+from mocaptk.gaps import runs
 from mocaptk.io import read_markers
 from mocaptk.markers import Markers
 from mocaptk.pipeline import retarget
@@ -340,3 +341,43 @@ def test_the_kinematics_carried_along_a_re_timed_path_match_its_own():
         scale = np.abs(ang_x[s]).max()
         assert scale > 1e-3
         assert np.abs(ang[s] - ang_x[s])[inner].max() < 0.01 * scale
+
+
+def outside_sole(model, data, traj, t: int, side: str, margin: float = 0.010) -> float:
+    """How far [m] NAO's centre of mass (Pinocchio, from the joint angles of frame ``t``)
+    lies outside ``side``'s sole cut ``margin`` in, on that sole's floor."""
+    q = pin.neutral(model)
+    for j, name in enumerate(traj.joint_names):
+        q[model.joints[model.getJointId(name)].idx_q] = traj.positions[t, j]
+    c = pin.centerOfMass(model, data, q)
+    pin.updateFramePlacements(model, data)
+    x, y, _ = data.oMf[model.getFrameId(side[0] + "_sole")].actInv(c)
+    (x0, x1), (y0, y1) = (-0.047, 0.110), ((-0.038, 0.050) if side == "left" else (-0.050, 0.038))
+    return float(np.hypot(max(x0 + margin - x, 0.0, x - x1 + margin),
+                          max(y0 + margin - y, 0.0, y - y1 + margin)))
+
+
+def test_the_weight_moves_onto_the_next_leg_while_both_feet_are_down(pycgm_runs):
+    # with both soles held where they came down, each frame of a double support was
+    # started from the one before plus the person's motion only: the correction's shift
+    # of the weight across the phase was lost, the centre of mass moved away from the leg
+    # to stand on next in all five of pycgm's double supports (24-65 mm outside its sole
+    # at the phase's last frame but one), and the frame that must have it over that leg
+    # moved it across at once (a hip roll 18 deg in 8 ms)
+    res = pycgm_runs[0]
+    b = res.stages["balanced"]
+    s = support_legs(res.rebuilt)[np.searchsorted(res.rebuilt.time, b.time - 1e-9)]
+    model = pin.buildModelFromUrdf(str(NAO.urdf), pin.JointModelFreeFlyer())
+    data = model.createData()
+    start, end = [], []
+    for a, e in runs(s == BOTH):
+        # the run's last frame has the weight over the next leg already (held)
+        if a == 0 or e == len(s) or e - a < 6:
+            continue
+        side = "left" if s[e] == LEFT else "right"
+        start.append(outside_sole(model, data, b, a, side))
+        end.append(outside_sole(model, data, b, e - 2, side))
+        assert outside_sole(model, data, b, e - 1, side) < 1e-3
+    assert len(end) >= 4
+    assert max(end) < 0.020
+    assert sum(end) < sum(start)
