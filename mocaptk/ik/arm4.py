@@ -20,16 +20,24 @@ from .kernels import arm4
 # the elbow-yaw axis: there the yaw barely moves the hand and landmark noise swings it
 # (Pepper's straight arm sits 9 degrees off that axis).
 ELBOW_YAW_DEG = 20.0
+# An arm out of reach whose nearest pose inside the ranges jumps to the far end of one
+# (more than FAR) and back within FLICKER_S keeps following from the near side instead:
+# an arm raised behind the body dips below the shoulder for a moment, and NAO's arm would
+# sweep round the front and back (hdm05_HDM_bd_05-01_01_120 at 29.3 s: 239 deg a frame).
+FAR = 0.5 * np.pi
+FLICKER_S = 0.5
 
 
 def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causal=False,
-               prev=None):
+               prev=None, rate=None):
     """(q (T, 4), singular (T,), out of reach (T,)) of a pitch-roll-yaw-roll arm from
     body-frame unit directions of the upper arm ``u`` and forearm ``f`` (the steps of
     :mod:`.kernels.arm4`). Off-line an undefined angle is interpolated from the
     neighbouring frames; ``causal``: held from the last good frame (``prev``: the frame
     before), frame by frame as in real time. Where no exact solution lies inside the
-    ranges (out of reach), the nearest pose inside them (:func:`.kernels.arm4.reach`)."""
+    ranges (out of reach), the nearest pose inside them (:func:`.kernels.arm4.reach`);
+    off-line, with the frames' ``rate`` [Hz], not one that flips to the far end of a
+    range and back within :data:`FLICKER_S` (:func:`flickers`)."""
     w, L, lim = arm4.consts(axes, p_u, p_f, lo, hi)
     U, F = (np.ascontiguousarray(v, dtype=np.float64) for v in (u, f))
     s_sh = float(np.sin(np.radians(singular_deg)))
@@ -49,7 +57,29 @@ def solve_arm4(axes, p_u, p_f, lo, hi, u, f, *, singular_deg=SINGULAR_DEG, causa
     if el_sing.any():
         q[:, 2] = fill(q[:, 2], el_sing | ~np.isfinite(q[:, 2]), mid[2])
         arm4.given_first_all(w, L, lim, FB, q, el_sing, True)
+    exact = q.copy()
     fitted = arm4.reach_all(w, L, lim, U, F, q, el_sing)
+    if rate:
+        for a, b in flickers(q, fitted, int(round(FLICKER_S * rate))):
+            q[a:b] = exact[a:b]
+            arm4.follow_span(w, L, lim, U, F, q, a, b)
     bad = ~(np.isfinite(U).all(1) & np.isfinite(F).all(1))
     q[bad] = np.nan
     return q, (sh_sing | el_sing) & ~bad, fitted & ~bad
+
+
+def flickers(q: np.ndarray, fitted: np.ndarray, frames: int) -> list[tuple[int, int]]:
+    """The spans [a, b) of frames, all fitted out of reach, that a joint of ``q`` (T, 4)
+    enters by a step of more than :data:`FAR` and leaves by another within ``frames``,
+    coming back within FAR of the frame before the span."""
+    with np.errstate(invalid="ignore"):
+        big = np.flatnonzero(np.abs(np.diff(q, axis=0)).max(axis=1) > FAR) + 1
+    out, k = [], 0
+    while k + 1 < len(big):
+        a, b = big[k], big[k + 1]
+        if b - a <= frames and fitted[a:b].all() and np.abs(q[b] - q[a - 1]).max() <= FAR:
+            out.append((int(a), int(b)))
+            k += 2
+        else:
+            k += 1
+    return out

@@ -242,7 +242,8 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
         u = unit(to_frame(F, p[k + "elb"] - p[k + "sho"])) @ R_bt.T
         f = unit(to_frame(F, p[k + "wri"] - p[k + "elb"])) @ R_bt.T
         qa, sing, reach = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper, u, f,
-                                     singular_deg=singular_deg, causal=causal)
+                                     singular_deg=singular_deg, causal=causal,
+                                     rate=markers.rate)
         singular |= sing
         flags[f"{side}_out_of_reach"] = reach
         q.update(zip(joints, qa.T))

@@ -124,7 +124,8 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
             sel = lim.select(joints)
             q, sing, reach = solve_arm4(axes, p_u, p_f, sel.lower, sel.upper,
                                         unit(u) @ R_bt.T, unit(f) @ R_bt.T,
-                                        singular_deg=singular_deg, causal=causal)
+                                        singular_deg=singular_deg, causal=causal,
+                                        rate=markers.rate)
             singular |= sing
             flags[f"{side}_out_of_reach"] = reach
         else:

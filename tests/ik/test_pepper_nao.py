@@ -273,3 +273,41 @@ def test_nao_arm_out_of_reach_is_the_nearest_pose_inside_its_ranges(causal):
     assert jumps <= 2, jumps
     small = np.degrees(np.abs(np.diff(got, axis=0))).max(1)
     assert np.sort(small)[-3] < 5.0  # otherwise as smooth as the person's arm (1.8 deg a frame)
+
+
+def test_a_moment_at_the_far_end_of_a_range_is_not_followed_there():
+    # the left elbow yaw swept past its 119.5 deg limit to 230 and back, the elbow bent
+    # 60 deg: the nearest pose inside the ranges flips to the range's other end and back
+    # (239 deg a frame each way). Off-line, given the rate, a flip back within
+    # FLICKER_S (0.5 s) is not followed: the arm keeps fitting from the near side. A
+    # longer stay is the person's and is followed as before.
+    from mocaptk.ik.arm4 import FLICKER_S, solve_arm4
+    from mocaptk.robot.arm_chain import arm4_geometry
+
+    nao = load_robot("nao")
+    arm, axes, p_u, p_f = arm4_geometry(nao, "left")
+    arm = list(arm)
+    lim = nao.limits().select(arm)
+    ramp = np.linspace(40.0, 230.0, 40)
+    for hold in (20, 80):  # frames at 230 deg (120 Hz)
+        yaw = np.radians(np.r_[ramp, np.full(hold, 230.0), ramp[::-1]])
+        T = len(yaw)
+        truth = {arm[0]: np.full(T, 0.3), arm[1]: np.full(T, 0.4), arm[2]: yaw,
+                 arm[3]: np.full(T, np.radians(-60.0))}
+        u, f = _arm_segments(nao, truth, "left")
+        plain = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, u, f)[0]
+        given = solve_arm4(axes, p_u, p_f, lim.lower, lim.upper, u, f, rate=120.0)[0]
+        step = {k: np.degrees(np.abs(np.diff(q, axis=0))).max(1) for k, q in
+                (("plain", plain), ("given", given))}
+        jumps = np.flatnonzero(step["plain"] > 90.0)
+        assert len(jumps) == 2
+        if jumps[1] - jumps[0] <= FLICKER_S * 120.0:
+            assert hold == 20
+            assert step["given"].max() < 15.0
+            assert np.all(given >= lim.lower - 1e-12) and np.all(given <= lim.upper + 1e-12)
+            span = np.zeros(T, bool)
+            span[jumps[0] + 1:jumps[1] + 1] = True
+            np.testing.assert_array_equal(given[~span], plain[~span])
+        else:
+            assert hold == 80
+            np.testing.assert_array_equal(given, plain)

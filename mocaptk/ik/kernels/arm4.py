@@ -54,6 +54,9 @@ REACH_ITERATIONS = 50
 #: between the kernels as compiled and as loaded from the cache, and a choice between
 #: near-equal fits must not follow them
 TIE = 1e-9
+#: the pull [1/rad^2] of :func:`follow` to the frame before: with REACH_PULL's the fit
+#: from there slid the shoulder pitch from one end of its range to the other in a frame
+FOLLOW_PULL = 1.0
 
 
 def consts(axes, upper, fore, lower, upper_limit) -> tuple:
@@ -319,6 +322,33 @@ def reach(w, L, lim, u, f, q, prev, has_prev, el_held):
         _fit(w, L, lim, best, u, f, anchor, REACH_PULL, fixed)
     q[:] = best
     return True
+
+
+@njit(cache=True)
+def follow(w, L, lim, u, f, q, prev):
+    """``q`` (4,) in place where it lies outside the ranges: the :func:`_fit` inside them
+    from ``prev`` (4,) alone, pulled to it by :data:`FOLLOW_PULL`, no other branch tried
+    (nor a straight elbow's filled yaw: continuity first). Returns whether it changed."""
+    if not (finite(u) and finite(f) and all_finite(q) and all_finite(prev)):
+        return False
+    inside = True
+    for k in range(4):
+        inside &= lim[0, k] <= q[k] <= lim[1, k]
+    if inside:
+        return False
+    fixed = np.zeros(4, dtype=np.bool_)
+    start = prev.copy()
+    _fit(w, L, lim, start, u, f, prev, FOLLOW_PULL, fixed)
+    q[:] = start
+    return True
+
+
+@njit(cache=True)
+def follow_span(w, L, lim, U, F, q, a, b):
+    """:func:`follow` over frames ``a`` to ``b`` - 1 in order (``q`` (T, 4) in place),
+    each from the frame before."""
+    for t in range(a, b):
+        follow(w, L, lim, row(U, t), row(F, t), q[t], q[t - 1])
 
 
 @njit(cache=True)
