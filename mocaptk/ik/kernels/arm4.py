@@ -264,6 +264,15 @@ def _fit(w, L, lim, q, u, f, prev, pull, fixed):
 
 
 @njit(cache=True)
+def _inside(lim, q):
+    """Whether every joint of ``q`` (4,) lies inside its range."""
+    for k in range(4):
+        if not lim[0, k] <= q[k] <= lim[1, k]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def reach(w, L, lim, u, f, q, prev, has_prev, el_held):
     """``q`` (4,) in place: unchanged where it lies inside the ranges (the exact
     solution), else the best :func:`_fit` inside them, pulled by :data:`REACH_PULL` to
@@ -274,12 +283,7 @@ def reach(w, L, lim, u, f, q, prev, has_prev, el_held):
     shoulder pitch of an arm along its axis: there pitch and elbow yaw turn the arm
     alike, and holding one switches between the fit's near-equal minima.) Returns whether
     it changed."""
-    if not (finite(u) and finite(f) and all_finite(q)):
-        return False
-    inside = True
-    for k in range(4):
-        inside &= lim[0, k] <= q[k] <= lim[1, k]
-    if inside:
+    if not (finite(u) and finite(f) and all_finite(q)) or _inside(lim, q):
         return False
     fixed = np.zeros(4, dtype=np.bool_)  # (only where that value is inside the range)
     fixed[2] = el_held and lim[0, 2] <= q[2] <= lim[1, 2]
@@ -329,12 +333,8 @@ def follow(w, L, lim, u, f, q, prev):
     """``q`` (4,) in place where it lies outside the ranges: the :func:`_fit` inside them
     from ``prev`` (4,) alone, pulled to it by :data:`FOLLOW_PULL`, no other branch tried
     (nor a straight elbow's filled yaw: continuity first). Returns whether it changed."""
-    if not (finite(u) and finite(f) and all_finite(q) and all_finite(prev)):
-        return False
-    inside = True
-    for k in range(4):
-        inside &= lim[0, k] <= q[k] <= lim[1, k]
-    if inside:
+    if not (finite(u) and finite(f) and all_finite(q) and all_finite(prev)) or \
+            _inside(lim, q):
         return False
     fixed = np.zeros(4, dtype=np.bool_)
     start = prev.copy()
