@@ -516,14 +516,16 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     polygon: of the centre of mass (min, 5th percentile, the share of samples at least
     :data:`MARGIN` (10 mm) inside) and of the ZMP (:mod:`.zmp`: min, 5th percentile, the
     share inside). ``holdable``: the two margins (T,) [m] in the part of the soles the
-    ankles can hold the body over and the angular momenta (:func:`.zmp.slow_down`
-    computes them on its result): the margins' least, ``holdable_min`` and
-    ``holdable_zmp_min``."""
+    ankles can hold the body over, the angular momenta and the placements
+    (:func:`.zmp.slow_down` computes them on its result): the margins' least,
+    ``holdable_min`` and ``holdable_zmp_min``."""
     from .zmp import zmp_margins
 
     angular = holdable[2] if holdable is not None and len(holdable) > 2 else None
     body = Body(robot)
-    placed = body.placements(body.angles_of(traj))  # once, for the margins and the feet
+    placed = holdable[3] if holdable is not None and len(holdable) > 3 else None
+    if placed is None or len(placed[0]) != traj.n_frames:  # once, for the margins and feet
+        placed = body.placements(body.angles_of(traj))
     supports = support_of(traj)
     m, z = zmp_margins(traj, robot, supports, body, soles=True, angular=angular,
                        placed=placed)

@@ -214,7 +214,7 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
     :data:`MAX_ROUNDS` rounds). ``supports_of(traj)`` gives the support of each sample.
     Returns it, a report (rounds, the share of samples inside before and after, the
     duration before and after) and (its :func:`zmp_margins`, its :func:`angular_momenta`
-    or None)."""
+    or None, its :meth:`.com.Body.placements`)."""
     body = Body(robot)
     before = traj.time[-1] - traj.time[0]
     first = None
@@ -243,8 +243,11 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
         tw = warped_times(traj.time, k)
         traj, orig = warp(traj, k, rate), np.interp(warp_grid(tw, rate), tw, orig)
     if rounds > 0:  # the result's own kinematics
-        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, angular=angular)
+        placed = body.placements(body.angles_of(traj))
+        m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, angular=angular,
+                                   placed=placed)
     return traj, {"rounds": rounds, "inside_before": first,
                   "inside_after": float(np.mean(m_zmp >= target)),
                   "duration_before_s": float(before),
-                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (m_com, m_zmp, angular)
+                  "duration_after_s": float(traj.time[-1] - traj.time[0])}, (
+                      m_com, m_zmp, angular, placed)
