@@ -523,9 +523,9 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
 
     angular = holdable[2] if holdable is not None and len(holdable) > 2 else None
     body = Body(robot)
-    placed = holdable[3] if holdable is not None and len(holdable) > 3 else None
-    if placed is None or len(placed[0]) != traj.n_frames:  # once, for the margins and feet
-        placed = body.placements(body.angles_of(traj))
+    # once, for the margins and the feet
+    placed = holdable[3] if holdable is not None and len(holdable) > 3 else \
+        body.placements(body.angles_of(traj))
     supports = support_of(traj)
     m, z = zmp_margins(traj, robot, supports, body, soles=True, angular=angular,
                        placed=placed)

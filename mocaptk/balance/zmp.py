@@ -115,13 +115,11 @@ def momentum_maps(body: Body, angles: np.ndarray) -> dict:
     return out
 
 
-def angular_momenta(body: Body, angles: np.ndarray, time: np.ndarray,
-                    maps: dict | None = None) -> dict:
+def angular_momenta(body: Body, angles: np.ndarray, time: np.ndarray) -> dict:
     """side -> (T, 3): the robot's angular momentum about its centre of mass at each
-    sample, in that side's sole frame, that sole held still (:func:`momentum_maps`, or
-    ``maps`` when known, times the joint velocities by finite differences over
-    ``time``)."""
-    maps = maps if maps is not None else momentum_maps(body, angles)
+    sample, in that side's sole frame, that sole held still (:func:`momentum_maps` times
+    the joint velocities by finite differences over ``time``)."""
+    maps = momentum_maps(body, angles)
     qd = np.gradient(angles, time, axis=0)
     return {s: np.einsum("tij,tj->ti", A, qd) for s, A in maps.items()}
 

@@ -261,7 +261,6 @@ def nao_angles(markers: Markers, robot="nao", *, singular_deg: float = SINGULAR_
         q[j] = q[src]
     names = [j for j in rob.joint_names if j in q]
     Q = np.stack([q[j] for j in names], axis=1)
-    flags["out_of_reach"] = flags["left_out_of_reach"] | flags["right_out_of_reach"]
     return trajectory(markers, rob, names, Q, lim, singular=singular, flags=flags,
                       stage={"method": "vector angles (paper 002)", "input": space,
                              "singular_deg": singular_deg, "causal": causal,

@@ -136,8 +136,6 @@ def pepper_angles(markers: Markers, robot="pepper", *, method: str = "model",
     names += list(rob.retarget["head"]["joints"]) + list(rob.retarget["hip"]["joints"])
     cols += [head, hip]
     q = np.concatenate(cols, axis=1)
-    if flags:
-        flags["out_of_reach"] = flags["left_out_of_reach"] | flags["right_out_of_reach"]
     return trajectory(markers, rob, names, q, lim, singular=singular, flags=flags,
                       stage={"method": method, "input": space, "singular_deg": singular_deg,
                              "causal": causal})
