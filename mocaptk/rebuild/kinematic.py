@@ -7,10 +7,12 @@ built from markers that stay visible throughout the gap (the nearest, most
 distance-stable ones: the upper arm, else the thorax), so what is left to bridge is the
 limb's motion relative to its parent:
 
-- :func:`fill_kinematic`: the relative trajectory is bridged by a spline and its
-  distance to the reference's first marker (the segment length) is held, interpolated
-  linearly between the ends; Vicon Nexus's kinematic fill and Tits et al. 2018's soft
-  skeleton constraints in their simplest form;
+- :func:`fill_kinematic`: the frame is built on a chain of three markers, each the most
+  distance-stable to the one before (the wrist bar, its forearm, the elbow), so it
+  follows the anchor's own segment however the joints above it turn; the relative
+  trajectory is bridged by a spline and its distance to the anchor (the segment length)
+  is held, interpolated linearly between the ends; Vicon Nexus's kinematic fill and Tits
+  et al. 2018's soft skeleton constraints in their simplest form;
 - :func:`fill_body`: the relative position is predicted from every other marker that
   is visible, in the same frame, by a ridge regression learned on the trial's complete
   frames (the whole-body intercorrelations of Gløersen & Federolf 2016), with the ridge
@@ -36,48 +38,72 @@ def to_local(pos: np.ndarray, donors, ref: np.ndarray, frames: np.ndarray):
     return kabsch(ref, pos[frames][:, list(donors)])
 
 
-def fill_kinematic(pos: np.ndarray, seen: np.ndarray, target: int, donors, start: int,
+def chain_frames(pos: np.ndarray, chain, frames: np.ndarray):
+    """Rotation and translation (shapes (F, 3, 3), (F, 3)) of the frame on three markers
+    ``chain`` = (a, b, c) at ``frames``: origin at a, x from b to a, z normal to the
+    plane of the three; NaN rows where they are collinear.
+
+    It turns with the segment b-a exactly, its roll set by the plane with c; a frame
+    fitted to all three (Kabsch) would turn halfway with c whenever the joint between b
+    and c bends.
+    """
+    p = pos[frames][:, list(chain)]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        x = p[:, 0] - p[:, 1]
+        x /= np.linalg.norm(x, axis=1, keepdims=True)
+        z = np.cross(x, p[:, 2] - p[:, 1])
+        z /= np.linalg.norm(z, axis=1, keepdims=True)
+    return np.stack([x, np.cross(z, x), z], axis=2), p[:, 0]
+
+
+def fill_kinematic(pos: np.ndarray, seen: np.ndarray, target: int, chain, start: int,
                    stop: int) -> np.ndarray | None:
-    """Bridge one gap in the reference frame of ``donors`` (see the module docstring).
+    """Bridge one gap in the frame of ``chain`` (see the module docstring).
 
     Args:
         pos: Shape (T, M, 3), metres.
         seen: Shape (T, M).
         target: Column of the marker to fill.
-        donors: At least three columns measured throughout ``[start - 1, stop]``; the
-            first is the anchor whose distance to the target is held.
+        chain: Three columns measured throughout ``[start - 1, stop]``, see
+            :func:`chain_frames`; the first is the anchor whose distance to the target
+            is held.
         start, stop: The gap.
 
     Returns:
         Shape (stop - start, 3), or None when there is no measured context on both
-        sides or the donors are (nearly) collinear.
+        sides or the chain is (nearly) collinear.
     """
-    donors = list(donors)
+    chain = list(chain)[:3]
     T = pos.shape[0]
-    if len(donors) < 3 or start == 0 or stop >= T:
+    if len(chain) < 3 or start == 0 or stop >= T:
+        return None
+    if spread(pos[start - 1, chain]) < MIN_SPREAD:
         return None
     lo, hi = max(start - CONTEXT, 0), min(stop + CONTEXT, T)
     frames = np.arange(lo, hi)
-    ok = seen[lo:hi, donors].all(axis=1)
+    ok = seen[lo:hi, chain].all(axis=1)
     ok[start - lo:stop - lo] = True  # guaranteed by the caller
-    ref = pos[start - 1, donors]
-    if spread(ref) < MIN_SPREAD:
+    R, t = chain_frames(pos, chain, frames[ok])
+    good = np.isfinite(R).all(axis=(1, 2))
+    rows = np.flatnonzero(ok)
+    if not good[(rows >= start - lo) & (rows < stop - lo)].all():
         return None
-    R, t = to_local(pos, donors, ref, frames[ok])
+    ok[rows[~good]] = False  # collinear context frames are not used
+    if not ok[stop - lo]:
+        return None
+    R, t = R[good], t[good]
     local = np.full((hi - lo, 3), np.nan)
     local[ok] = _local(pos[frames[ok], target][:, None], R, t)[:, 0]
     have = ok & seen[lo:hi, target]
     f = fill_spline(local, have, start - lo, stop - lo, degree=3, smooth=True)
     if f is None:
         return None
-    anchor = ref[0]  # the anchor's place in the reference frame (where R, t fit exactly)
-    a, b = local[start - lo - 1] - anchor, local[stop - lo] - anchor
+    a, b = local[start - lo - 1], local[stop - lo]  # from the anchor, the origin
     n = stop - start
     lam = np.arange(1, n + 1) / (n + 1)
     length = (1 - lam) * np.linalg.norm(a) + lam * np.linalg.norm(b)
-    v = f - anchor
-    norm = np.linalg.norm(v, axis=1, keepdims=True)
-    f = np.where(norm > 1e-9, anchor + v / np.maximum(norm, 1e-12) * length[:, None], f)
+    norm = np.linalg.norm(f, axis=1, keepdims=True)
+    f = np.where(norm > 1e-9, f / np.maximum(norm, 1e-12) * length[:, None], f)
     pick = np.searchsorted(np.flatnonzero(ok), np.arange(start - lo, stop - lo))
     return _scene(f, R[pick], t[pick])  # rows of R, t for the gap's frames
 

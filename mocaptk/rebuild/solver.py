@@ -133,6 +133,19 @@ class GapSolver:
         return self._cached(("body", m, preds, fd, part), lambda: fit_body(
             self.pos, self.seen, m, preds, fd, exclude=exclude))
 
+    def chain(self, preds) -> tuple[int, ...]:
+        """The kinematic fill's chain among the visible ``preds`` (ordered by distance
+        stability to the target): the first, then twice the one most distance-stable
+        to the last taken (on an arm: the wrist bar, its other marker, the forearm)."""
+        out = [preds[0]]
+        for _ in range(2):
+            order = self.ranking(out[-1])[0]
+            nxt = next((int(c) for c in order if c in preds and c not in out), None)
+            if nxt is None:
+                return tuple(preds[:3])
+            out.append(nxt)
+        return tuple(out)
+
     def near(self, m) -> set[int]:
         """Markers whose absence during a gap of ``m`` its cross-validation reproduces:
         :meth:`relevant` and the :data:`NEAR` most distance-stable others."""
@@ -207,10 +220,11 @@ class GapSolver:
         if limb and interior and ("kinematic" in want or "body" in want):
             fd, preds = situation or self.situation(m, s, e, seen)
             if len(fd) >= 3 and "kinematic" in want:
-                f = fill_kinematic(pos, seen, m, fd, s, e)
+                chain = self.chain(preds)
+                f = fill_kinematic(pos, seen, m, chain, s, e)
                 if f is not None:
                     out["kinematic"] = f
-                    donors = donors or tuple(self.labels[c] for c in fd)
+                    donors = donors or tuple(self.labels[c] for c in chain)
             if len(fd) >= 3 and "body" in want:
                 model = self.body(m, fd, preds, part)
                 if model is not None:

@@ -74,6 +74,37 @@ def test_kinematic_fill_holds_the_segment_length_of_a_turning_child():
     assert np.abs(line - pos[s:e, 4]).max() > 5 * np.abs(f - pos[s:e, 4]).max()
 
 
+def bending_arm(T=400):
+    """Shoulder (0), elbow (1) and a wrist marker (2) of an arm travelling and turning,
+    its elbow a hinge bending 30 -> 130 deg and back, and a marker (3) fixed on the
+    forearm off its axis (a forearm cluster)."""
+    t = np.arange(T) / 100.0
+    R = Rotation.from_rotvec(0.6 * np.sin(np.c_[0.8 * t, 0.5 * t + 1, 0.3 * t])).as_matrix()
+    shoulder = np.c_[0.3 * t, 0.1 * np.sin(t), 1.4 + 0.05 * np.cos(t)]
+    bend = np.radians(80 - 50 * np.cos(1.5 * t))
+    elbow_l = np.array([0.0, 0.0, -0.3])
+    axis = np.c_[np.sin(bend), np.zeros(T), -np.cos(bend)]  # the forearm, in the arm plane x-z
+    side = np.array([0.0, 1.0, 0.0])  # the hinge axis
+    local = np.stack([np.zeros((T, 3)), np.broadcast_to(elbow_l, (T, 3)),
+                      elbow_l + 0.25 * axis,
+                      elbow_l + 0.15 * axis + 0.04 * side + 0.03 * np.cross(side, axis)],
+                     axis=1)
+    return np.einsum("tij,tnj->tni", R, local) + shoulder[:, None]
+
+
+def test_kinematic_fill_follows_the_anchor_segment_while_the_joint_above_bends():
+    pos = bending_arm()
+    seen = np.ones(pos.shape[:2], bool)
+    s, e = 150, 230  # the elbow bends 111 -> 130 -> 128 deg in the gap
+    seen[s:e, 3] = False
+    f = fill_kinematic(pos, seen, 3, [2, 1, 0], s, e)  # wrist, elbow, shoulder
+    # Fixed in the wrist-elbow-shoulder frame, whatever the elbow does: exact. A frame
+    # fitted to the three markers' shape would turn halfway with the upper arm.
+    assert np.abs(f - pos[s:e, 3]).max() < 1e-9
+    line = fill_linear(pos[:, 3], seen[:, 3], s, e)
+    assert np.abs(line - pos[s:e, 3]).max() > 0.01
+
+
 def test_body_fill_learns_a_marker_from_the_others_in_their_frame():
     pos = segment_in_motion(T=800)
     seen = np.ones(pos.shape[:2], bool)
