@@ -28,8 +28,10 @@ class GapFill:
             (3D) to the truth on stretches of the same length where the marker was
             seen, hidden in the gap's own situation (see :mod:`.solver`), each filled
             with the weights learned on the others; the geometric mean over the
-            stretches, at least the marker's noise floor. None when there was no such
-            stretch (or for gaps of one or two frames).
+            stretches, corrected by how much more the candidates disagree in the gap
+            than on the stretches, at least the marker's noise floor. The typical
+            size, not a bound. None when there was no such stretch (or for gaps of
+            one or two frames).
         donors: Labels of the markers the fill was built from.
         unfilled: Frames of the gap left missing (donors too few in those frames).
         reason: Why the gap, or part of it, was left missing (empty when filled).

@@ -8,6 +8,8 @@ computed in the same run: linear interpolation, an interpolating cubic spline th
 all measured samples (``scipy.interpolate.CubicSpline``), and a rigid-body fill from
 the best three or four donors with one average cluster shape. "single" cuts one marker
 at a time; "multi" cuts three markers of the same body part over overlapping frames.
+The calibration of the report's expected error over all those gaps is printed after
+them (actual / expected per gap).
 
 Also the ground-truth pair ktk_tennis_serve_nan.c3d / ktk_tennis_serve.c3d.
 
@@ -114,10 +116,20 @@ def evaluate(markers, trial, n):
             if f is None:
                 f = np.full((n, 3), np.nan)  # a method that cannot fill scores as missing
             sums.setdefault(name, []).append(f - truth[(c, s)])
-    rebuilt, _ = rebuild(cut, max_gap=None)
+    rebuilt, report = rebuild(cut, max_gap=None)
+    fills = {(markers.index(f.marker), f.start, f.length): f for f in report.fills}
+    ratios = []
     for c, s in trial:
-        sums.setdefault("mocaptk", []).append(rebuilt.positions[s:s + n, c] - truth[(c, s)])
-    return sums
+        e = rebuilt.positions[s:s + n, c] - truth[(c, s)]
+        sums.setdefault("mocaptk", []).append(e)
+        f = fills.get((c, s, n))  # (a cut that merged with a real gap is left out)
+        if f is not None and f.expected_rmse and np.isfinite(e).all():
+            ratios.append(np.sqrt(np.mean(np.sum(e ** 2, axis=1))) / f.expected_rmse)
+    return sums, ratios
+
+
+#: Actual / expected error of every cut gap of a run (see :func:`evaluate`).
+RATIOS: list[float] = []
 
 
 def rmse_mm(errs):
@@ -142,8 +154,10 @@ def run_set(label, path, names, group_key, rng, trials):
                 continue
             errs = {}
             for trial in plan:
-                for k, v in evaluate(markers, trial, n).items():
+                sums, ratios = evaluate(markers, trial, n)
+                for k, v in sums.items():
                     errs.setdefault(k, []).extend(v)
+                RATIOS.extend(ratios)
             scores = {k: rmse_mm(v) for k, v in errs.items()}
             # A baseline that leaves samples missing is not a usable best.
             usable = [scores[k][0] for k in BASELINES if scores[k][1] == 1.0]
@@ -194,7 +208,13 @@ def main(argv=None) -> None:
     t0 = time.perf_counter()
     print("Gap filling: RMSE in mm against the removed samples (* = some samples left "
           "missing by that method)")
+    RATIOS.clear()
     worst = max(run_set(*s, rng, trials) for s in SETS)
+    r = np.array(RATIOS)
+    print(f"\nexpected error (the report's, per gap), all {r.size} cut gaps above: "
+          f"{np.mean((r >= 0.5) & (r <= 2)):.0%} of actual errors within 0.5-2x of it, "
+          f"{np.mean(r > 3):.0%} more than 3x above, {np.mean(r < 0.5):.0%} below half; "
+          f"median actual/expected {np.median(r):.2f}")
     tennis_pair()
     print(f"\nworst mocaptk / best-baseline ratio over all sets and lengths: {worst:.2f} "
           f"(goal <= 0.8); {time.perf_counter() - t0:.0f} s")

@@ -7,6 +7,7 @@ from conftest import C3D, SAMPLES
 from helpers.rigid import head
 
 from mocaptk.io import read_markers, write_markers
+from mocaptk.markers import Markers
 from mocaptk.rebuild import FILL_CODES, rebuild, rigidity_flags
 from mocaptk.rebuild.markerset import load_markerset
 
@@ -59,6 +60,41 @@ def test_auto_beats_every_single_method_on_noisy_rigid_motion():
     assert auto < 0.0015  # 0.5 mm noise per axis on the donors
     assert auto <= 0.8 * min(rmse("spline"), rmse("linear"))
     assert auto <= 1.05 * rigid
+
+
+def resting_body(move: float, T=3000, rate=100.0, seed=1):
+    """Five markers on one rigid body that rests (a slow drift of 1 cm), except for a
+    0.4 s move of ``move`` metres and back at frames 1530-1570; the four donors are
+    noisier (0.8 mm) than the fifth (0.2 mm), so on still stretches its own trajectory
+    (a spline) fills it best."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(T) / rate
+    shape = np.array([[0, 0, 0], [0.12, 0, 0], [0, 0.1, 0], [0.05, 0.04, 0.09],
+                      [0.08, 0.07, 0.03]])
+    bump = np.zeros(T)
+    bump[1530:1570] = move * 0.5 * (1 - np.cos(2 * np.pi * np.arange(40) / 40))
+    centre = np.c_[0.01 * np.sin(0.2 * t) + bump, 0.01 * np.cos(0.15 * t) + 0.5 * bump,
+                   np.ones(T)]
+    noise = np.array([0.8, 0.8, 0.8, 0.8, 0.2]) * 1e-3
+    return shape[None] + centre[:, None] + rng.normal(size=(T, 5, 3)) * noise[:, None]
+
+
+def test_expected_error_grows_when_the_gap_moves_as_no_hidden_stretch_did():
+    """The fifth marker is missing over the one fast move (frames 1500-1600): every
+    stretch hidden to learn the weights is still, so they favour the spline, which
+    cannot see the move; the donor fills follow it. The fill is then centimetres off,
+    and the candidates' disagreement in the gap says so: the expected error is within
+    0.5-2x of the actual one (without the disagreement it was 2.0 mm for 12.5 mm)."""
+    for move, least in ((0.15, 0.005), (0.0, 0.0)):
+        pos = resting_body(move)
+        cut = pos.copy()
+        cut[1500:1600, 4] = np.nan
+        out, report = rebuild(Markers(cut, tuple("ABCDE"), 100.0), max_gap=None)
+        (fill,) = [f for f in report.fills if f.marker == "E"]
+        actual = np.sqrt(np.mean(np.sum((out.positions[1500:1600, 4] - pos[1500:1600, 4])
+                                        ** 2, axis=1)))
+        assert actual > least  # (the move makes the gap hard: > 5 mm)
+        assert 0.5 <= actual / fill.expected_rmse <= 2.0, (move, actual, fill.expected_rmse)
 
 
 def test_no_step_where_a_fill_meets_the_measurement():
