@@ -48,5 +48,10 @@ class DataError(MocaptkError):
     """The data itself is unusable for the requested operation (shape, NaN, units)."""
 
 
+class MissingMarkersError(DataError):
+    """The recording lacks markers (or landmarks) that a stage needs; the message names
+    them. ``retarget`` raises it before the gap rebuild starts."""
+
+
 class MocaptkWarning(UserWarning):
     """A recoverable oddity in the input (duplicate labels, assumed frame rate, ...)."""

@@ -182,6 +182,22 @@ class Markers:
         """A copy with some fields changed (the original is never modified)."""
         return dataclasses.replace(self, **changes)
 
+    def first(self, n: int) -> "Markers":
+        """The first ``n`` frames: every per-frame array cut, analog channels and
+        events left out."""
+        cut = slice(0, n)
+
+        def part(a):
+            return None if a is None else a[cut]
+
+        outputs = (None if self.outputs is None
+                   else dataclasses.replace(self.outputs, values=self.outputs.values[cut]))
+        return self.replace(
+            positions=self.positions[cut], time=self.time[cut], residuals=part(self.residuals),
+            visibility=part(self.visibility), filled_by=part(self.filled_by),
+            other_spaces={k: v[cut] for k, v in self.other_spaces.items()},
+            outputs=outputs, analog=None, events=())
+
     def with_provenance(self, **entries) -> "Markers":
         """A copy whose provenance has ``entries`` added."""
         return self.replace(provenance={**self.provenance, **entries})

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import MissingMarkersError
 
 MARKER_RADIUS = 0.007  # [m] 14 mm markers
 SIDES = ("L", "R")
@@ -82,7 +82,7 @@ MARKER_SETS = {
 
 
 def leg_markers(labels) -> tuple[str, list]:
-    """(marker set's name, the markers it needs) for ``labels``; a :class:`DataError`
+    """(marker set's name, the markers it needs) for ``labels``; a :class:`MissingMarkersError`
     that names what is missing when no set is complete."""
     have = {s.upper() for s in labels}
     best = None
@@ -94,7 +94,7 @@ def leg_markers(labels) -> tuple[str, list]:
         if best is None or len(missing) < len(best[2]):
             best = (name, need, missing)
     name, _, missing = best
-    raise DataError(f"no leg markers to place the hips, knees and ankles: the nearest set, "
+    raise MissingMarkersError(f"no leg markers to place the hips, knees and ankles: the nearest set, "
                     f"{name}, lacks {', '.join(missing)}")
 
 

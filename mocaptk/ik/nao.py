@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import DataError, MocaptkError
+from ..errors import DataError, MissingMarkersError, MocaptkError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from ..robot.arm_chain import arm4_geometry, body_axes
@@ -76,7 +76,7 @@ def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
         missing = [n for n in UPPER if labels is not None
                    and n not in {s.upper() for s in labels}]
         if missing:
-            raise DataError(f"NAO's arms and head need {', '.join(missing)} (Plug-in Gait's "
+            raise MissingMarkersError(f"NAO's arms and head need {', '.join(missing)} (Plug-in Gait's "
                             "upper body: the thorax markers give the torso's vertical)")
         return UPPER
     have = {s.upper() for s in labels} if labels is not None else None
@@ -87,12 +87,12 @@ def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
     try:
         _, legs_need = leg_markers(have)
     except DataError as exc:
-        raise DataError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
+        raise MissingMarkersError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
                         f"Gait's outputs {', '.join(BONES)})"
                         + (f"; and the arms, head and feet need {', '.join(missing)}"
                            if missing else "") + UPPER_BODY_HINT) from None
     if missing:
-        raise DataError(f"NAO's angles need {', '.join(missing)} for the arms, head and feet")
+        raise MissingMarkersError(f"NAO's angles need {', '.join(missing)} for the arms, head and feet")
     return upper + tuple(legs_need)
 
 
@@ -134,11 +134,11 @@ def _skeleton(markers: Markers, legs: bool = True) -> tuple[dict, str]:
     try:
         names = inputs(markers.space, markers.labels, legs=legs)
     except DataError as exc:
-        raise DataError(exc.message, path=src) from None
+        raise type(exc)(exc.message, path=src) from None
     column = {s.upper(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n.upper() not in column]
     if missing:
-        raise DataError(f"NAO's angles need {', '.join(missing)}", path=src)
+        raise MissingMarkersError(f"NAO's angles need {', '.join(missing)}", path=src)
     raw = {n: markers.positions[:, column[n.upper()]] for n in names}
     return (skeleton(raw, markers.space, LegMeasures.of(markers) if legs else None,
                      legs=legs), ("world" if markers.space == "world" else "markers"))

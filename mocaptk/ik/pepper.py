@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import DataError, MocaptkError
+from ..errors import DataError, MissingMarkersError, MocaptkError
 from ..markers import Markers
 from ..robot.arm_chain import arm4_geometry, body_axes
 from ..trajectory import JointTrajectory
@@ -62,7 +62,7 @@ def _landmarks(markers: Markers, names):
     column = {s.lower(): i for i, s in enumerate(markers.labels)}
     missing = [n for n in names if n not in column]
     if missing:
-        raise DataError(f"Pepper's angles need landmarks {', '.join(missing)}",
+        raise MissingMarkersError(f"Pepper's angles need landmarks {', '.join(missing)}",
                         path=markers.source or None)
     return {n: markers.positions[:, column[n]] for n in names}
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import DataError
+from ..errors import MissingMarkersError
 from ..markers import Markers
 from ..rebuild.markerset import load_markerset
 from .kernels.markers import arm_all
@@ -30,10 +30,10 @@ def marker_columns(labels, names, *, markerset: str = "plugin_gait_upper"):
 
 def pick(markers: Markers, names, *, markerset: str = "plugin_gait_upper") -> dict:
     """Positions (T, 3) of the named markers, matched by the marker set's rules (case,
-    aliases). Raises a DataError naming the source and the missing labels."""
+    aliases). Raises a MissingMarkersError naming the source and the missing labels."""
     cols, missing = marker_columns(markers.labels, names, markerset=markerset)
     if missing:
-        raise DataError(f"joint angles need markers {', '.join(missing)}, which are not "
+        raise MissingMarkersError(f"joint angles need markers {', '.join(missing)}, which are not "
                         f"among {', '.join(markers.labels)}", path=markers.source or None)
     return {n: markers.positions[:, i, :] for n, i in cols.items()}
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ConfigError, MocaptkError, MocaptkWarning
+from ..errors import ConfigError, MissingMarkersError, MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .fidelity import fidelity
@@ -91,6 +91,33 @@ def _ik_columns(markers: Markers, robot):
     return sorted(cols.values()) or None
 
 
+#: Frames the IK is first run on, before the gap rebuild, to name missing markers at once.
+PREFLIGHT_FRAMES = 20
+
+
+def _ik_args(c) -> dict:
+    return dict(arm=c.ik.arm, solver=c.ik.solver, method=c.ik.method,
+                base=c.ik.base or None, tip=c.ik.tip or None,
+                shoulder_offset=c.ik.shoulder_offset, elbow_width=c.ik.elbow_width,
+                position_limits=c.limits.position or None, upper_body=c.ik.upper_body)
+
+
+def _check_markers(markers: Markers, rob, c) -> None:
+    """Raise the IK's :class:`MissingMarkersError` before the rebuild and the denoising
+    spend seconds on a recording it cannot use: the IK run on the first frames. Any
+    other problem of those frames is left to the full run to report."""
+    from ..ik import joint_angles
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            joint_angles(markers.first(PREFLIGHT_FRAMES), rob, **_ik_args(c))
+        except MissingMarkersError:
+            raise
+        except Exception:  # noqa: BLE001 (not this check's to report)
+            pass
+
+
 def retarget(markers: Markers, robot, *, config: dict | None = None,
              progress=None) -> RetargetResult:
     """Run the whole pipeline on ``markers`` for ``robot`` (a name, a path or a Robot).
@@ -122,6 +149,8 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         return out
 
     m, gaps = markers, None
+    if (c.rebuild.enabled and m.has_gaps) or c.denoise.cutoff_hz:
+        _check_markers(m, rob, c)
     if c.rebuild.enabled and m.has_gaps:
         m, gaps = stage("rebuild", rebuild, m, method=c.rebuild.method,
                         max_gap=c.rebuild.gap_limit)
@@ -131,10 +160,7 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
 
         m = stage("denoise", lowpass, m, cutoff=c.denoise.cutoff_hz,
                   columns=_ik_columns(m, rob))
-    ik = stage("ik", joint_angles, m, rob, arm=c.ik.arm, solver=c.ik.solver,
-               method=c.ik.method, base=c.ik.base or None, tip=c.ik.tip or None,
-               shoulder_offset=c.ik.shoulder_offset, elbow_width=c.ik.elbow_width,
-               position_limits=c.limits.position or None, upper_body=c.ik.upper_body)
+    ik = stage("ik", joint_angles, m, rob, **_ik_args(c))
     traj = _holes(ik)
     ik = traj
     kept = {"ik": ik}

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 from mocaptk.adapt import butterworth, cosine_scale, guard, pollard
 from mocaptk.cli import main
-from mocaptk.errors import MocaptkError
+from mocaptk.errors import MissingMarkersError, MocaptkError
 from mocaptk.export import check_limits
 from mocaptk.io import read, read_markers
 from mocaptk.pipeline import load_config, retarget
@@ -253,3 +253,16 @@ def test_typed_settings_have_the_template_keys_and_check_values():
         settings({"ik": {"arm": "third"}})
     with pytest.raises(ConfigError, match=r"\[smooth\] taps must be a whole number"):
         settings({"smooth": {"taps": True}})
+
+
+@pytest.mark.parametrize("robot", ["icub", "pepper", "nao"])
+def test_missing_markers_are_named_before_the_rebuild_starts(robot):
+    """btk_Gait_MotionAnalysis has gaps, and one wrist marker per arm (RWRI) where the
+    IK needs Plug-in Gait's two: the error names them before any stage has run."""
+    m = read_quiet(C3D / "btk_Gait_MotionAnalysis.c3d")  # (its duplicate labels)
+    assert m.has_gaps
+    stages = []
+    with pytest.raises(MissingMarkersError, match="WRA") as exc:
+        retarget(m, robot, progress=stages.append)
+    assert stages == []
+    assert exc.value.path.endswith("btk_Gait_MotionAnalysis.c3d")
