@@ -9,7 +9,7 @@ from pathlib import Path
 
 from ..io import output_format, write_markers
 from ..io.atomic import atomic_path
-from ..rebuild import METHODS, rebuild
+from ..rebuild.report import METHODS
 from .options import add_rerun_options, read_recording
 
 HELP = "fill marker gaps (spline, rigid, low-rank, combined) and write the cleaned file"
@@ -47,6 +47,8 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
 def compute(data, args: argparse.Namespace):
     """(the cleaned markers, the rebuild report) of ``data`` with the command's options
     (also each trial of ``mocaptk batch clean``)."""
+    from ..rebuild import rebuild
+
     none = ("none", "None", "")
     return rebuild(
         data, markerset=args.markerset, method=args.method,

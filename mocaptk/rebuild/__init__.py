@@ -6,16 +6,36 @@ markers with a :class:`RebuildReport`; :class:`CausalFiller` does the same in re
 one frame at a time. The single methods are exposed for users who want one of them.
 """
 
-from .causal import CausalFiller, fill_causal
-from .combine import METHODS, frames_of, rebuild, resolve_markerset
-from .continuity import fill_cubic_global, fill_linear, fill_spline
-from .detect import MarkerGaps, RigidityFlag, marker_gaps, rigidity_flags
-from .distance import constrain_distance, reference_radius
-from .lowrank import LowRankModel, fill_lowrank, fit_lowrank
-from .markerset import (Cluster, DistanceConstraint, MarkerSet, builtin_markersets,
-                        choose_markerset, load_markerset)
-from .report import FILL_CODES, GapFill, RebuildReport
-from .rigid import donor_ranking, fill_parallelogram, fill_rigid, kabsch, place
+import importlib
+
+#: Where each public name lives; a module is imported on first use (PEP 562), so that
+#: ``mocaptk --help`` and ``mocaptk info`` do not pay for scipy.interpolate and numba.
+_WHERE = {
+    ".causal": ("CausalFiller", "fill_causal"),
+    ".combine": ("frames_of", "rebuild", "resolve_markerset"),
+    ".continuity": ("fill_cubic_global", "fill_linear", "fill_spline"),
+    ".detect": ("MarkerGaps", "RigidityFlag", "marker_gaps", "rigidity_flags"),
+    ".distance": ("constrain_distance", "reference_radius"),
+    ".lowrank": ("LowRankModel", "fill_lowrank", "fit_lowrank"),
+    ".markerset": ("Cluster", "DistanceConstraint", "MarkerSet", "builtin_markersets",
+                   "choose_markerset", "load_markerset"),
+    ".report": ("FILL_CODES", "METHODS", "GapFill", "RebuildReport"),
+    ".rigid": ("donor_ranking", "fill_parallelogram", "fill_rigid", "kabsch", "place"),
+}
+_MODULE = {name: mod for mod, names in _WHERE.items() for name in names}
+
+
+def __getattr__(name: str):
+    if name not in _MODULE:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    value = getattr(importlib.import_module(_MODULE[name], __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_MODULE))
+
 
 __all__ = [
     "FILL_CODES", "METHODS", "CausalFiller", "fill_causal", "Cluster", "DistanceConstraint", "GapFill",

@@ -25,11 +25,9 @@ from ..markers import Markers
 from .detect import marker_gaps, rigidity_flags
 from .distance import constrain_distance, reference_radius
 from .markerset import MarkerSet, choose_markerset, load_markerset
-from .report import FILL_CODES, RebuildReport
+from .report import FILL_CODES, METHODS, RebuildReport
 from .solver import GapSolver
 
-#: The ``method`` choices of :func:`rebuild`.
-METHODS = ("auto", "spline", "rigid", "lowrank", "linear")
 #: The candidates each ``method`` tries; a candidate's name before ":" is its family,
 #: the code written into ``filled_by``.
 _CANDIDATES = {

@@ -14,6 +14,9 @@ FILL_CODES = {"measured": 0, "linear": 1, "spline": 2, "rigid": 3, "parallelogra
               "body": 9}
 
 
+#: The ``method`` choices of :func:`~mocaptk.rebuild.rebuild`.
+METHODS = ("auto", "spline", "rigid", "lowrank", "linear")
+
 @dataclass(frozen=True)
 class GapFill:
     """The outcome for one gap.

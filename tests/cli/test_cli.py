@@ -192,3 +192,16 @@ def test_robots_lists_and_shows_limits(capsys):
     assert main(["robots", "nao", "--velocity", "no_load"]) == 0
     out = capsys.readouterr().out
     assert "LKneePitch" in out and "no-load" in out
+
+
+def test_help_and_info_do_not_load_the_rebuilder():
+    """``mocaptk --help`` and ``mocaptk info`` stay light: the rebuilder's scipy and numba
+    are imported by the commands that rebuild (they took 0.8 s of every call)."""
+    code = ("import sys; from mocaptk.cli import main; "
+            f"main(['info', {str(C3D / 'cmu_135_02.c3d')!r}]); "
+            "print(sorted(m for m in ('numba', 'scipy.interpolate', 'mocaptk.rebuild.solver') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout
+    assert "5202 frames" in out
+    assert out.strip().splitlines()[-1] == "[]"
