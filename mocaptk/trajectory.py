@@ -100,8 +100,8 @@ class JointTrajectory:
         (``provenance["rate_hz"]``, as the real-time path takes it) where the median step
         agrees with it, else the median step's."""
         if self.n_frames < 2:
-            raise DataError(f"{self.source or 'a trajectory'}: fewer than 2 frames have no "
-                            "rate")
+            raise DataError(f"{self.source or 'a trajectory'}: {self.n_frames} frame(s); a "
+                            "rate needs at least 2")
         step = float(np.median(np.diff(self.time)))
         nominal = self.provenance.get("rate_hz")
         if nominal and abs(float(nominal) * step - 1.0) < 1e-9:

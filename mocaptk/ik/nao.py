@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import DataError, MissingMarkersError, MocaptkError
+from ..errors import DataError, MissingMarkersError
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from ..robot.arm_chain import arm4_geometry, body_axes
@@ -70,8 +70,10 @@ def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
     if space == "world":
         return tuple(LANDMARKS.values())
     if space != "lab":
-        raise MocaptkError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
-                           f"Plug-in Gait markers), not space {space!r}")
+        raise DataError(f"NAO's angles need a 3D skeleton (MediaPipe world landmarks or "
+                        f"Plug-in Gait markers), not 2D image landmarks (space {space!r}): "
+                        "export MediaPipe's pose_world_landmarks, or retarget to Pepper, "
+                        "whose angles can come from image landmarks")
     if not legs:
         missing = [n for n in UPPER if labels is not None
                    and n not in {s.upper() for s in labels}]

@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ConfigError, MissingMarkersError, MocaptkError, MocaptkWarning
+from ..errors import ConfigError, DataError, MissingMarkersError, MocaptkError, MocaptkWarning
 from ..markers import Markers
 from ..trajectory import JointTrajectory
 from .fidelity import fidelity
@@ -148,6 +148,9 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         seconds[name] = seconds.get(name, 0.0) + time.perf_counter() - t0
         return out
 
+    if markers.n_frames < 2:
+        raise DataError(f"retarget needs a motion, at least 2 frames; this recording has "
+                        f"{markers.n_frames}", path=markers.source or None)
     m, gaps = markers, None
     if (c.rebuild.enabled and m.has_gaps) or c.denoise.cutoff_hz:
         _check_markers(m, rob, c)

@@ -266,3 +266,17 @@ def test_missing_markers_are_named_before_the_rebuild_starts(robot):
         retarget(m, robot, progress=stages.append)
     assert stages == []
     assert exc.value.path.endswith("btk_Gait_MotionAnalysis.c3d")
+
+
+def test_inputs_retarget_cannot_use_are_named_with_the_file():
+    """MediaPipe's own one-frame golden output is a pose, not a motion; image landmarks
+    have no depth for NAO's legs. Each error names the file and what would do."""
+    one = read_quiet(MP / "mediapipe_testdata_pose_landmarks.pbtxt")
+    assert one.n_frames == 1
+    with pytest.raises(MocaptkError, match="at least 2 frames") as exc:
+        retarget(one, "pepper")
+    assert exc.value.path.endswith("mediapipe_testdata_pose_landmarks.pbtxt")
+    flat = read_quiet(MP / "bodylang_poses_long.csv")
+    with pytest.raises(MocaptkError, match="pose_world_landmarks") as exc:
+        retarget(flat, "nao")
+    assert exc.value.path.endswith("bodylang_poses_long.csv")
