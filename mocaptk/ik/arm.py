@@ -33,7 +33,8 @@ def _sides(arm: str) -> tuple[str, ...]:
 def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
                solver: str = "auto", shoulder_offset: float = 0.0,
                elbow_width: float = 0.0, position_limits: str | None = None,
-               singular_deg: float = SINGULAR_DEG, causal: bool = False) -> JointTrajectory:
+               singular_deg: float = SINGULAR_DEG, causal: bool = False,
+               reach: bool = True) -> JointTrajectory:
     """Arm joint angles of ``robot`` from Plug-in Gait upper-body markers.
 
     Args:
@@ -50,6 +51,10 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         singular_deg: Angle [deg] below which a pose counts as singular.
         causal: Hold an angle undefined at a singular pose from the last good frame
             instead of interpolating across (what a real-time system can do).
+        reach: Where no exact solution lies inside the ranges (out of reach), take the
+            pose inside them whose upper arm, forearm, wrist bar and hand point nearest
+            the person's (:func:`~mocaptk.ik.kernels.arm7.reach`; flags
+            ``left_out_of_reach``, ...); False keeps the exact solution outside them.
 
     Returns:
         The trajectory (joint angles in radians, not clamped) with flags ``singular``
@@ -72,7 +77,8 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         chain = arm_chain(rob, side, limits=limits)
         vec = vectors[side]
         q, f = solve_chain(rob, chain, vec.upper, vec.fore, vec.bar, vec.hand,
-                           solver=solver, singular_deg=singular_deg, causal=causal)
+                           solver=solver, singular_deg=singular_deg, causal=causal,
+                           reach=reach)
         cols.append(q)
         names += chain.joints
         for k, v in f.items():
@@ -83,13 +89,14 @@ def arm_angles(markers: Markers, robot="icub", *, arm: str = "both",
         flags[k] = np.any([flags[f"{s}_{k}"] for s in _sides(arm)], axis=0)
     return trajectory(markers, rob, names, q, limits, singular=singular, flags=flags,
                       stage={"arm": arm, "solver": solver, "shoulder_offset": shoulder_offset,
-                             "elbow_width": elbow_width, "causal": causal,
+                             "elbow_width": elbow_width, "causal": causal, "reach": reach,
                              "position_limits": limits.sources["position"][0],
                              "singular_deg": singular_deg})
 
 
 def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="auto",
-                singular_deg: float = SINGULAR_DEG, causal: bool = False):
+                singular_deg: float = SINGULAR_DEG, causal: bool = False,
+                reach: bool = True):
     """(q (T, 7), flags) from thorax-frame directions with the chosen solver."""
     problems = pattern_problems(chain)
     if solver == "analytic" and problems:
@@ -99,8 +106,9 @@ def solve_chain(rob, chain: ArmChain, upper, fore, bar, hand, *, solver="auto",
         warnings.warn(f"robot {rob.name!r}: {'; '.join(problems)}: using the numerical "
                       "solver", MocaptkWarning, stacklevel=3)
         solver = "numerical"
+    # (the numerical solver's poses are its own: no nearest pose inside the ranges)
     qa, flags = solve_arm(chain, upper, fore, bar, hand, singular_deg=singular_deg,
-                          causal=causal)
+                          causal=causal, reach=reach and solver != "numerical")
     if solver in ("analytic", "auto"):
         return qa, flags
     from .numerical import ArmSolver

@@ -34,20 +34,24 @@ BLEND_DEG = 12.0    # off-line, below this angle an ill-defined angle fades to i
 
 
 def solve_arm(chain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_DEG,
-              causal: bool = False, prev: np.ndarray | None = None):
+              causal: bool = False, prev: np.ndarray | None = None, reach: bool = True):
     """Joint angles (T, 7) from segment directions (T, 3) in the thorax frame.
 
     ``causal=True`` (streaming): an angle undefined in a singular frame is held from the
     last well-defined frame (``prev``: the angles of the frame before this block) instead
     of interpolated between its neighbours; frame by frame this is what the real-time
-    retargeter computes.
+    retargeter computes. ``reach=False``: the exact solution even where it lies outside
+    the ranges (no nearest pose inside them).
 
     Returns:
         (q, flags): q in radians (NaN where a direction is missing), flags a dict of
         (T,) bool: ``singular`` (any angle filled for continuity), ``straight_arm``,
-        ``shoulder_singular``, ``wrist_singular``, ``branch`` (a subproblem changed
-        solution since the previous frame), ``input_jump`` (a segment direction turned
-        by more than 30 degrees since the previous frame).
+        ``shoulder_singular``, ``wrist_singular``, ``out_of_reach`` (no exact solution
+        inside the ranges: the nearest pose inside them, :func:`.kernels.arm7.reach`),
+        ``branch`` (a subproblem changed solution since the previous frame, or the
+        nearest pose out of reach left the one it followed),
+        ``input_jump`` (a segment direction turned by more than 30 degrees since the
+        previous frame).
     """
     w, L, lim, R = K.consts(chain)
     vecs = [np.ascontiguousarray(v, dtype=np.float64) for v in (upper, fore, bar, hand)]
@@ -55,17 +59,19 @@ def solve_arm(chain, upper, fore, bar, hand, *, singular_deg: float = SINGULAR_D
     if causal:
         p = np.full(7, np.nan) if prev is None else np.asarray(prev, dtype=np.float64)
         q, bits, code = K.solve_causal(w, L, lim, R, *vecs, p, prev is not None,
-                                       s_thr)
+                                       s_thr, reach)
         ok = np.isfinite(q).all(1)
         flags = {"straight_arm": (bits & K.STRAIGHT) > 0,
                  "shoulder_singular": (bits & K.SHOULDER) > 0,
-                 "wrist_singular": (bits & (K.WRIST | K.BAR)) > 0}
-        flags["singular"] = bits > 0
-        changed = np.r_[False, code[1:] != code[:-1]]
+                 "wrist_singular": (bits & (K.WRIST | K.BAR)) > 0,
+                 "out_of_reach": (bits & K.REACH) > 0}
+        flags["singular"] = (bits & (K.STRAIGHT | K.SHOULDER | K.WRIST | K.BAR)) > 0
+        changed = np.r_[False, code[1:] != code[:-1]] | ((bits & K.SWITCH) > 0)
     else:
         q, flags, changed = _solve_offline(w, L, lim, *(root_units(R, v) for v in vecs),
                                            s_thr, np.sin(np.radians(max(BLEND_DEG,
-                                                                        singular_deg))))
+                                                                        singular_deg))),
+                                           reach)
         ok = np.isfinite(q).all(1)
     flags["branch"] = changed & ok & np.r_[False, ok[:-1]]
     # the input itself turning by more than a branch change's worth in one frame (a
@@ -88,7 +94,7 @@ def _select(c, lim, k0: int, reach=None):
     return take(c, idx), idx
 
 
-def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
+def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi, reach=True):
     """The off-line chain: (q, flags, branch changed (T,))."""
     T = U.shape[0]
     mid = 0.5 * (lim[0] + lim[1])
@@ -151,11 +157,15 @@ def _solve_offline(w, L, lim, U, F, B, H, s_thr, s_hi):
         q[weak_w, 6] = q7[weak_w]
 
     q[~(valid & np.isfinite(B).all(1) & np.isfinite(H).all(1))] = np.nan
+    # out of reach: the nearest pose inside the ranges
+    fit = K.reach_all(w, L, lim, U, F, B, H, q) if reach else np.zeros(T, dtype=np.int64)
+    fitted = fit > 0
     flags = {"straight_arm": straight & valid, "shoulder_singular": sh_sing & valid,
-             "wrist_singular": (wr_sing | bar_sing) & valid}
+             "wrist_singular": (wr_sing | bar_sing) & valid, "out_of_reach": fitted}
     flags["singular"] = (flags["straight_arm"] | flags["shoulder_singular"]
                          | flags["wrist_singular"] | ((weak_e | weak_s | weak_b | weak_w) & valid))
     changed = np.zeros(T, dtype=bool)
     for branch in (b_elbow, b_shoulder, b_wrist):
         changed[1:] |= branch[1:] != branch[:-1]
+    changed |= fit == 2  # the fit out of reach left the pose it followed
     return q, flags, changed

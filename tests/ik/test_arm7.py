@@ -117,7 +117,12 @@ def test_zero_pose_is_the_human_reference_pose():
     assert v.upper[0] == pytest.approx([0, 0, -1], abs=1e-6)        # down the thorax
     assert v.bar[0] == pytest.approx([0, -1, 0], abs=1e-9)          # radial side forward
     tr = arm_angles(mk, ICUB, **PIG)
-    assert np.abs(tr.positions[:, [0, 1, 3, 7, 8, 10]]).max() < 1e-6  # shoulder 1-2, elbow
+    # iCub's elbow does not straighten fully: the arm is out of reach, its nearest pose
+    # has the elbow at its bound and the shoulder turned by no more than that
+    lo = ICUB.limits().select(tr.joint_names).lower
+    assert tr.flags["out_of_reach"].all()
+    assert tr.positions[:, [3, 10]] == pytest.approx(lo[[3, 10]][None].repeat(3, 0), abs=1e-9)
+    assert np.abs(tr.positions[:, [0, 1, 7, 8]]).max() < lo[3]
     # iCub's raised-forward arm: shoulder pitch negative, as iCub's own docs say
     q = np.zeros((3, len(ARMS)))
     q[:, 0] = np.radians(-90)
@@ -163,7 +168,7 @@ def test_real_recordings_fk_reproduces_the_marker_segments(name):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         mk = read_markers(C3D / f"{name}.c3d")
-    tr = arm_angles(mk, ICUB)
+    tr = arm_angles(mk, ICUB, reach=False)  # the exact solution, in range or not
     for side in ("left", "right"):
         chain = arm_chain(ICUB, side)
         q = np.stack([tr.joint(j) for j in chain.joints], 1)
@@ -187,7 +192,7 @@ def test_analytic_and_numerical_agree_on_real_recordings(name):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         mk = read_markers(C3D / f"{name}.c3d")
-    a = arm_angles(mk, ICUB)
+    a = arm_angles(mk, ICUB, reach=False)
     n = arm_angles(mk, ICUB, solver="numerical")
     err = angle_error(n.positions, a.positions).max(1)
     assert np.median(err) < 1e-9
@@ -195,6 +200,41 @@ def test_analytic_and_numerical_agree_on_real_recordings(name):
     # neighbours off-line, and frames far outside iCub's ranges where the two pick
     # different branches (over the whole recording vs. following the previous frame)
     assert (err < 1e-6)[~a.flags["singular"]].mean() > 0.98
+
+
+def test_out_of_reach_the_arm_takes_the_nearest_pose_inside_the_ranges():
+    """pycgm_Movement_trial's right arm is outside iCub's ranges in every frame (the
+    upper arm turned past the shoulder's). Clipping each joint of the exact solution
+    turned the forearm 18 deg away; the nearest pose inside the ranges points the
+    forearm within a few degrees, by Pinocchio's forward kinematics against the markers.
+    Frames with an exact solution inside the ranges keep it."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        mk = read_markers(C3D / "pycgm_Movement_trial.c3d")
+    exact = arm_angles(mk, ICUB, reach=False)
+    fitted = arm_angles(mk, ICUB)
+    lim = ICUB.limits().select(fitted.joint_names)
+    assert not lim.outside(fitted.positions).any()
+    for side in ("left", "right"):
+        chain = arm_chain(ICUB, side)
+        cols = [fitted.joint_names.index(j) for j in chain.joints]
+        v = arm_vectors(mk, side)
+        marker = np.stack([v.upper, v.fore], 1) @ chain.thorax_to_root.T  # root axes
+
+        def err(q):
+            fk = fk_directions(ICUB, chain, q)
+            return np.degrees(np.arccos(np.clip(np.einsum("tki,tki->tk", fk, marker), -1, 1)))
+
+        out = fitted.flags[f"{side}_out_of_reach"]
+        q_exact = exact.positions[:, cols]
+        clipped = err(np.clip(q_exact, lim.lower[cols], lim.upper[cols]))
+        near = err(fitted.positions[:, cols])
+        if side == "right":
+            assert out.all()
+            assert np.median(clipped[:, 1]) > 15 and np.median(near[:, 1]) < 5
+        # the sum over upper arm and forearm never worse than clipping (bar, hand aside)
+        assert (near.sum(1) <= clipped.sum(1) + 2.0)[out].mean() > 0.95
+        assert np.array_equal(fitted.positions[~out][:, cols], q_exact[~out])
 
 
 def test_missing_markers_are_named():

@@ -45,9 +45,11 @@ def test_real_recordings_end_to_end(path, robot):
     result = retarget(read_quiet(path), rob)
     final, lim = result.final, rob.limits()
     within_limits_densely(final, lim)
-    # the final pose is as close to the human's as the IK clamped into the range, to 2 deg
+    # the final pose is as close to the human's as the IK clamped into the range (out of
+    # reach, the nearest pose inside it), to 2.5 deg: the low-pass after the IK turns a
+    # hand held at iCub's narrow wrist ranges by up to that
     segs = result.fidelity["segments"]
-    assert segs and all(s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.0
+    assert segs and all(s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.5
                         for s in segs.values()), segs
     assert result.fidelity["headline"].startswith("worst segment")
     # the approach and return moves carry no capture time; the rest plays it forward
@@ -162,8 +164,8 @@ def test_preserve_pose_keeps_the_human_pose_and_plays_near_the_velocity_bound(na
         if s["reachable_share"] > 0:
             assert s["reachable_final"]["median_deg"] < 3.0, seg
             assert s["reachable_final"]["p95_deg"] < 10.0, seg
-        # elsewhere it comes as close as the IK clamped into its range
-        assert s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.0, seg
+        # elsewhere it comes as close as the IK clamped into its range (see above)
+        assert s["final"]["median_deg"] <= s["clamped_ik"]["median_deg"] + 2.5, seg
     tm = rep["timing"]
     assert tm["playback_ratio"] <= 1.3 * tm["bound_ratio"]
     assert tm["playback_ratio"] >= 1.0 - 1e-6  # never faster than the human

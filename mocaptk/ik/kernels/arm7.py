@@ -24,7 +24,8 @@ given (a straight arm), shoulder 1-2 from the upper arm (:func:`shoulder_given_q
 the first shoulder angle given (the upper arm along its axis), the other two
 (:func:`shoulder_given_q1`); the forearm rotation from the wrist bar (:func:`forearm`);
 the wrist from the hand (:func:`wrist`), or its second angle given the first
-(:func:`wrist_given_q6`).
+(:func:`wrist_given_q6`). Where that exact solution lies outside the ranges, the nearest
+pose inside them (:func:`reach`, off-line :func:`reach_all`).
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .links import _links_and_axes, fit_links
 from .markers import arm, thorax_axes
 from .vec import (
     FAST,
@@ -61,7 +63,20 @@ from .vec import (
 )
 
 # bits of the per-frame flags :func:`solve_frame` returns
-STRAIGHT, SHOULDER, WRIST, BAR = 1, 2, 4, 8
+STRAIGHT, SHOULDER, WRIST, BAR, REACH, SWITCH = 1, 2, 4, 8, 16, 32
+#: Out of reach (:func:`reach`): the fit's pull [1/rad^2] to the exact solution
+#: clipped, and the weights of the upper arm's, forearm's, wrist bar's and hand's
+#: directions.
+REACH_PULL = 0.05
+REACH_WEIGHTS = (1.0, 1.0, 0.25, 0.5)
+#: ... and how much lower the fit from the exact solution must come than the one
+#: continued from the frame before for the arm to leave the pose it follows.
+REACH_SWITCH = 0.5
+#: ... and, by the clipped solution's worst segment error [deg], how much of the fit is
+#: taken: none below the first (a nearly straight arm on iCub's elbow, which does not
+#: straighten fully, keeps the clipped pose: the robot's neutral for a person standing),
+#: all above the second, smoothly between.
+REACH_BLEND_DEG = (8.0, 14.0)
 
 
 def consts(chain) -> tuple:
@@ -185,14 +200,91 @@ def _pick2(c, lim, k0):
         c[0], lim[0], lim[1], k0, n) else 0
 
 
+@njit(cache=True)
+def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
+    """``q`` (7,) in place: unchanged where it lies inside the ranges (the exact
+    solution), else the pose inside them whose upper arm, forearm, wrist bar and hand
+    point nearest the person's ``u``, ``f``, ``b``, ``h`` (root axes, unit; weighted by
+    :data:`REACH_WEIGHTS`): :func:`.links.fit_links` from the exact solution clipped and
+    from ``prev`` (when ``has_prev``), pulled by :data:`REACH_PULL` to the clipped
+    solution (where the arm is straight, the turn about it is otherwise free to drift). Clipping each joint alone turns the arm away: the joints'
+    freedom to share a motion is what brings it back. The continuation from ``prev`` is
+    kept unless the other comes below :data:`REACH_SWITCH` of its cost. Only part of the
+    way from the clipped solution where that is nearly right (:data:`REACH_BLEND_DEG`).
+    Returns 0
+    (unchanged), 1 (fitted) or 2 (fitted, leaving the pose continued from ``prev``: a
+    change of solution like a branch's)."""
+    if not (finite(u) and finite(f) and finite(b) and finite(h) and all_finite(q)):
+        return 0
+    inside = True
+    for k in range(7):
+        if not lim[0, k] <= q[k] <= lim[1, k]:
+            inside = False
+    if inside:
+        return 0
+    dirs, human = np.empty((4, 3)), np.empty((4, 3))
+    for i in range(3):
+        for li in range(4):
+            dirs[li, i] = L[li, i]
+        human[0, i], human[1, i], human[2, i], human[3, i] = u[i], f[i], b[i], h[i]
+    depth = np.array([3, 4, 5, 7])
+    wt = np.array(REACH_WEIGHTS)
+    anchor = np.empty(7)
+    use_prev = has_prev and all_finite(prev)
+    for k in range(7):
+        anchor[k] = min(max(q[k], lim[0, k]), lim[1, k])
+    V, A = np.empty((4, 3)), np.empty((7, 3))
+    _links_and_axes(w, anchor, dirs, depth, V, A)
+    worst = 0.0
+    for li in range(4):
+        if wt[li] >= 0.5:  # the segments the pose error counts: upper arm, forearm, hand
+            worst = max(worst, math.degrees(angle_between(row(V, li), row(human, li))))
+    share = min(max((worst - REACH_BLEND_DEG[0]) / (REACH_BLEND_DEG[1] - REACH_BLEND_DEG[0]),
+                    0.0), 1.0)
+    if share == 0.0:
+        q[:] = anchor
+        return 1
+    best = q.copy()
+    c = fit_links(w, lim[0], lim[1], dirs, depth, wt, human, best, anchor, REACH_PULL)
+    code = 1
+    if use_prev:
+        # the continuation from the frame before, unless the exact solution's leads to
+        # a clearly better pose: between near-equal minima the arm would hop
+        other = prev.copy()
+        c2 = fit_links(w, lim[0], lim[1], dirs, depth, wt, human, other, anchor, REACH_PULL)
+        if c >= REACH_SWITCH * c2 - 1e-12:
+            best[:] = other
+        else:
+            code = 2
+    for k in range(7):
+        q[k] = anchor[k] + share * (best[k] - anchor[k])
+    return code
+
+
+@njit(cache=True)
+def reach_all(w, L, lim, U, F, B, H, q):
+    """:func:`reach` of every frame (T, 3) each in turn, each pulled to the frame
+    before: its code (T,)."""
+    T = U.shape[0]
+    out = np.zeros(T, dtype=np.int64)
+    prev = np.full(7, NAN)
+    for t in range(T):
+        out[t] = reach(w, L, lim, row(U, t), row(F, t), row(B, t), row(H, t), q[t], prev,
+                       all_finite(prev))
+        prev[:] = q[t]
+    return out
+
+
 @njit(cache=True, fastmath=FAST)
-def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
+def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q, fit):
     """One frame, causally: the 7 angles into ``q`` from the thorax-frame directions
     (3-tuples), each subproblem's solution the one inside (or least outside) the
     ranges, an undefined angle held from ``prev`` (the last frame's angles, if
-    ``has_prev``). Returns (flag bits STRAIGHT | SHOULDER | WRIST | BAR, branch code:
-    elbow + 2 shoulder + 8 wrist). All NaN (and no flags) where a direction is
-    missing."""
+    ``has_prev``); out of reach, with ``fit``, the nearest pose inside them
+    (:func:`reach`). Returns (flag bits STRAIGHT | SHOULDER | WRIST | BAR | REACH |
+    SWITCH,
+    branch code: elbow + 2 shoulder + 8 wrist). All NaN (and no flags) where a direction
+    is missing."""
     for k in range(7):
         q[k] = NAN
     u, f = unit(mat_vec(R, upper)), unit(mat_vec(R, fore))
@@ -231,11 +323,17 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q):
         bits |= WRIST
         q[5] = held(prev, has_prev, 5, lim, lim[2, 5])
         q[6] = wrist_given_q6(w, L, lim, hr, q[5])
+    if fit:
+        fitted = reach(w, L, lim, u, f, b, h, q, prev, has_prev)
+        if fitted:
+            bits |= REACH
+        if fitted == 2:
+            bits |= SWITCH
     return bits, be + 2 * bs + 8 * bw
 
 
 @njit(cache=True, fastmath=FAST)
-def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
+def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr, fit):
     """:func:`solve_frame` over frames (T, 3) each, the angles of every frame with all
     seven finite carried to the next: (q (T, 7), flag bits (T,), branch codes (T,))."""
     T = U.shape[0]
@@ -246,7 +344,7 @@ def solve_causal(w, L, lim, R, U, F, B, H, prev, has_prev, s_thr):
     have = has_prev
     for t in range(T):
         bits[t], code[t] = solve_frame(w, L, lim, R, row(U, t), row(F, t), row(B, t),
-                                       row(H, t), last, have, s_thr, q[t])
+                                       row(H, t), last, have, s_thr, q[t], fit)
         if all_finite(q[t]):
             last[:] = q[t]
             have = True
@@ -393,7 +491,7 @@ def markers_frame(X, cols, lateral, shoulder_offset, elbow_width, W, Ls, lims, R
                    row(X, c[8]), shoulder_offset, elbow_width, lateral[a])
         q = out[7 * a:7 * a + 7]
         solve_frame(W[a], Ls[a], lims[a], Rs[a], d[0], d[1], d[2], d[3], prev[a],
-                    has_prev[a], s_thr, q)
+                    has_prev[a], s_thr, q, True)
         ok = all_finite(q)
         if ok:
             prev[a, :] = q
