@@ -28,6 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .links import lm_accept, lm_step
 from .vec import (
     NAN,
     all_finite,
@@ -190,34 +191,6 @@ def _normal(w, L, u, f, q, prev, pull, H, g, cs, J):
 
 
 @njit(cache=True)
-def _solve4(H, g, x):
-    """``x`` = H^-1 g for a symmetric positive definite H (4, 4) (Cholesky, in place
-    of H's lower triangle)."""
-    n = 4
-    for j in range(n):
-        d = H[j, j]
-        for k in range(j):
-            d -= H[j, k] * H[j, k]
-        d = math.sqrt(max(d, 1e-300))
-        H[j, j] = d
-        for i in range(j + 1, n):
-            v = H[i, j]
-            for k in range(j):
-                v -= H[i, k] * H[j, k]
-            H[i, j] = v / d
-    for i in range(n):  # forward: L y = g
-        v = g[i]
-        for k in range(i):
-            v -= H[i, k] * x[k]
-        x[i] = v / H[i, i]
-    for i in range(n - 1, -1, -1):  # back: L^T x = y
-        v = x[i]
-        for k in range(i + 1, n):
-            v -= H[k, i] * x[k]
-        x[i] = v / H[i, i]
-
-
-@njit(cache=True)
 def _fit(w, L, lim, q, u, f, prev, pull, fixed):
     """``q`` (4,), clipped into the ranges, then fitted there (projected
     Levenberg-Marquardt on :func:`_cost`; the ``fixed`` joints, and a joint at a bound
@@ -234,30 +207,9 @@ def _fit(w, L, lim, q, u, f, prev, pull, fixed):
         if fresh:
             _normal(w, L, u, f, q, prev, pull, H, g, cs, J)
             H0[:] = H
-        else:
-            H[:] = H0
-        for k in range(4):
-            if fixed[k] or (q[k] <= lim[0, k] and g[k] > 0.0) or (q[k] >= lim[1, k]
-                                                                   and g[k] < 0.0):
-                H[k, :] = 0.0
-                H[:, k] = 0.0
-                H[k, k] = 1.0
-                g[k] = 0.0
-            else:
-                H[k, k] += mu * (1.0 + H[k, k])
-        _solve4(H, g, step)
-        moved = 0.0
-        for k in range(4):
-            qn[k] = clip(q[k] - step[k], lim[0, k], lim[1, k])
-            moved = max(moved, abs(qn[k] - q[k]))
+        moved = lm_step(H, H0, g, q, lim[0], lim[1], fixed, mu, step, qn)
         cn = _cost(w, L, u, f, qn, prev, pull, cs)
-        fresh = cn < c
-        if fresh:
-            q[:] = qn
-            c = cn
-            mu = max(mu * 0.3, 1e-9)
-        else:
-            mu *= 10.0
+        fresh, c, mu = lm_accept(q, qn, c, cn, mu)
         if moved < 1e-12 or mu > 1e8:
             break
     return c

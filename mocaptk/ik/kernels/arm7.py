@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .links import _links_and_axes, fit_links
+from .links import fit_links, links_and_axes
 from .markers import arm, thorax_axes
 from .vec import (
     FAST,
@@ -205,15 +205,16 @@ def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
     """``q`` (7,) in place: unchanged where it lies inside the ranges (the exact
     solution), else the pose inside them whose upper arm, forearm, wrist bar and hand
     point nearest the person's ``u``, ``f``, ``b``, ``h`` (root axes, unit; weighted by
-    :data:`REACH_WEIGHTS`): :func:`.links.fit_links` from the exact solution clipped and
-    from ``prev`` (when ``has_prev``), pulled by :data:`REACH_PULL` to the clipped
-    solution (where the arm is straight, the turn about it is otherwise free to drift). Clipping each joint alone turns the arm away: the joints'
-    freedom to share a motion is what brings it back. The continuation from ``prev`` is
-    kept unless the other comes below :data:`REACH_SWITCH` of its cost. Only part of the
-    way from the clipped solution where that is nearly right (:data:`REACH_BLEND_DEG`).
-    Returns 0
-    (unchanged), 1 (fitted) or 2 (fitted, leaving the pose continued from ``prev``: a
-    change of solution like a branch's)."""
+    :data:`REACH_WEIGHTS`). Clipping each joint alone turns the arm away: the joints'
+    freedom to share a motion is what brings it back.
+
+    :func:`.links.fit_links` runs from the exact solution clipped and from ``prev``
+    (when ``has_prev``), pulled by :data:`REACH_PULL` to the clipped solution (where the
+    arm is straight, the turn about it would otherwise drift); the continuation from
+    ``prev`` is kept unless the other comes below :data:`REACH_SWITCH` of its cost. Only
+    part of the way from the clipped solution is taken where that is nearly right
+    (:data:`REACH_BLEND_DEG`). Returns 0 (unchanged), 1 (fitted) or 2 (fitted, leaving
+    the pose continued from ``prev``: a change of solution like a branch's)."""
     if not (finite(u) and finite(f) and finite(b) and finite(h) and all_finite(q)):
         return 0
     inside = True
@@ -234,7 +235,7 @@ def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
     for k in range(7):
         anchor[k] = min(max(q[k], lim[0, k]), lim[1, k])
     V, A = np.empty((4, 3)), np.empty((7, 3))
-    _links_and_axes(w, anchor, dirs, depth, V, A)
+    links_and_axes(w, anchor, dirs, depth, V, A)
     worst = 0.0
     for li in range(4):
         if wt[li] >= 0.5:  # the segments the pose error counts: upper arm, forearm, hand
@@ -263,7 +264,7 @@ def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
 
 @njit(cache=True)
 def reach_all(w, L, lim, U, F, B, H, q):
-    """:func:`reach` of every frame (T, 3) each in turn, each pulled to the frame
+    """:func:`reach` of every frame (T, 3) each in turn, each continuing from the frame
     before: its code (T,)."""
     T = U.shape[0]
     out = np.zeros(T, dtype=np.int64)
@@ -282,9 +283,8 @@ def solve_frame(w, L, lim, R, upper, fore, bar, hand, prev, has_prev, s_thr, q, 
     ranges, an undefined angle held from ``prev`` (the last frame's angles, if
     ``has_prev``); out of reach, with ``fit``, the nearest pose inside them
     (:func:`reach`). Returns (flag bits STRAIGHT | SHOULDER | WRIST | BAR | REACH |
-    SWITCH,
-    branch code: elbow + 2 shoulder + 8 wrist). All NaN (and no flags) where a direction
-    is missing."""
+    SWITCH, branch code: elbow + 2 shoulder + 8 wrist). All NaN (and no flags) where a
+    direction is missing."""
     for k in range(7):
         q[k] = NAN
     u, f = unit(mat_vec(R, upper)), unit(mat_vec(R, fore))

@@ -12,7 +12,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .vec import FAST, angle_between, rotate_cs, row
+from .vec import FAST, angle_between, clip, rotate_cs, row
 
 
 @njit(cache=True, fastmath=FAST)
@@ -63,7 +63,7 @@ def _rotation(a, q, M):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _links_and_axes(w, q, dirs, depth, V, A):  # pragma: no cover - compiled
+def links_and_axes(w, q, dirs, depth, V, A):  # pragma: no cover - compiled
     """Link directions ``V`` (L, 3) at ``q`` and the joints' axes ``A`` (n, 3) there,
     in root axes: axis k is ``R1 ... R_{k-1} w_k``, and a link's derivative by joint k
     is ``A_k x V`` (k below its depth)."""
@@ -86,7 +86,7 @@ def _links_and_axes(w, q, dirs, depth, V, A):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _links_cost(w, q, dirs, depth, wt, human, prev, pull, V, A):  # pragma: no cover
-    _links_and_axes(w, q, dirs, depth, V, A)
+    links_and_axes(w, q, dirs, depth, V, A)
     c = 0.0
     for li in range(dirs.shape[0]):
         for i in range(3):
@@ -97,7 +97,7 @@ def _links_cost(w, q, dirs, depth, wt, human, prev, pull, V, A):  # pragma: no c
 
 
 @njit(cache=True)
-def _solve_spd(H, g, x, n):  # pragma: no cover - compiled
+def solve_spd(H, g, x, n):  # pragma: no cover - compiled
     """``x`` = H^-1 g for a symmetric positive definite H (n, n) (Cholesky in place of
     H's lower triangle)."""
     for j in range(n):
@@ -124,6 +124,40 @@ def _solve_spd(H, g, x, n):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def lm_step(H, H0, g, q, lo, hi, fixed, mu, step, qn):  # pragma: no cover - compiled
+    """One projected Levenberg-Marquardt step from the normal equations ``H0`` (n, n),
+    ``g`` (n,): a joint that is ``fixed``, or at a bound that the step would push past,
+    is held (its ``g`` zeroed in place); the others are damped by ``mu``. The new point,
+    clipped into [``lo``, ``hi``], goes into ``qn``; returns the largest joint change."""
+    n = q.shape[0]
+    H[:] = H0
+    for k in range(n):
+        if fixed[k] or (q[k] <= lo[k] and g[k] > 0.0) or (q[k] >= hi[k] and g[k] < 0.0):
+            H[k, :] = 0.0
+            H[:, k] = 0.0
+            H[k, k] = 1.0
+            g[k] = 0.0
+        else:
+            H[k, k] += mu * (1.0 + H[k, k])
+    solve_spd(H, g, step, n)
+    moved = 0.0
+    for k in range(n):
+        qn[k] = clip(q[k] - step[k], lo[k], hi[k])
+        moved = max(moved, abs(qn[k] - q[k]))
+    return moved
+
+
+@njit(cache=True)
+def lm_accept(q, qn, c, cn, mu):  # pragma: no cover - compiled
+    """The step to ``qn`` (cost ``cn``) taken if it lowers the cost ``c``, with less
+    damping; else more: (taken, the cost, the damping)."""
+    if cn < c:
+        q[:] = qn
+        return True, cn, max(mu * 0.3, 1e-9)
+    return False, c, mu * 10.0
+
+
+@njit(cache=True)
 def fit_links(w, lo, hi, dirs, depth, wt, human, q, prev, pull):  # pragma: no cover
     """``q`` (n,) in place: clipped into [``lo``, ``hi``], then fitted there so that the
     links ``dirs`` (L, 3) at ``depth`` (L,) point along ``human`` (L, 3, unit): the
@@ -137,11 +171,12 @@ def fit_links(w, lo, hi, dirs, depth, wt, human, q, prev, pull):  # pragma: no c
     c = _links_cost(w, q, dirs, depth, wt, human, prev, pull, V, A)
     H, H0, g = np.empty((n, n)), np.empty((n, n)), np.empty(n)
     step, qn, J = np.empty(n), np.empty(n), np.zeros((3 * nl, n))
+    free = np.zeros(n, dtype=np.bool_)
     mu = 1e-3
     fresh = True
     for _ in range(FIT_ITERATIONS):
         if fresh:
-            _links_and_axes(w, q, dirs, depth, V, A)
+            links_and_axes(w, q, dirs, depth, V, A)
             J[:] = 0.0
             for li in range(nl):
                 s = math.sqrt(wt[li])
@@ -161,28 +196,9 @@ def fit_links(w, lo, hi, dirs, depth, wt, human, q, prev, pull):  # pragma: no c
                     for r in range(3 * nl):
                         h += J[r, a] * J[r, b]
                     H0[a, b] = h
-        H[:] = H0
-        for k in range(n):
-            if (q[k] <= lo[k] and g[k] > 0.0) or (q[k] >= hi[k] and g[k] < 0.0):
-                H[k, :] = 0.0
-                H[:, k] = 0.0
-                H[k, k] = 1.0
-                g[k] = 0.0
-            else:
-                H[k, k] += mu * (1.0 + H[k, k])
-        _solve_spd(H, g, step, n)
-        moved = 0.0
-        for k in range(n):
-            qn[k] = min(max(q[k] - step[k], lo[k]), hi[k])
-            moved = max(moved, abs(qn[k] - q[k]))
+        moved = lm_step(H, H0, g, q, lo, hi, free, mu, step, qn)
         cn = _links_cost(w, qn, dirs, depth, wt, human, prev, pull, V, A)
-        fresh = cn < c
-        if fresh:
-            q[:] = qn
-            c = cn
-            mu = max(mu * 0.3, 1e-9)
-        else:
-            mu *= 10.0
+        fresh, c, mu = lm_accept(q, qn, c, cn, mu)
         if moved < 1e-12 or mu > 1e8:
             break
     return c
