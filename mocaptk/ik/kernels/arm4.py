@@ -28,7 +28,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .links import lm_accept, lm_step
+from .links import inside, lm_accept, lm_step
 from .vec import (
     NAN,
     all_finite,
@@ -216,15 +216,6 @@ def _fit(w, L, lim, q, u, f, prev, pull, fixed):
 
 
 @njit(cache=True)
-def _inside(lim, q):
-    """Whether every joint of ``q`` (4,) lies inside its range."""
-    for k in range(4):
-        if not lim[0, k] <= q[k] <= lim[1, k]:
-            return False
-    return True
-
-
-@njit(cache=True)
 def reach(w, L, lim, u, f, q, prev, has_prev, el_held):
     """``q`` (4,) in place: unchanged where it lies inside the ranges (the exact
     solution), else the best :func:`_fit` inside them, pulled by :data:`REACH_PULL` to
@@ -235,7 +226,7 @@ def reach(w, L, lim, u, f, q, prev, has_prev, el_held):
     shoulder pitch of an arm along its axis: there pitch and elbow yaw turn the arm
     alike, and holding one switches between the fit's near-equal minima.) Returns whether
     it changed."""
-    if not (finite(u) and finite(f) and all_finite(q)) or _inside(lim, q):
+    if not (finite(u) and finite(f) and all_finite(q)) or inside(lim, q):
         return False
     fixed = np.zeros(4, dtype=np.bool_)  # (only where that value is inside the range)
     fixed[2] = el_held and lim[0, 2] <= q[2] <= lim[1, 2]
@@ -286,7 +277,7 @@ def follow(w, L, lim, u, f, q, prev):
     from ``prev`` (4,) alone, pulled to it by :data:`FOLLOW_PULL`, no other branch tried
     (nor a straight elbow's filled yaw: continuity first). Returns whether it changed."""
     if not (finite(u) and finite(f) and all_finite(q) and all_finite(prev)) or \
-            _inside(lim, q):
+            inside(lim, q):
         return False
     fixed = np.zeros(4, dtype=np.bool_)
     start = prev.copy()

@@ -35,7 +35,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .links import fit_links, links_and_axes
+from .links import fit_links, inside, links_and_axes
 from .markers import arm, thorax_axes
 from .vec import (
     FAST,
@@ -215,13 +215,8 @@ def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
     part of the way from the clipped solution is taken where that is nearly right
     (:data:`REACH_BLEND_DEG`). Returns 0 (unchanged), 1 (fitted) or 2 (fitted, leaving
     the pose continued from ``prev``: a change of solution like a branch's)."""
-    if not (finite(u) and finite(f) and finite(b) and finite(h) and all_finite(q)):
-        return 0
-    inside = True
-    for k in range(7):
-        if not lim[0, k] <= q[k] <= lim[1, k]:
-            inside = False
-    if inside:
+    if not (finite(u) and finite(f) and finite(b) and finite(h) and all_finite(q)) or \
+            inside(lim, q):
         return 0
     dirs, human = np.empty((4, 3)), np.empty((4, 3))
     for i in range(3):
@@ -233,7 +228,7 @@ def reach(w, L, lim, u, f, b, h, q, prev, has_prev):
     anchor = np.empty(7)
     use_prev = has_prev and all_finite(prev)
     for k in range(7):
-        anchor[k] = min(max(q[k], lim[0, k]), lim[1, k])
+        anchor[k] = clip(q[k], lim[0, k], lim[1, k])
     V, A = np.empty((4, 3)), np.empty((7, 3))
     links_and_axes(w, anchor, dirs, depth, V, A)
     worst = 0.0

@@ -124,6 +124,16 @@ def solve_spd(H, g, x, n):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def inside(lim, q):  # pragma: no cover - compiled
+    """Whether every joint of ``q`` (n,) lies inside its range (``lim`` rows: lower,
+    upper)."""
+    for k in range(q.shape[0]):
+        if not lim[0, k] <= q[k] <= lim[1, k]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def lm_step(H, H0, g, q, lo, hi, fixed, mu, step, qn):  # pragma: no cover - compiled
     """One projected Levenberg-Marquardt step from the normal equations ``H0`` (n, n),
     ``g`` (n,): a joint that is ``fixed``, or at a bound that the step would push past,
@@ -166,8 +176,9 @@ def fit_links(w, lo, hi, dirs, depth, wt, human, q, prev, pull):  # pragma: no c
     Returns the cost."""
     n, nl = q.shape[0], dirs.shape[0]
     for k in range(n):
-        q[k] = min(max(q[k], lo[k]), hi[k])
+        q[k] = clip(q[k], lo[k], hi[k])
     V, A = np.empty((nl, 3)), np.empty((n, 3))
+    # V, A: always the links and axes at the last point costed, so at q when fresh
     c = _links_cost(w, q, dirs, depth, wt, human, prev, pull, V, A)
     H, H0, g = np.empty((n, n)), np.empty((n, n)), np.empty(n)
     step, qn, J = np.empty(n), np.empty(n), np.zeros((3 * nl, n))
@@ -176,7 +187,6 @@ def fit_links(w, lo, hi, dirs, depth, wt, human, q, prev, pull):  # pragma: no c
     fresh = True
     for _ in range(FIT_ITERATIONS):
         if fresh:
-            links_and_axes(w, q, dirs, depth, V, A)
             J[:] = 0.0
             for li in range(nl):
                 s = math.sqrt(wt[li])
