@@ -521,11 +521,11 @@ def exported_margins(traj: JointTrajectory, robot, holdable=None) -> dict:
     ``holdable_min`` and ``holdable_zmp_min``."""
     from .zmp import zmp_margins
 
-    angular = holdable[2] if holdable is not None and len(holdable) > 2 else None
     body = Body(robot)
-    # once, for the margins and the feet
-    placed = holdable[3] if holdable is not None and len(holdable) > 3 else \
-        body.placements(body.angles_of(traj))
+    if holdable is not None:  # slow_down's (margins, margins, momenta, placements)
+        _, _, angular, placed = holdable
+    else:  # once, for the margins and the feet
+        angular, placed = None, body.placements(body.angles_of(traj))
     supports = support_of(traj)
     m, z = zmp_margins(traj, robot, supports, body, soles=True, angular=angular,
                        placed=placed)

@@ -94,8 +94,8 @@ def leg_markers(labels) -> tuple[str, list]:
         if best is None or len(missing) < len(best[2]):
             best = (name, need, missing)
     name, _, missing = best
-    raise MissingMarkersError(f"no leg markers to place the hips, knees and ankles: the nearest set, "
-                    f"{name}, lacks {', '.join(missing)}")
+    raise MissingMarkersError(f"no leg markers to place the hips, knees and ankles: the "
+                              f"nearest set, {name}, lacks {', '.join(missing)}")
 
 
 def _names(roles: dict, have: set) -> list:

@@ -78,8 +78,9 @@ def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
         missing = [n for n in UPPER if labels is not None
                    and n not in {s.upper() for s in labels}]
         if missing:
-            raise MissingMarkersError(f"NAO's arms and head need {', '.join(missing)} (Plug-in Gait's "
-                            "upper body: the thorax markers give the torso's vertical)")
+            raise MissingMarkersError(f"NAO's arms and head need {', '.join(missing)} "
+                                      "(Plug-in Gait's upper body: the thorax markers give "
+                                      "the torso's vertical)")
         return UPPER
     have = {s.upper() for s in labels} if labels is not None else None
     if have is None or all(b in have for b in BONES):
@@ -89,12 +90,13 @@ def inputs(space: str, labels=None, *, legs: bool = True) -> tuple:
     try:
         _, legs_need = leg_markers(have)
     except DataError as exc:
-        raise MissingMarkersError(f"NAO's angles need the whole body: {exc.message} (nor Plug-in "
-                        f"Gait's outputs {', '.join(BONES)})"
-                        + (f"; and the arms, head and feet need {', '.join(missing)}"
-                           if missing else "") + UPPER_BODY_HINT) from None
+        raise MissingMarkersError(
+            f"NAO's angles need the whole body: {exc.message} (nor Plug-in Gait's outputs "
+            f"{', '.join(BONES)})" + (f"; and the arms, head and feet need {', '.join(missing)}"
+                                      if missing else "") + UPPER_BODY_HINT) from None
     if missing:
-        raise MissingMarkersError(f"NAO's angles need {', '.join(missing)} for the arms, head and feet")
+        raise MissingMarkersError(f"NAO's angles need {', '.join(missing)} for the arms, head "
+                                  "and feet")
     return upper + tuple(legs_need)
 
 

@@ -37,11 +37,4 @@ def __dir__():
     return sorted(set(globals()) | set(_MODULE))
 
 
-__all__ = [
-    "FILL_CODES", "METHODS", "CausalFiller", "fill_causal", "Cluster", "DistanceConstraint", "GapFill",
-    "LowRankModel", "MarkerGaps", "MarkerSet", "RebuildReport", "RigidityFlag",
-    "builtin_markersets", "choose_markerset", "constrain_distance", "donor_ranking",
-    "fill_cubic_global", "fill_linear", "fill_lowrank", "fill_parallelogram", "fill_rigid",
-    "fill_spline", "fit_lowrank", "frames_of", "kabsch", "load_markerset", "marker_gaps",
-    "place", "rebuild", "reference_radius", "resolve_markerset", "rigidity_flags",
-]
+__all__ = sorted(_MODULE)

@@ -451,9 +451,8 @@ class GapSolver:
         kinematic and whole-body fills are built from the real gap's ``sit`` (see
         :meth:`situation`) where it is measured, else from the stretch's own.
         """
-        errs: dict[str, list] = {}
         raw: dict[str, list] = {}
-        count = 0
+        scales: list[float] = []
         seen0 = self.seen
         prefs = [seen0[:, list(set(co) | set(visible) | set(sit[1]))].all(axis=1)]
         present = [c for c in self.relevant(m) if c not in co]
@@ -483,19 +482,21 @@ class GapSolver:
             scale = 1.0
             if bend is not None:
                 scale = float(np.clip(bend / max(self._bend(proxies, w, n), 1e-6), 0.2, 5.0))
-            for name in set(errs) | set(cands):
+            count = len(scales)
+            for name in set(raw) | set(cands):
                 e = (cands[name] - truth).ravel() if name in cands else np.full(3 * n, np.nan)
                 raw.setdefault(name, [np.full(3 * n * count, np.nan)] if count else []).append(e)
-                # The others (rigid, low-rank, body) depend on the motion less: skin
-                # and joint centres move more when the limb does; half the exponent.
-                e = e * (scale if name.split(":")[0] in INTERPOLATING else np.sqrt(scale))
-                errs.setdefault(name, [np.full(3 * n * count, np.nan)] if count else []).append(e)
-            count += 1
-        if not errs:
+            scales.append(scale)
+        if not raw:
             return None
-        out = {k: np.concatenate(v) for k, v in errs.items()}
-        out[WINDOW] = np.repeat(np.arange(count), 3 * n)
-        out[RAW] = {k: np.concatenate(v) for k, v in raw.items()}
+        per = np.repeat(np.array(scales), 3 * n)
+        unscaled = {k: np.concatenate(v) for k, v in raw.items()}
+        # The others (rigid, low-rank, body) depend on the motion less: skin and joint
+        # centres move more when the limb does; half the exponent.
+        out = {k: e * (per if k.split(":")[0] in INTERPOLATING else np.sqrt(per))
+               for k, e in unscaled.items()}
+        out[WINDOW] = np.repeat(np.arange(len(scales)), 3 * n)
+        out[RAW] = unscaled
         return out
 
     def _proxies(self, m, starts, n, count: int = 3) -> list[int]:

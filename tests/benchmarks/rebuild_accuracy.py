@@ -128,10 +128,6 @@ def evaluate(markers, trial, n):
     return sums, ratios
 
 
-#: Actual / expected error of every cut gap of a run (see :func:`evaluate`).
-RATIOS: list[float] = []
-
-
 def rmse_mm(errs):
     e = np.concatenate([x.reshape(-1, 3) for x in errs])
     ok = np.isfinite(e).all(axis=1)
@@ -146,7 +142,7 @@ def run_set(label, path, names, group_key, rng, trials):
           f"({'units ' + markers.units})")
     print(f"  {'gap':>5} {'mode':<6}" + "".join(f"{k:>9}" for k in (*BASELINES, "mocaptk"))
           + f"{'ratio':>8}  (RMSE mm; ratio = mocaptk / best baseline)")
-    worst = 0.0
+    worst, all_ratios = 0.0, []
     for n in LENGTHS:
         for multi in (False, True):
             plan = cuts(markers, names, group_key, n, rng, trials, multi)
@@ -157,7 +153,7 @@ def run_set(label, path, names, group_key, rng, trials):
                 sums, ratios = evaluate(markers, trial, n)
                 for k, v in sums.items():
                     errs.setdefault(k, []).extend(v)
-                RATIOS.extend(ratios)
+                all_ratios.extend(ratios)
             scores = {k: rmse_mm(v) for k, v in errs.items()}
             # A baseline that leaves samples missing is not a usable best.
             usable = [scores[k][0] for k in BASELINES if scores[k][1] == 1.0]
@@ -170,7 +166,7 @@ def run_set(label, path, names, group_key, rng, trials):
                 for k in (*BASELINES, "mocaptk"))
             print(f"  {n:>5} {'multi' if multi else 'single':<6}{cells}{ratio:8.2f}"
                   f"   ({len(plan)} cuts)")
-    return worst
+    return worst, all_ratios
 
 
 def tennis_pair():
@@ -208,9 +204,9 @@ def main(argv=None) -> None:
     t0 = time.perf_counter()
     print("Gap filling: RMSE in mm against the removed samples (* = some samples left "
           "missing by that method)")
-    RATIOS.clear()
-    worst = max(run_set(*s, rng, trials) for s in SETS)
-    r = np.array(RATIOS)
+    runs = [run_set(*s, rng, trials) for s in SETS]
+    worst = max(w for w, _ in runs)
+    r = np.array([x for _, ratios in runs for x in ratios])
     print(f"\nexpected error (the report's, per gap), all {r.size} cut gaps above: "
           f"{np.mean((r >= 0.5) & (r <= 2)):.0%} of actual errors within 0.5-2x of it, "
           f"{np.mean(r > 3):.0%} more than 3x above, {np.mean(r < 0.5):.0%} below half; "
