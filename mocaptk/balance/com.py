@@ -64,6 +64,7 @@ class Body:
         self.soles_rects = dict(self.rects)
         share = bal.get("torque_share")
         self.knees, self.knee_reach = {}, {s: np.inf for s in SIDES}
+        self._knees_at = np.zeros((2, 3))
         if share:  # where the ankle can hold the body up: a part of the sole
             self.rects = {s: self._holdable(robot, s, self.rects[s], float(share))
                           for s in SIDES}
@@ -145,18 +146,24 @@ class Body:
         pin.computeJointJacobians(m, d, q)
         for f in self.soles.values():  # the soles' frames are the ones read
             pin.updateFramePlacement(m, d, f)
-        pin.centerOfMass(m, d, q, False)
-        self.Jcom = pin.jacobianCenterOfMass(m, d, q, False)
+        # the centre of mass too, from the placements just computed
+        self.Jcom = pin.jacobianCenterOfMass(m, d, False)
 
     def kinematics(self, anchor: str) -> tuple:
         """(the centre of mass (3,), its Jacobian (3, nv), ``anchor``'s sole rotation,
-        origin and Jacobian (6, nv), the other sole's three) in the world, after
+        origin and Jacobian (6, nv), the other sole's three, the two knees' positions
+        (2, 3), ``anchor``'s first; zeros without :attr:`knees`) in the world, after
         :meth:`update`: what :func:`.kernels.frame_step` reads."""
         other = SIDES[1 - SIDES.index(anchor)]
         Ma, Ja = self._frame(anchor)
         Mo, Jo = self._frame(other)
+        knees = self._knees_at
+        if self.knees:
+            oMi = self.data.oMi
+            knees[0] = oMi[self.knees[anchor]].translation
+            knees[1] = oMi[self.knees[other]].translation
         return (self.data.com[0], self.Jcom, Ma.rotation, Ma.translation, Ja, Mo.rotation,
-                Mo.translation, Jo)
+                Mo.translation, Jo, knees)
 
     def _frame(self, side):
         pin = self.pin

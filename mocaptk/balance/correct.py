@@ -71,49 +71,30 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     other = SIDES[1 - SIDES.index(anchor)]
     q = np.ascontiguousarray(angles, dtype=np.float64).copy()
     w_inv = 1.0 / weights[free]
-    fixed = (body.iv, body.rects[anchor], body.rects[other], body.soles_rects[other],
-             support == "both",
-             FLAT if support == "both" or other_down else LIFTED, margin_m, AIM, FLAT_TOL,
-             CLEAR, free, w_inv, lower, upper, MAX_STEP)
-    held = (False, 0.0, 0.0, 0.0, HOLD_TOL)
+    rects = np.stack([body.rects[anchor], body.rects[other], body.soles_rects[other]])
+    kneed = bool(knees and body.knees)
+    mode = np.array([support == "both",
+                     FLAT if support == "both" or other_down else LIFTED,
+                     hold is not None, kneed], dtype=np.int64)
+    par = np.zeros(13)
+    par[:5] = margin_m, AIM, FLAT_TOL, CLEAR, MAX_STEP
+    par[8] = HOLD_TOL
     if hold is not None:  # the right sole in the left's frame, seen from the anchor
-        x, y, yaw = hold if anchor == "left" else planar_inverse(hold)
-        held = (True, float(x), float(y), float(yaw), HOLD_TOL)
+        par[5:8] = hold if anchor == "left" else planar_inverse(hold)
+    if kneed:
+        par[9:11] = body.knee_reach[anchor], body.knee_reach[other]
+    fixed = (body.iv, rects, mode, par, free, w_inv, lower, upper)
     m = -np.inf
     for _ in range(ITERATIONS):
         body.update(q)
-        q_next, m, done = frame_step(q, *body.kinematics(anchor),
-                                     *_kneed(body, fixed, anchor, knees), True, *held)
+        q_next, m, done = frame_step(q, *body.kinematics(anchor), *fixed, True)
         if done:
             break
         q = q_next
     else:  # out of iterations: the margin where it stopped
         body.update(q)
-        _, m, _ = frame_step(q, *body.kinematics(anchor), *_kneed(body, fixed, anchor, knees),
-                             False, *held)
+        _, m, _ = frame_step(q, *body.kinematics(anchor), *fixed, False)
     return q, float(m)
-
-
-def _kneed(body: Body, fixed: tuple, anchor: str, knees: bool = True) -> tuple:
-    """``fixed`` with both soles' rectangles cut to their knees' bands (:meth:`Body.
-    knee_band`, at the pose of the last :meth:`Body.update`; not without ``knees``)."""
-    if not (knees and body.knees):
-        return fixed
-    other = SIDES[1 - SIDES.index(anchor)]
-    return (fixed[0], _cut(fixed[1], body.knee_band(anchor)),
-            _cut(fixed[2], body.knee_band(other))) + fixed[3:]
-
-
-def _cut(rect: np.ndarray, band: tuple[float, float], least: float = 0.002) -> np.ndarray:
-    """A rectangle (4, 2) cut to the x range ``band`` (at least ``least`` wide: where
-    they do not meet, that much of the rectangle's edge nearest the band)."""
-    x0, x1 = float(rect[0, 0]), float(rect[1, 0])  # :func:`.com._corners`' order
-    lo, hi = max(x0, band[0]), min(x1, band[1])
-    if hi - lo < least:
-        c = min(max(0.5 * (band[0] + band[1]), x0 + 0.5 * least), x1 - 0.5 * least)
-        lo, hi = c - 0.5 * least, c + 0.5 * least
-    y0, y1 = float(rect[0, 1]), float(rect[2, 1])
-    return np.array([[lo, y0], [hi, y0], [hi, y1], [lo, y1]])
 
 
 def planar_inverse(place) -> np.ndarray:

@@ -129,17 +129,49 @@ def weighted_step(q, J, e, free, w_inv, lower, upper, max_step):  # pragma: no c
 
 
 @njit(cache=True)
-def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, iv, rect_a, rect_o, foot_o, both, other,
-               margin_m, aim, flat_tol, clear, free, w_inv, lower, upper, max_step,
-               apply, hold, hx, hy, hyaw, hold_tol):  # pragma: no cover - compiled
-    """One iteration of :func:`.correct.correct_pose` at ``q`` (n,). ``both``: the
-    polygon is the hull of both soles (else the anchor's rectangle ``rect_a``);
-    ``other``: :data:`FLAT` (the other sole flat on the floor) or :data:`LIFTED` (the
-    corners ``foot_o`` of its sole ``clear`` above it; ``rect_o``, where the centre of
-    mass may stand over it, makes the hull). ``hold``: the other sole's place on the
-    floor (``hx``, ``hy``, heading ``hyaw``, in the anchor's frame) is held too, within
-    ``hold_tol``. Returns (the next pose, the centre of mass's margin at
+def _knee_cut(rect, R, p, knee, reach, least):  # pragma: no cover - compiled
+    """``rect`` (4, 2) of :func:`.com._corners` cut to the x range, in the sole frame
+    (rotation ``R``, origin ``p``), within ``reach`` of the ``knee`` (3,) (at least
+    ``least`` wide: where they do not meet, that much of the rectangle's edge nearest
+    the band): :meth:`.com.Body.knee_band`."""
+    kx = R[0, 0] * (knee[0] - p[0]) + R[1, 0] * (knee[1] - p[1]) + R[2, 0] * (knee[2] - p[2])
+    b0, b1 = kx - reach, kx + reach
+    x0, x1 = rect[0, 0], rect[1, 0]
+    lo, hi = max(x0, b0), min(x1, b1)
+    if hi - lo < least:
+        c = min(max(0.5 * (b0 + b1), x0 + 0.5 * least), x1 - 0.5 * least)
+        lo, hi = c - 0.5 * least, c + 0.5 * least
+    y0, y1 = rect[0, 1], rect[2, 1]
+    out = np.empty((4, 2))
+    out[0, 0], out[0, 1], out[1, 0], out[1, 1] = lo, y0, hi, y0
+    out[2, 0], out[2, 1], out[3, 0], out[3, 1] = hi, y1, lo, y1
+    return out
+
+
+@njit(cache=True)
+def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, knees, iv, rects, mode, par, free,
+               w_inv, lower, upper, apply):  # pragma: no cover - compiled
+    """One iteration of :func:`.correct.correct_pose` at ``q`` (n,), from the kinematics
+    there (:meth:`.com.Body.kinematics`: the centre of mass and its Jacobian, each
+    sole's rotation, origin and Jacobian, the anchor's first; ``knees`` (2, 3), the
+    anchor's and the other's knee). ``rects`` (3, 4, 2): the anchor's rectangle, the
+    other's (where the centre of mass may stand over them) and the other sole's own
+    corners. ``mode`` (4,) ints: ``both`` (the polygon is the hull of both soles, else
+    the anchor's rectangle), ``other`` (:data:`FLAT`: the other sole flat on the floor,
+    or :data:`LIFTED`: its corners ``clear`` above it), ``hold`` (the other sole's place
+    on the floor, ``hx``, ``hy``, heading ``hyaw`` in the anchor's frame, is held too,
+    within ``hold_tol``), ``kneed`` (the two rectangles cut to where their knees can
+    hold the body up: ``reach_a`` and ``reach_o`` either side, along the sole). ``par``
+    (13,): margin_m, aim, flat_tol, clear, max_step, hx, hy, hyaw, hold_tol, reach_a,
+    reach_o, and two unused. Returns (the next pose, the centre of mass's margin at
     ``q``, whether ``q`` already met every row). With ``apply`` False only the margin."""
+    both, other, hold = mode[0] != 0, mode[1], mode[2] != 0
+    margin_m, aim, flat_tol, clear, max_step = par[0], par[1], par[2], par[3], par[4]
+    hx, hy, hyaw, hold_tol = par[5], par[6], par[7], par[8]
+    rect_a, rect_o, foot_o = rects[0], rects[1], rects[2]
+    if mode[3] != 0:  # the knees' bands, at this pose
+        rect_a = _knee_cut(rect_a, Ra, pa, knees[0], par[9], 0.002)
+        rect_o = _knee_cut(rect_o, Ro, po, knees[1], par[10], 0.002)
     # the centre of mass in the anchor sole's frame, and its Jacobian
     r = c - pa
     cs = Ra.T @ r
