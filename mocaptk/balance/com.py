@@ -116,6 +116,12 @@ class Body:
                 out[:, i] = traj.positions[:, col[j]]
         return out
 
+    def configurations(self, angles: np.ndarray) -> np.ndarray:
+        """:meth:`configuration` of many joint angles (T, n): (T, nq)."""
+        q = np.tile(self._neutral, (len(angles), 1))
+        q[:, self.iq] = angles
+        return q
+
     def configuration(self, angles: np.ndarray) -> np.ndarray:
         """Pinocchio's configuration (nq,) for joint ``angles`` (in :attr:`names`' order),
         the root at the origin."""
@@ -132,11 +138,13 @@ class Body:
         com = np.empty((n, 3))
         pos = {s: np.empty((n, 3)) for s in SIDES}
         rot = {s: np.empty((n, 3, 3)) for s in SIDES}
-        for t in range(n):
-            com[t] = pin.centerOfMass(m, d, self.configuration(angles[t]), False)
-            for s in SIDES:  # the two soles' frames only
-                M = pin.updateFramePlacement(m, d, self.soles[s])
-                pos[s][t], rot[s][t] = M.translation, M.rotation
+        soles = [(self.soles[s], pos[s], rot[s]) for s in SIDES]
+        centre, place = pin.centerOfMass, pin.updateFramePlacement
+        for t, q in enumerate(self.configurations(angles)):
+            com[t] = centre(m, d, q, False)
+            for f, p, r in soles:  # the two soles' frames only
+                M = place(m, d, f)
+                p[t], r[t] = M.translation, M.rotation
         return com, pos, rot
 
     def update(self, angles: np.ndarray) -> None:

@@ -95,23 +95,27 @@ def momentum_maps(body: Body, angles: np.ndarray) -> dict:
     is at the origin, unturned (:meth:`.com.Body.configuration`), so J_root, in the
     sole's world-aligned frame, is [[I, -[p]x], [0, I]] with p the sole's position, and
     J_root^-1 J_joints = [[J_v + [p]x J_w], [J_w]]."""
-    from .com import _skew
-
     pin, m, d = body.pin, body.model, body.data
-    out = {s: np.empty((len(angles), 3, len(body.iv))) for s in SIDES}
+    T = len(angles)
+    Ag = np.empty((T, 3, m.nv))
+    J = {s: np.empty((T, 6, m.nv)) for s in SIDES}
+    R = {s: np.empty((T, 3, 3)) for s in SIDES}
+    p = {s: np.empty((T, 3)) for s in SIDES}
     world = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-    for t in range(len(angles)):
-        q = body.configuration(angles[t])
+    soles = [(body.soles[s], J[s], R[s], p[s]) for s in SIDES]
+    for t, q in enumerate(body.configurations(angles)):  # Pinocchio's, sample by sample
         pin.computeJointJacobians(m, d, q)
-        Ag = pin.computeCentroidalMap(m, d, q)[3:]
-        Ab, Aj = Ag[:, :6], Ag[:, body.iv]
-        for s in SIDES:
-            fid = body.soles[s]
+        Ag[t] = pin.computeCentroidalMap(m, d, q)[3:]
+        for fid, Js, Rs, ps in soles:
             M = pin.updateFramePlacement(m, d, fid)
-            J = pin.getFrameJacobian(m, d, fid, world)[:, body.iv]
-            Jw = J[3:]
-            out[s][t] = M.rotation.T @ (Aj - Ab[:, :3] @ (J[:3] + _skew(M.translation) @ Jw)
-                                        - Ab[:, 3:] @ Jw)
+            Rs[t], ps[t] = M.rotation, M.translation
+            Js[t] = pin.getFrameJacobian(m, d, fid, world)
+    Ab, Aj = Ag[:, :, :6], Ag[:, :, body.iv]  # then the products, for all samples at once
+    out = {}
+    for s in SIDES:
+        Jv, Jw = J[s][:, :3, body.iv], J[s][:, 3:, body.iv]
+        root = Jv + np.cross(p[s][:, :, None], Jw, axis=1)  # J_v + [p]x J_w
+        out[s] = np.matmul(R[s].transpose(0, 2, 1), Aj - Ab[:, :, :3] @ root - Ab[:, :, 3:] @ Jw)
     return out
 
 
@@ -188,21 +192,29 @@ def warp(traj: JointTrajectory, k: np.ndarray, rate: float) -> JointTrajectory:
     samples, so it stays inside the joints' ranges), its first and last slope the
     trajectory's own velocity there divided by ``k`` (at rest stays at rest); velocities
     and accelerations its derivatives, ``source_time`` and the flags carried along."""
+    ends = traj.velocities[[0, -1]] if traj.velocities is not None else None
+    out, f = _warped(traj, k, rate, ends)
+    return out.replace(velocities=f(out.time, 1), accelerations=f(out.time, 2))
+
+
+def _warped(traj: JointTrajectory, k: np.ndarray, rate: float, ends):
+    """(:func:`warp` without velocities and accelerations, the cubic they come from),
+    the first and last slope ``ends`` (2, J) (or None: PCHIP's own) divided by ``k``."""
     from scipy.interpolate import CubicHermiteSpline, PchipInterpolator
 
     tw = warped_times(traj.time, k)
     slopes = PchipInterpolator(tw, traj.positions, axis=0).derivative()(tw)
-    if traj.velocities is not None:
-        slopes[[0, -1]] = traj.velocities[[0, -1]] / k[[0, -1], None]
+    if ends is not None:
+        slopes[[0, -1]] = ends / k[[0, -1], None]
     f = CubicHermiteSpline(tw, traj.positions, slopes, axis=0)
     t = warp_grid(tw, rate)
     idx = np.clip(np.searchsorted(tw, t, side="right") - 1, 0, traj.n_frames - 1)
     src = None
     if traj.source_time is not None:
         src = np.interp(t, tw, traj.source_time)
-    return traj.replace(positions=f(t), time=t, velocities=f(t, 1), accelerations=f(t, 2),
+    return traj.replace(positions=f(t), time=t, velocities=None, accelerations=None,
                         source_time=src, flags={key: np.asarray(v)[idx] for key, v in
-                                                traj.flags.items()})
+                                                traj.flags.items()}), f
 
 
 def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
@@ -228,7 +240,7 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
     if traj.n_frames > 3 and np.all(np.diff(time0) > 0):
         angular = angular_momenta(body, angles0, time0)
         along = _along_path(time0, placed, angular)
-    orig = time0
+    orig, cubic = time0, None
     for rounds in range(MAX_ROUNDS + 1):
         if rounds and along is not None:
             placed, angular = along(orig, traj.time)
@@ -239,7 +251,14 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
         if rounds == MAX_ROUNDS or k.max() <= 1.0:
             break
         tw = warped_times(traj.time, k)
-        traj, orig = warp(traj, k, rate), np.interp(warp_grid(tw, rate), tw, orig)
+        # each round's velocities only where the next one reads them (its ends): all of
+        # them, and the accelerations, of the last one (the same cubic)
+        ends = traj.velocities[[0, -1]] if traj.velocities is not None else (
+            cubic(traj.time[[0, -1]], 1) if cubic is not None else None)
+        (traj, cubic), orig = _warped(traj, k, rate, ends), np.interp(warp_grid(tw, rate),
+                                                                    tw, orig)
+    if cubic is not None:
+        traj = traj.replace(velocities=cubic(traj.time, 1), accelerations=cubic(traj.time, 2))
     if rounds > 0:  # the result's own kinematics
         placed = body.placements(body.angles_of(traj))
         m_com, m_zmp = zmp_margins(traj, robot, supports_of(traj), body, angular=angular,
