@@ -9,8 +9,9 @@ near markers missing during the gap hidden in the same frames, as much measured
 context on each side), half of them the nearest to the gap, half spread over the trial.
 Every candidate fills them; the models they use were learned on the other half of the
 trial, so a hidden stretch never took part in training its filler. An interpolation's
-error is scaled by how far the motion departs from a straight line during the gap
-against during the stretch (on visible neighbours). Candidates more than
+error (the splines', and the kinematic fill's, which interpolates the segment's turn
+through the gap) is scaled by how far the motion departs from a straight line during
+the gap against during the stretch (on visible neighbours). Candidates more than
 :data:`PRUNE` times worse than the best are left out, the others are weighted by the
 inverse of their error variance (:func:`best_weights`), and the expected error is what
 those weights, learned on the other stretches, reach on each one, corrected by how much
@@ -50,8 +51,11 @@ PRUNE = 2.0
 #: The most measured frames on either side of a gap that any candidate uses.
 MAX_CONTEXT = 60
 #: The families whose cross-validated errors are scaled by the motion's departure from
-#: a straight line (see :meth:`GapSolver._cross_validate`).
-INTERPOLATING = ("spline", "linear")
+#: a straight line (see :meth:`GapSolver._cross_validate`): the splines, and the
+#: kinematic fill, which interpolates the segment's rotation through the gap (scaled at
+#: half the exponent with the rigid fills, hdm05's 200-frame limb occlusions were filled
+#: to 44.8 mm; fully, 37.0).
+INTERPOLATING = ("spline", "linear", "kinematic")
 #: Key of the cross-validation results holding each sample's stretch number.
 WINDOW = "_window"
 #: Key of the cross-validation results holding the candidates' errors unscaled.
@@ -492,7 +496,8 @@ class GapSolver:
         per = np.repeat(np.array(scales), 3 * n)
         unscaled = {k: np.concatenate(v) for k, v in raw.items()}
         # The others (rigid, low-rank, body) depend on the motion less: skin and joint
-        # centres move more when the limb does; half the exponent.
+        # centres move more when the limb does; half the exponent. (The kinematic fill
+        # interpolates: its error grows as a spline's does.)
         out = {k: e * (per if k.split(":")[0] in INTERPOLATING else np.sqrt(per))
                for k, e in unscaled.items()}
         out[WINDOW] = np.repeat(np.arange(len(scales)), 3 * n)
