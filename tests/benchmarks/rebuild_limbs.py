@@ -16,6 +16,9 @@ donors measured throughout the gap, with one average cluster shape. The RMSE (mm
 every removed sample) of each is printed beside mocaptk's, with the goal of issue 21,
 and the calibration of the report's expected error: per gap, actual / expected.
 
+Last, a synthetic arm whose forearm is hidden while the arm swings and the elbow bends
+as nowhere else in its trial: the hard case of the expected error, with known truth.
+
 The noise floor is sqrt(3) x sigma, with sigma the recording's measurement noise per
 coordinate, from the second differences of every marker (the median over markers):
 a perfect fill of a noisy truth scores that.
@@ -168,6 +171,25 @@ def main(argv=None) -> None:
     print("  actual/expected: " + "  ".join(
         f"{a:g}-{b:g}: {c}" for a, b, c in zip(edges[:-1], edges[1:], counts)))
     print(f"accuracy goals met: {sum(met)} of {len(met)}; {time.perf_counter() - t_all:.0f} s")
+    swing()
+
+
+def swing() -> None:
+    """The hard case of the expected error, with known truth: a forearm hidden while the
+    arm swings and the elbow bends as nowhere else in the trial (:func:`synthetic.
+    swinging_arm`)."""
+    from synthetic import swinging_arm
+
+    m, truth = swinging_arm()
+    out, report = rebuild(m, max_gap=None)
+    cells = []
+    for f in report.fills:
+        j, s, e = m.labels.index(f.marker), f.start, f.start + f.length
+        actual = rms_mm(out.positions[s:e, j] - truth[s:e, j])
+        cells.append(f"{f.marker} {actual:.0f} mm, expected {1000 * f.expected_rmse:.0f} "
+                     f"({actual / (1000 * f.expected_rmse):.1f}x)")
+    print("synthetic forearm hidden over a fast swing and elbow bend (60 frames): "
+          + "; ".join(cells))
 
 
 if __name__ == "__main__":
