@@ -60,6 +60,14 @@ INTERPOLATING = ("spline", "linear", "kinematic")
 WINDOW = "_window"
 #: Key of the cross-validation results holding the candidates' errors unscaled.
 RAW = "_raw"
+#: Key of the cross-validation results holding each sample's ratio of the motion's
+#: departure from a straight line, in the gap against on its stretch.
+RATIO = "_ratio"
+#: The ratio is clipped to this for the weights (a stretch that moved far less than the
+#: gap tells little about which candidate follows it best) ...
+BEND_CLIP = 5.0
+#: ... and to this for the expected error (which it should not understate).
+CALIBRATION_CLIP = 10.0
 #: Candidates within this factor of the best one's cross-validated RMSE are compared
 #: with each other to tell how much harder a gap is than its hidden stretches.
 SPREAD_PRUNE = 5.0
@@ -378,10 +386,14 @@ class GapSolver:
         # correlations earn on a few stretches is a gamble on the real gap.
         rms = np.sqrt(np.mean(errors ** 2, axis=0))
         keep = rms <= PRUNE * rms.min() + 1e-6
-        errors = errors[:, keep]
-        w_keep, mse = best_weights(errors)
+        w_keep, mse = best_weights(errors[:, keep])
         ids = np.unique(win)
-        rmse = self._loo(errors, win, ids) if ids.size >= 2 else float(np.sqrt(3 * mse))
+        if ids.size >= 2:  # the expected error: the departure's ratio less clipped
+            wide = scaled({k: cv[RAW][k] for k in names}, cv[RATIO], CALIBRATION_CLIP)
+            rmse = self._loo(np.stack([wide[k] for k in names], axis=1)[ok][:, keep], win,
+                             ids)
+        else:
+            rmse = float(np.sqrt(3 * mse))
         w = np.zeros(len(names))
         w[keep] = w_keep
         if cands is not None:
@@ -485,7 +497,7 @@ class GapSolver:
             # stretch and in the real gap, and the ratio applied.
             scale = 1.0
             if bend is not None:
-                scale = float(np.clip(bend / max(self._bend(proxies, w, n), 1e-6), 0.2, 5.0))
+                scale = float(bend / max(self._bend(proxies, w, n), 1e-6))
             count = len(scales)
             for name in set(raw) | set(cands):
                 e = (cands[name] - truth).ravel() if name in cands else np.full(3 * n, np.nan)
@@ -493,15 +505,12 @@ class GapSolver:
             scales.append(scale)
         if not raw:
             return None
-        per = np.repeat(np.array(scales), 3 * n)
+        ratio = np.repeat(np.array(scales), 3 * n)
         unscaled = {k: np.concatenate(v) for k, v in raw.items()}
-        # The others (rigid, low-rank, body) depend on the motion less: skin and joint
-        # centres move more when the limb does; half the exponent. (The kinematic fill
-        # interpolates: its error grows as a spline's does.)
-        out = {k: e * (per if k.split(":")[0] in INTERPOLATING else np.sqrt(per))
-               for k, e in unscaled.items()}
+        out = scaled(unscaled, ratio, BEND_CLIP)
         out[WINDOW] = np.repeat(np.arange(len(scales)), 3 * n)
         out[RAW] = unscaled
+        out[RATIO] = ratio
         return out
 
     def _proxies(self, m, starts, n, count: int = 3) -> list[int]:
@@ -520,6 +529,17 @@ class GapSolver:
         lam = np.linspace(0.0, 1.0, x.shape[0])[:, None, None]
         line = (1 - lam) * x[0] + lam * x[-1]
         return float(np.sqrt(np.mean(np.sum((x - line) ** 2, axis=-1))))
+
+
+def scaled(errors: dict, ratio: np.ndarray, clip: float) -> dict:
+    """Cross-validated ``errors`` (name -> (samples,)) scaled by how much more the motion
+    departs from a straight line in the gap than on each sample's stretch (``ratio``,
+    clipped to 0.2-``clip``): an interpolation's (:data:`INTERPOLATING`) by the ratio,
+    the others' (rigid, low-rank, body) by its square root: skin and joint centres move
+    more when the limb does, but they follow it."""
+    per = np.clip(ratio, 0.2, clip)
+    return {k: e * (per if k.split(":")[0] in INTERPOLATING else np.sqrt(per))
+            for k, e in errors.items()}
 
 
 def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarray:
