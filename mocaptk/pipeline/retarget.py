@@ -79,6 +79,10 @@ def _holes(traj: JointTrajectory) -> JointTrajectory:
 
 CLOCK_TRIES = 4  # Pollard runs, each with the velocity limits lowered by what the last
                  # one's interpolation overshot
+CLOCK_SLACK = 1.02  # ... and this much more: lowered by the overshoot alone, the runs
+                    # stalled 0.5-0.8 % over (the filter's steps move to where the limit
+                    # binds next: paper 001's chain on hdm05 for Pepper, ktk_tennis_serve
+                    # for iCub)
 
 
 def _ik_columns(markers: Markers, robot):
@@ -201,7 +205,8 @@ def retarget(markers: Markers, robot, *, config: dict | None = None,
         over = hermite_ratio(traj, limits) / HERMITE_MAX
         if over <= 1.0:
             break
-        filter_limits = filter_limits._replace(velocity=filter_limits.velocity / over)
+        filter_limits = filter_limits._replace(
+            velocity=filter_limits.velocity / (over * CLOCK_SLACK))
     balanced, supports = None, None
     if c.balance.enabled != "off" and "balance" in rob.retarget:
         supports = _supports(rebuilt, m, rob, c, tm)

@@ -2,9 +2,12 @@
 first frame and back to home at the end (a real robot starts from rest), and the on-line
 tracking step the streaming mode uses.
 
-ruckig ignores position limits (``max_position`` is silently dropped), so the moves are
-rest-to-rest between poses inside the range: each joint's profile is then monotone and
-stays between its two ends.
+ruckig ignores position limits (``max_position`` is silently dropped). A rest-to-rest
+move between poses inside the range stays between its two ends (each joint's profile is
+monotone); one that starts or ends under way can swing past a bound while it brakes
+(paper 001's chain on btk_shd01 for Pepper: the elbow 0.06 deg past its range on the
+way home), so :func:`move` eases such a joint's velocity there until its move stays
+inside.
 """
 
 from __future__ import annotations
@@ -17,6 +20,10 @@ from ..adapt.guard import guard_bounds
 from ..errors import MocaptkError
 from ..trajectory import JointTrajectory
 from .retime import HEADROOM
+
+
+#: Halvings of an end's velocity that make a move stay inside the range (then at rest).
+EASE_TRIES = 8
 
 
 def home_pose(robot, limits, names) -> np.ndarray:
@@ -63,9 +70,22 @@ def move(start: np.ndarray, goal: np.ndarray, limits, *, rate: float, start_stat
     gv, ga = goal_state if goal_state is not None else (np.zeros(n), np.zeros(n))
     inp.target_velocity = list(map(float, gv))
     inp.target_acceleration = list(map(float, ga))
-    result = otg.calculate(inp, traj)
-    if result not in (Result.Working, Result.Finished):
-        raise MocaptkError(f"ruckig could not plan the move: {result}")
+    sv = np.array(inp.current_velocity, dtype=float)
+    for tries in range(EASE_TRIES + 1):
+        result = otg.calculate(inp, traj)
+        if result not in (Result.Working, Result.Finished):
+            raise MocaptkError(f"ruckig could not plan the move: {result}")
+        ext = traj.position_extrema
+        out = np.array([e.min < lo - 1e-12 or e.max > hi + 1e-12
+                        for e, lo, hi in zip(ext, limits.lower, limits.upper)])
+        if not out.any() or not (sv[out].any() or gv[out].any()):
+            break
+        # a joint under way at an end swings past a bound: that end's velocity halved
+        # (at rest after EASE_TRIES halvings)
+        keep = 0.5 if tries < EASE_TRIES - 1 else 0.0
+        sv[out], gv = sv[out] * keep, np.where(out, gv * keep, gv)
+        inp.current_velocity = list(map(float, sv))
+        inp.target_velocity = list(map(float, gv))
     dur = traj.duration
     t = np.arange(int(np.ceil(dur * rate - 0.25)) + 1) / rate
     if len(t) > 1 and dur - t[-2] < 0.25 / rate:  # no sliver of a last step

@@ -218,6 +218,16 @@ def test_the_paper001_preset_keeps_the_seeds_chain():
     within_limits_densely(r.final, r.limits)
 
 
+@pytest.mark.parametrize("name, robot", [("btk_shd01", "pepper"),
+                                         ("ktk_tennis_serve", "icub")])
+def test_the_paper001_preset_exports_inside_the_limits(name, robot):
+    # the export check refused these: btk_shd01's return home swung Pepper's right elbow
+    # roll 0.06 deg past its range (ruckig braking from the last frame's velocity), and
+    # the Pollard runs on the capture's clock stalled 0.5-0.8 % over iCub's wrist speed
+    r = retarget(read_quiet(C3D / f"{name}.c3d"), robot, config=load_config(preset="paper001"))
+    within_limits_densely(r.final, r.limits)
+
+
 def test_a_template_written_by_config_init_does_not_pin_the_mode(tmp_path):
     """`mocaptk config init` writes the mode-dependent lines commented (#~), so a session
     file made from it still follows --preserve and --preset."""

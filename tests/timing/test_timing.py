@@ -96,6 +96,30 @@ def test_ruckig_move_and_tracker_stay_inside():
     np.testing.assert_allclose(out, [1.0, -1.0], atol=1e-6)
 
 
+def test_a_move_that_starts_under_way_toward_a_bound_stays_inside():
+    # joint a leaves 0.01 rad above its lower bound at 0.8 rad/s toward it; b is under way
+    # away from its bounds. Planned by ruckig alone, a brakes 0.06 rad past the bound
+    # (ruckig ignores position limits); the move eases a's start velocity, not b's.
+    from ruckig import InputParameter, Ruckig, Trajectory
+
+    lim = limits(("a", "b"), lo=-1.0, hi=1.0, v=1.0, a=4.0, j=40.0)
+    start, goal, v0 = np.array([-0.99, 0.0]), np.array([0.5, 0.5]), np.array([-0.8, 0.3])
+    raw = InputParameter(2)
+    raw.current_position, raw.current_velocity = start.tolist(), v0.tolist()
+    raw.current_acceleration = [0.0, 0.0]
+    raw.target_position, raw.target_velocity = goal.tolist(), [0.0, 0.0]
+    raw.target_acceleration = [0.0, 0.0]
+    raw.max_velocity, raw.max_acceleration, raw.max_jerk = [1.0] * 2, [4.0] * 2, [40.0] * 2
+    plan = Trajectory(2)
+    Ruckig(2).calculate(raw, plan)
+    assert plan.position_extrema[0].min < -1.05            # the unchecked plan leaves
+    t, p, v, _ = move(start, goal, lim, rate=1000.0, start_state=(v0, np.zeros(2)))
+    assert p[:, 0].min() >= -1.0 - 1e-9 and p[:, 1].max() <= 1.0
+    assert v[0, 1] == pytest.approx(0.3)                    # b starts as it was going
+    assert -0.8 < v[0, 0] <= 0.0                            # a eased
+    np.testing.assert_allclose(p[-1], goal)
+
+
 def test_decimation_keeps_every_nth_frame():
     tr = smooth_motion(T=101)
     d = decimate(tr, 10)
