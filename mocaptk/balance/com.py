@@ -99,12 +99,16 @@ class Body:
         near enough (along the sole) to that leg's knee for the knee to hold the whole
         body up (:attr:`knee_reach` [side] either side of it: ``torque_share`` of its
         effort over the robot's weight), after :meth:`update`; unbounded without
-        ``torque_share``."""
+        ``torque_share``. The correction's compiled step cuts the rectangles to this
+        band itself (:func:`.kernels.knee_band`)."""
+        from .kernels import knee_band
+
         if not self.knees:
             return -np.inf, np.inf
-        k = self.data.oMf[self.soles[side]].actInv(self.data.oMi[self.knees[side]].translation)
-        r = self.knee_reach[side]
-        return float(k[0] - r), float(k[0] + r)
+        M = self.data.oMf[self.soles[side]]
+        lo, hi = knee_band(M.rotation, M.translation,
+                           self.data.oMi[self.knees[side]].translation, self.knee_reach[side])
+        return float(lo), float(hi)
 
     def angles_of(self, traj) -> np.ndarray:
         """A trajectory's joint angles (T, n) in :attr:`names`' order (0 for a joint it

@@ -76,7 +76,7 @@ def correct_pose(body: Body, angles: np.ndarray, support: str, *, weights: np.nd
     mode = np.array([support == "both",
                      FLAT if support == "both" or other_down else LIFTED,
                      hold is not None, kneed], dtype=np.int64)
-    par = np.zeros(13)
+    par = np.zeros(11)
     par[:5] = margin_m, AIM, FLAT_TOL, CLEAR, MAX_STEP
     par[8] = HOLD_TOL
     if hold is not None:  # the right sole in the left's frame, seen from the anchor

@@ -129,13 +129,19 @@ def weighted_step(q, J, e, free, w_inv, lower, upper, max_step):  # pragma: no c
 
 
 @njit(cache=True)
-def _knee_cut(rect, R, p, knee, reach, least):  # pragma: no cover - compiled
-    """``rect`` (4, 2) of :func:`.com._corners` cut to the x range, in the sole frame
-    (rotation ``R``, origin ``p``), within ``reach`` of the ``knee`` (3,) (at least
-    ``least`` wide: where they do not meet, that much of the rectangle's edge nearest
-    the band): :meth:`.com.Body.knee_band`."""
+def knee_band(R, p, knee, reach):  # pragma: no cover - compiled
+    """The x range (lo, hi) in the sole frame (rotation ``R``, origin ``p``) within
+    ``reach`` of the ``knee`` (3,) along the sole (:meth:`.com.Body.knee_band`)."""
     kx = R[0, 0] * (knee[0] - p[0]) + R[1, 0] * (knee[1] - p[1]) + R[2, 0] * (knee[2] - p[2])
-    b0, b1 = kx - reach, kx + reach
+    return kx - reach, kx + reach
+
+
+@njit(cache=True)
+def _knee_cut(rect, R, p, knee, reach, least):  # pragma: no cover - compiled
+    """``rect`` (4, 2) of :func:`.com._corners` cut to :func:`knee_band` (at least
+    ``least`` wide: where they do not meet, that much of the rectangle's edge nearest
+    the band)."""
+    b0, b1 = knee_band(R, p, knee, reach)
     x0, x1 = rect[0, 0], rect[1, 0]
     lo, hi = max(x0, b0), min(x1, b1)
     if hi - lo < least:
@@ -162,8 +168,8 @@ def frame_step(q, c, Jcom, Ra, pa, Ja, Ro, po, Jo, knees, iv, rects, mode, par, 
     on the floor, ``hx``, ``hy``, heading ``hyaw`` in the anchor's frame, is held too,
     within ``hold_tol``), ``kneed`` (the two rectangles cut to where their knees can
     hold the body up: ``reach_a`` and ``reach_o`` either side, along the sole). ``par``
-    (13,): margin_m, aim, flat_tol, clear, max_step, hx, hy, hyaw, hold_tol, reach_a,
-    reach_o, and two unused. Returns (the next pose, the centre of mass's margin at
+    (11,): margin_m, aim, flat_tol, clear, max_step, hx, hy, hyaw, hold_tol, reach_a,
+    reach_o. Returns (the next pose, the centre of mass's margin at
     ``q``, whether ``q`` already met every row). With ``apply`` False only the margin."""
     both, other, hold = mode[0] != 0, mode[1], mode[2] != 0
     margin_m, aim, flat_tol, clear, max_step = par[0], par[1], par[2], par[3], par[4]

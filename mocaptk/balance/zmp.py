@@ -241,6 +241,9 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
         angular = angular_momenta(body, angles0, time0)
         along = _along_path(time0, placed, angular)
     orig, cubic = time0, None
+    # each round's velocities only where the next one reads them (its ends): all of them,
+    # and the accelerations, of the last one (the same cubic)
+    ends = traj.velocities[[0, -1]] if traj.velocities is not None else None
     for rounds in range(MAX_ROUNDS + 1):
         if rounds and along is not None:
             placed, angular = along(orig, traj.time)
@@ -251,12 +254,9 @@ def slow_down(traj: JointTrajectory, robot, supports_of, *, rate: float,
         if rounds == MAX_ROUNDS or k.max() <= 1.0:
             break
         tw = warped_times(traj.time, k)
-        # each round's velocities only where the next one reads them (its ends): all of
-        # them, and the accelerations, of the last one (the same cubic)
-        ends = traj.velocities[[0, -1]] if traj.velocities is not None else (
-            cubic(traj.time[[0, -1]], 1) if cubic is not None else None)
         (traj, cubic), orig = _warped(traj, k, rate, ends), np.interp(warp_grid(tw, rate),
                                                                     tw, orig)
+        ends = cubic(traj.time[[0, -1]], 1)
     if cubic is not None:
         traj = traj.replace(velocities=cubic(traj.time, 1), accelerations=cubic(traj.time, 2))
     if rounds > 0:  # the result's own kinematics
