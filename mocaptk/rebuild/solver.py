@@ -58,7 +58,7 @@ MAX_CONTEXT = 60
 INTERPOLATING = ("spline", "linear", "kinematic")
 #: Key of the cross-validation results holding each sample's stretch number.
 WINDOW = "_window"
-#: Key of the cross-validation results holding the candidates' errors unscaled.
+#: Key of the cross-validation results holding the candidates' errors (unscaled).
 RAW = "_raw"
 #: Key of the cross-validation results holding each sample's ratio of the motion's
 #: departure from a straight line, in the gap against on its stretch.
@@ -370,10 +370,14 @@ class GapSolver:
         cv = self._cached(("cv", key), lambda: self._cross_validate(m, s, n, co, pattern,
                                                                     visible, sit))
         errors = None
-        if cv is not None and all(k in cv for k in names):
-            errors = np.stack([cv[k] for k in names], axis=1)
+        if cv is not None and all(k in cv[RAW] for k in names):
+            # the errors scaled for the weights, and less clipped for the expected error
+            raw = {k: cv[RAW][k] for k in names}
+            errors, wide = (np.stack([v[k] for k in names], axis=1)
+                            for v in (scaled(raw, cv[RATIO], BEND_CLIP),
+                                      scaled(raw, cv[RATIO], CALIBRATION_CLIP)))
             ok = np.isfinite(errors).all(axis=1)
-            errors, win = errors[ok], cv[WINDOW][ok]
+            errors, wide, win = errors[ok], wide[ok], cv[WINDOW][ok]
             errors = errors if errors.size else None
         if errors is None:
             if len(names) == 1:
@@ -388,12 +392,7 @@ class GapSolver:
         keep = rms <= PRUNE * rms.min() + 1e-6
         w_keep, mse = best_weights(errors[:, keep])
         ids = np.unique(win)
-        if ids.size >= 2:  # the expected error: the departure's ratio less clipped
-            wide = scaled({k: cv[RAW][k] for k in names}, cv[RATIO], CALIBRATION_CLIP)
-            rmse = self._loo(np.stack([wide[k] for k in names], axis=1)[ok][:, keep], win,
-                             ids)
-        else:
-            rmse = float(np.sqrt(3 * mse))
+        rmse = self._loo(wide[:, keep], win, ids) if ids.size >= 2 else float(np.sqrt(3 * mse))
         w = np.zeros(len(names))
         w[keep] = w_keep
         if cands is not None:
@@ -455,8 +454,10 @@ class GapSolver:
         return self._cached(("noise", m), make)
 
     def _cross_validate(self, m, s, n, co, pattern, visible, sit) -> dict | None:
-        """Errors of every candidate on hidden stretches: name -> shape (samples,), NaN
-        where that candidate had no value.
+        """Errors of every candidate on hidden stretches: ``{RAW: name -> (samples,)
+        unscaled, NaN where that candidate had no value; WINDOW: each sample's stretch;
+        RATIO: each sample's ratio of the motion's departure from a straight line, in
+        the gap against on its stretch}`` (:func:`scaled` applies it).
 
         In each stretch the marker is hidden, and the markers ``co`` that are missing
         during the real gap are hidden in the same frames (``pattern``, shape
@@ -505,13 +506,9 @@ class GapSolver:
             scales.append(scale)
         if not raw:
             return None
-        ratio = np.repeat(np.array(scales), 3 * n)
-        unscaled = {k: np.concatenate(v) for k, v in raw.items()}
-        out = scaled(unscaled, ratio, BEND_CLIP)
-        out[WINDOW] = np.repeat(np.arange(len(scales)), 3 * n)
-        out[RAW] = unscaled
-        out[RATIO] = ratio
-        return out
+        return {RAW: {k: np.concatenate(v) for k, v in raw.items()},
+                WINDOW: np.repeat(np.arange(len(scales)), 3 * n),
+                RATIO: np.repeat(np.array(scales), 3 * n)}
 
     def _proxies(self, m, starts, n, count: int = 3) -> list[int]:
         """The first ``count`` markers (by distance stability to ``m``) measured
