@@ -10,16 +10,19 @@ context on each side), half of them the nearest to the gap, half spread over the
 Every candidate fills them; the models they use were learned on the other half of the
 trial, so a hidden stretch never took part in training its filler. An interpolation's
 error (the splines', and the kinematic fill's, which interpolates the segment's turn
-through the gap) is scaled by how far the motion departs from a straight line during
-the gap against during the stretch (on visible neighbours). Candidates more than
+through the gap) is scaled by how far the motion departs from what an interpolation
+would draw (:meth:`GapSolver._bend`) during the gap against during the stretch (on
+visible neighbours). Candidates more than
 :data:`PRUNE` times worse than the best are left out, the others are weighted by the
-inverse of their error variance (:func:`best_weights`), and the expected error is what
+minimum variance of their mean (:func:`shrunk_weights`), and the expected error is what
 those weights, learned on the other stretches, reach on each one, corrected by how much
 more the candidates disagree in the real gap than on the stretches
 (:meth:`GapSolver._harder`).
 """
 
 from __future__ import annotations
+
+import functools
 
 import numpy as np
 
@@ -51,7 +54,7 @@ PRUNE = 2.0
 #: The most measured frames on either side of a gap that any candidate uses.
 MAX_CONTEXT = 60
 #: The families whose cross-validated errors are scaled by the motion's departure from
-#: a straight line (see :meth:`GapSolver._cross_validate`): the splines, and the
+#: an interpolation (see :meth:`GapSolver._cross_validate`): the splines, and the
 #: kinematic fill, which interpolates the segment's rotation through the gap (scaled at
 #: half the exponent with the rigid fills, hdm05's 200-frame limb occlusions were filled
 #: to 44.8 mm; fully, 37.0).
@@ -61,7 +64,7 @@ WINDOW = "_window"
 #: Key of the cross-validation results holding the candidates' errors (unscaled).
 RAW = "_raw"
 #: Key of the cross-validation results holding each sample's ratio of the motion's
-#: departure from a straight line, in the gap against on its stretch.
+#: departure from an interpolation, in the gap against on its stretch.
 RATIO = "_ratio"
 #: The ratio is clipped to this for the weights (a stretch that moved far less than the
 #: gap tells little about which candidate follows it best) ...
@@ -74,6 +77,23 @@ SPREAD_PRUNE = 5.0
 #: The expected error is at least this part of the compared candidates' spread around
 #: the fill in the real gap.
 SPREAD_FLOOR = 0.35
+#: The candidates' error covariance, learned on a few stretches, is shrunk this far
+#: toward its diagonal before the weights are solved for (:func:`shrunk_weights`):
+#: 1 would ignore their correlations (inverse-variance weights), 0 trust them fully.
+#: On ``make bench``'s limb benchmark 0.5 gives hdm05's limb occlusions of 40 frames
+#: 10.7 mm against 12.3 (0: 10.3), its single 10-frame gaps 0.27 against 0.28, and
+#: leaves rebuild_accuracy's 54 cases unchanged on the whole (geometric mean 0.998).
+SHRINK = 0.5
+#: Below this length (frames) the motion's departure is measured from a cubic fitted
+#: to :data:`CUBIC_CONTEXT` samples on each side, where those are measured, instead of
+#: from a straight line: a spline follows a motion that only curves, and misses one
+#: that turns. Over longer gaps that cubic swings wide and says little (hdm05's
+#: 200-frame limb occlusions: 43.7 mm against 36.4 with the straight line).
+CUBIC_BEND_MAX = 100
+#: The samples on each side the cubic is fitted to, by least squares: with 4 (the
+#: interpolating spline's own) it threads their noise, and on cmu_135_02 the single
+#: 10- and 40-frame gaps were filled to 1.56 and 4.55 mm against 1.39 and 3.92.
+CUBIC_CONTEXT = 8
 _SPLINES = (("spline:smooth", None, True), ("spline:cubic", 3, False),
             ("spline:quintic", 5, False))
 
@@ -438,12 +458,12 @@ class GapSolver:
         over the stretches (a gap's error is one draw; the pooled RMSE is dominated by
         the worst stretch)."""
         onehot = win[None, :] == ids[:, None]  # (stretches, samples)
-        sq = onehot.astype(float) @ errors ** 2  # (stretches, candidates)
+        # each stretch's second moments of the candidates' errors, (stretches, K, K)
+        prod = np.einsum("js,sk,sl->jkl", onehot.astype(float), errors, errors)
         count = onehot.sum(axis=1)
-        var = (sq.sum(axis=0) - sq) / np.maximum(count.sum() - count, 1)[:, None]
-        inv = 1.0 / np.maximum(var, 1e-300)
-        w = inv / inv.sum(axis=1, keepdims=True)
-        mse = np.array([np.mean((errors[onehot[j]] @ w[j]) ** 2) for j in range(ids.size)])
+        rest = (prod.sum(axis=0) - prod) / np.maximum(count.sum() - count, 1)[:, None, None]
+        mse = np.array([np.mean((errors[onehot[j]] @ shrunk_weights(rest[j])[0]) ** 2)
+                        for j in range(ids.size)])
         return float(np.exp(np.mean(0.5 * np.log(3 * mse + 1e-30))))
 
     def noise(self, m) -> float:
@@ -456,8 +476,8 @@ class GapSolver:
     def _cross_validate(self, m, s, n, co, pattern, visible, sit) -> dict | None:
         """Errors of every candidate on hidden stretches: ``{RAW: name -> (samples,)
         unscaled, NaN where that candidate had no value; WINDOW: each sample's stretch;
-        RATIO: each sample's ratio of the motion's departure from a straight line, in
-        the gap against on its stretch}`` (:func:`scaled` applies it).
+        RATIO: each sample's ratio of the motion's departure from an interpolation
+        (:meth:`_bend`), in the gap against on its stretch}`` (:func:`scaled` applies it).
 
         In each stretch the marker is hidden, and the markers ``co`` that are missing
         during the real gap are hidden in the same frames (``pattern``, shape
@@ -493,8 +513,8 @@ class GapSolver:
             cands, _ = self.candidates(m, w, w + n, seen, part=0 if w < self.half else 1,
                                        situation=sit if own else None)
             truth = self.pos[w:w + n, m]
-            # An interpolation's error grows with how far the motion departs from a
-            # straight line over the stretch: measured on visible neighbours, in the
+            # An interpolation's error grows with how far the motion departs from what
+            # it draws over the stretch: measured on visible neighbours, in the
             # stretch and in the real gap, and the ratio applied.
             scale = 1.0
             if bend is not None:
@@ -519,18 +539,39 @@ class GapSolver:
         return [int(c) for c in self.ranking(m)[0] if ok[c]][:count]
 
     def _bend(self, cols, a, n) -> float:
-        """RMS departure [m] of the markers ``cols`` from the straight line between
-        their samples just before and just after frames [a, a + n)."""
+        """RMS departure [m] of the markers ``cols`` over frames [a, a + n) from what an
+        interpolation across them would draw: the cubic fitted to :data:`CUBIC_CONTEXT`
+        samples on each side (gaps shorter than :data:`CUBIC_BEND_MAX`, where those
+        are measured), else the straight line between the samples just before and
+        just after."""
         lo, hi = max(a - 1, 0), min(a + n, self.T - 1)
+        k = CUBIC_CONTEXT
+        if n < CUBIC_BEND_MAX and lo - k + 1 >= 0 and hi + k <= self.T:
+            ctx = np.r_[lo - k + 1:lo + 1, hi:hi + k]
+            if self.seen[np.ix_(ctx, cols)].all():
+                cubic = np.einsum("nk,kmc->nmc", _cubic_across(k, hi - lo - 1),
+                                  self.pos[ctx][:, cols])
+                d = self.pos[lo + 1:hi][:, cols] - cubic
+                return float(np.sqrt(np.mean(np.sum(d ** 2, axis=-1))))
         x = self.pos[lo:hi + 1][:, cols]
         lam = np.linspace(0.0, 1.0, x.shape[0])[:, None, None]
         line = (1 - lam) * x[0] + lam * x[-1]
         return float(np.sqrt(np.mean(np.sum((x - line) ** 2, axis=-1))))
 
 
+@functools.lru_cache(maxsize=1024)
+def _cubic_across(k: int, n: int) -> np.ndarray:
+    """Weights, shape (n, 2k), that evaluate over a gap of ``n`` frames the cubic fitted
+    by least squares to ``k`` samples on each side of it."""
+    x = np.r_[np.arange(-k, 0), np.arange(n, n + k)] / (n + 1.0)
+    W = np.vander(np.arange(n) / (n + 1.0), 4) @ np.linalg.pinv(np.vander(x, 4))
+    W.flags.writeable = False
+    return W
+
+
 def scaled(errors: dict, ratio: np.ndarray, clip: float) -> dict:
     """Cross-validated ``errors`` (name -> (samples,)) scaled by how much more the motion
-    departs from a straight line in the gap than on each sample's stretch (``ratio``,
+    departs from an interpolation in the gap than on each sample's stretch (``ratio``,
     clipped to 0.2-``clip``): an interpolation's (:data:`INTERPOLATING`) by the ratio,
     the others' (rigid, low-rank, body) by its square root: skin and joint centres move
     more when the limb does, but they follow it."""
@@ -634,18 +675,33 @@ def windows(seen_m: np.ndarray, n: int, k: int, half: int, also=(),
 
 
 def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
-    """Inverse-variance weights (summing to one) of candidates with errors ``errors``,
-    shape (samples, candidates), and the mean squared error they would reach were the
-    candidates' errors independent.
+    """Weights of candidates with errors ``errors``, shape (samples, candidates), and
+    the mean squared error of their weighted mean (:func:`shrunk_weights` on the
+    errors' second moments)."""
+    return shrunk_weights(errors.T @ errors / max(errors.shape[0], 1))
 
-    The candidates' error correlations are left out on purpose: learned on four
-    stretches, they fit the noise (NNLS on the full covariance: a noisy rigid head 1.8 mm
-    against 1.3), though on the smoothed CMU/HDM05 trials they would pay (limb
-    occlusions of 40 frames on hdm05: 9.5 mm against 13.9).
+
+def shrunk_weights(cov: np.ndarray) -> tuple[np.ndarray, float]:
+    """Non-negative weights summing to one that minimise ``w @ C @ w``, with ``C`` the
+    candidates' error covariance ``cov`` shrunk by :data:`SHRINK` toward its diagonal,
+    and that minimum.
+
+    Learned on four stretches, the full covariance fits their noise (NNLS on it: a
+    noisy rigid head 1.8 mm against 1.3), and the diagonal alone gives correlated
+    candidates (the three splines) too much weight together; halfway between pays on
+    both. Candidates whose optimal weight would be negative are dropped and the rest
+    solved again.
     """
-    var = np.mean(errors ** 2, axis=0)
+    var = np.diag(cov).copy()
     if not (var > 0).all():  # an exact candidate takes it all
         w = (var <= 0) / max(int((var <= 0).sum()), 1)
         return w, 0.0
-    w = (1.0 / var) / np.sum(1.0 / var)
-    return w, float(np.sum(w ** 2 * var))
+    C = (1 - SHRINK) * cov + SHRINK * np.diag(var)
+    active = np.ones(var.size, dtype=bool)
+    while True:
+        w = np.zeros(var.size)
+        x = np.linalg.solve(C[np.ix_(active, active)], np.ones(int(active.sum())))
+        w[active] = x / x.sum()
+        if (w >= 0).all():
+            return w, float(w @ C @ w)
+        active &= w > 0
