@@ -30,13 +30,10 @@ def context(seen: np.ndarray, start: int, stop: int, n: int) -> np.ndarray:
         start, stop: The gap, frames ``start .. stop - 1``.
         n: Samples wanted per side; the run stops at the next gap.
     """
-    T = seen.shape[0]
-    lo = start
-    while lo > 0 and start - lo < n and seen[lo - 1]:
-        lo -= 1
-    hi = stop
-    while hi < T and hi - stop < n and seen[hi]:
-        hi += 1
+    before = seen[max(start - n, 0):start][::-1]
+    after = seen[stop:stop + n]
+    lo = start - (int(np.argmin(before)) if not before.all() else before.size)
+    hi = stop + (int(np.argmin(after)) if not after.all() else after.size)
     return np.r_[lo:start, stop:hi]
 
 
