@@ -44,9 +44,10 @@ def add_arguments(p: argparse.ArgumentParser) -> None:
     add_rerun_options(p)
 
 
-def compute(data, args: argparse.Namespace):
+def compute(data, args: argparse.Namespace, progress=None):
     """(the cleaned markers, the rebuild report) of ``data`` with the command's options
-    (also each trial of ``mocaptk batch clean``)."""
+    (also each trial of ``mocaptk batch clean``); ``progress`` as
+    :func:`~mocaptk.rebuild.rebuild`'s."""
     from ..rebuild import rebuild
 
     none = ("none", "None", "")
@@ -55,13 +56,37 @@ def compute(data, args: argparse.Namespace):
         max_gap=None if args.max_gap in none else args.max_gap,
         max_donor_gap=None if args.max_donor_gap in none else args.max_donor_gap,
         degree=args.degree, extrapolate=args.extrapolate,
-        constraints=not args.no_constraints)
+        constraints=not args.no_constraints, progress=progress)
+
+
+class GapBar:
+    """A progress bar of the gaps filled, on a terminal only (tqdm decides), made when
+    the rebuild reports its first gap."""
+
+    def __init__(self):
+        self.bar = None
+
+    def __call__(self, done: int, total: int) -> None:
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="gap", desc="rebuilding", file=sys.stderr,
+                            disable=None, dynamic_ncols=True, leave=False)
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def run(args: argparse.Namespace) -> int:
     output_format(args.output, args.to_fmt)  # fail before the work
     data, rrd, spawn = read_recording(args, "clean", outputs=[args.output, args.report])
-    cleaned, report = compute(data, args)
+    bar = GapBar()
+    try:
+        cleaned, report = compute(data, args, progress=bar)
+    finally:
+        bar.close()
     out = write_markers(cleaned, args.output, fmt=args.to_fmt, units=args.units,
                         force=args.force)
     if args.report:

@@ -76,7 +76,8 @@ def resolve_markerset(markerset, labels) -> MarkerSet | None:
 def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
             max_gap="0.5s", max_donor_gap=None, degree: int = 3,
             extrapolate: bool = False, constraints: bool = True, cv_windows: int = 4,
-            rigidity_tolerance: float = 0.01) -> tuple[Markers, RebuildReport]:
+            rigidity_tolerance: float = 0.01,
+            progress=None) -> tuple[Markers, RebuildReport]:
     """Fill the gaps of ``markers``; the input is not modified.
 
     Args:
@@ -97,6 +98,9 @@ def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
         cv_windows: Measured stretches hidden per gap to weigh the methods and
             estimate the expected error (at most 2 for a single ``method``).
         rigidity_tolerance: Allowed change of a rigid cluster's distances, in [m].
+        progress: Called as ``progress(done, total)`` after each gap (a long trial
+            takes a while: 30,000 frames x 44 markers with 5 % missing, 3,177 gaps,
+            about 25 s).
 
     Returns:
         The rebuilt markers (``filled_by`` marks every filled sample; filled samples
@@ -117,9 +121,12 @@ def rebuild(markers: Markers, *, markerset="auto", method: str = "auto",
     out = markers.positions.copy()
     codes, table = _initial_codes(markers)
     fills = []
-    for m, s, n in gap_runs(~solver.seen):
+    runs = gap_runs(~solver.seen)
+    for m, s, n in runs:
         fill, values = solver.fill(m, s, s + n)
         fills.append(fill)
+        if progress is not None:
+            progress(len(fills), len(runs))
         if values is not None:
             done = np.isfinite(values).all(axis=1)
             out[s:s + n, m][done] = values[done]

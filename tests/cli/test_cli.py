@@ -124,6 +124,7 @@ def test_clean_writes_file_report_and_summary(tmp_path, capsys):
                  "--report", str(rep)]) == 0
     err = capsys.readouterr().err
     assert "marker set: plugin_gait_upper" in err and "filled by" in err
+    assert "rebuilding" not in err  # the progress bar only on a terminal
     m = read_markers(out)
     assert not m.missing.any() and (m.filled_by > 0).sum() == 970
     report = json.loads(rep.read_text())

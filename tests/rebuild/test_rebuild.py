@@ -43,6 +43,16 @@ def test_input_is_not_modified():
     np.testing.assert_array_equal(np.isnan(gappy.positions), np.isnan(before))
 
 
+def test_progress_counts_every_gap_once_in_order():
+    m = head()
+    pos = m.positions.copy()
+    for j, s in [(0, 10), (1, 40), (1, 90), (2, 15)]:
+        pos[s:s + 12, j] = np.nan
+    calls = []
+    _, report = rebuild(m.replace(positions=pos), progress=lambda *a: calls.append(a))
+    assert calls == [(i, 4) for i in range(1, 5)] and len(report.fills) == 4
+
+
 def test_auto_beats_every_single_method_on_noisy_rigid_motion():
     clean = head(T=800, seed=2)
     noisy = head(T=800, noise=0.0005, seed=2)
