@@ -14,7 +14,9 @@ interpolation, an interpolating cubic spline through all the marker's measured s
 (``scipy.interpolate.CubicSpline``) and a rigid-body fill from the best three or four
 donors measured throughout the gap, with one average cluster shape. The RMSE (mm, over
 every removed sample) of each is printed beside mocaptk's, with the goal of issue 21,
-and the calibration of the report's expected error: per gap, actual / expected.
+and the calibration of the report's expected error: per gap, actual / expected. Beside
+it, the same measure for the hidden stretches themselves: each one's error against the
+typical error of the gap's other stretches, how widely single gaps' errors scatter.
 
 Last, a synthetic arm whose forearm is hidden while the arm swings and the elbow bends
 as nowhere else in its trial: the hard case of the expected error, with known truth.
@@ -115,6 +117,47 @@ def run_case(markers, mode, n, rng, count):
     return scores, np.array(ratios), len(gaps), took
 
 
+class StretchScatter:
+    """While active, records each gap's hidden stretches' errors (3D RMSE, with the
+    gap's final weights) from the solver's cross-validation, to tell how far one
+    stretch's error falls from the others' typical error: the scatter of single gaps'
+    errors that no expected error learned from stretches can beat."""
+
+    def __init__(self):
+        from mocaptk.rebuild import solver
+
+        self.solver, self.ratios = solver, []
+
+    def __enter__(self):
+        S, ratios = self.solver, self.ratios
+        self.weigh = weigh = S.GapSolver.weigh
+
+        def recorded(solver, m, s, e, names, cands=None):
+            w, rmse = weigh(solver, m, s, e, names, cands)
+            cv = next((v for k, v in solver._cache.items()
+                       if k[0] == "cv" and k[1][:2] == (m, s)), None)
+            if cands is None or rmse is None or cv is None or not all(
+                    k in cv[S.RAW] for k in names):
+                return w, rmse
+            wide = S.scaled({k: cv[S.RAW][k] for k in names}, cv[S.RATIO],
+                            S.CALIBRATION_CLIP)
+            x = np.stack([wide[k] for k in names], axis=1)
+            ok = np.isfinite(x).all(axis=1)
+            fill = x[ok] @ np.array([w[k] for k in names])
+            win = cv[S.WINDOW][ok]
+            each = np.array([np.sqrt(3 * np.mean(fill[win == j] ** 2)) for j in np.unique(win)])
+            if each.size >= 3 and (each > 0).all():
+                for j in range(each.size):
+                    ratios.append(each[j] / np.exp(np.mean(np.log(np.delete(each, j)))))
+            return w, rmse
+
+        S.GapSolver.weigh = recorded
+        return self
+
+    def __exit__(self, *exc):
+        self.solver.GapSolver.weigh = self.weigh
+
+
 def goal(mode, n, best, floor):
     if mode == "limb":
         return 0.5 * best, "0.5 x best"
@@ -132,7 +175,7 @@ def main(argv=None) -> None:
     t_all = time.perf_counter()
     print("Gap filling with limb occlusions: RMSE in mm against the removed samples "
           "(* = that method left some samples missing)")
-    all_ratios, met = [], []
+    all_ratios, met, scatter = [], [], StretchScatter()
     for name in FILES:
         markers = read_markers(DATA / f"{name}.c3d")
         sigma = float(np.median([noise_sd(markers.positions[:, j])
@@ -145,7 +188,8 @@ def main(argv=None) -> None:
         print(f"  {'case':<11}" + "".join(f"{k:>9}" for k in (*BASELINES, "mocaptk"))
               + f"{'goal':>9}  met  calibration (actual/expected)")
         for mode, n in CASES:
-            scores, ratios, gaps, took = run_case(markers, mode, n, rng, count)
+            with scatter:
+                scores, ratios, gaps, took = run_case(markers, mode, n, rng, count)
             usable = [scores[k][0] for k in BASELINES if scores[k][1] == 1.0]
             best = min(usable) if usable else np.nan
             g, _ = goal(mode, n, best, floor)
@@ -170,6 +214,11 @@ def main(argv=None) -> None:
     counts = np.histogram(r, bins=edges)[0]
     print("  actual/expected: " + "  ".join(
         f"{a:g}-{b:g}: {c}" for a, b, c in zip(edges[:-1], edges[1:], counts)))
+    q = np.array(scatter.ratios)
+    print(f"  the same measure for each hidden stretch against the others' typical error "
+          f"(geometric mean), {q.size} stretches: {np.mean((q >= 0.5) & (q <= 2)):.0%} "
+          f"within 0.5-2x, {np.mean(q > 3):.0%} more than 3x above: how widely single "
+          "gaps' errors scatter")
     print(f"accuracy goals met: {sum(met)} of {len(met)}; {time.perf_counter() - t_all:.0f} s")
     swing()
 
