@@ -105,7 +105,7 @@ def fill_lowrank(model: LowRankModel, pos: np.ndarray, seen: np.ndarray, start: 
     # Frames with the same visible neighbours share one solve.
     if vis.all():
         patterns, inverse = vis[:1], np.zeros(n, dtype=np.int64)
-    elif vis.shape[1] < 63:  # each row's pattern as the bits of one integer
+    elif vis.shape[1] <= 63:  # each row's pattern as the bits of one integer
         code = vis.astype(np.int64) @ (np.int64(1) << np.arange(vis.shape[1], dtype=np.int64))
         _, first, inverse = np.unique(code, return_index=True, return_inverse=True)
         patterns = vis[first]

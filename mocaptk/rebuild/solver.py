@@ -27,6 +27,7 @@ import functools
 import numpy as np
 
 from ..gaps import gap_runs
+from .continuity import context as measured_context
 from .continuity import end_correction, fill_linear, fill_spline, noise_sd
 from .kinematic import fill_body, fill_kinematic, fit_body
 from .lowrank import fill_lowrank, fit_lowrank
@@ -80,15 +81,18 @@ SPREAD_FLOOR = 0.35
 #: The candidates' error covariance, learned on a few stretches, is shrunk this far
 #: toward its diagonal before the weights are solved for (:func:`shrunk_weights`):
 #: 1 would ignore their correlations (inverse-variance weights), 0 trust them fully.
-#: On ``make bench``'s limb benchmark 0.5 gives hdm05's limb occlusions of 40 frames
-#: 10.7 mm against 12.3 (0: 10.3), its single 10-frame gaps 0.27 against 0.28, and
-#: leaves rebuild_accuracy's 54 cases unchanged on the whole (geometric mean 0.998).
+#: Measured alone (with the departure below from a straight line), 0.5 gave hdm05's
+#: limb occlusions of 40 frames in ``make bench`` 10.7 mm against 12.3 (0: 10.3), its
+#: single 10-frame gaps 0.27 against 0.28, and left rebuild_accuracy's 58 rows
+#: unchanged on the whole (geometric mean 0.998).
 SHRINK = 0.5
 #: Below this length (frames) the motion's departure is measured from a cubic fitted
 #: to :data:`CUBIC_CONTEXT` samples on each side, where those are measured, instead of
 #: from a straight line: a spline follows a motion that only curves, and misses one
 #: that turns. Over longer gaps that cubic swings wide and says little (hdm05's
-#: 200-frame limb occlusions: 43.7 mm against 36.4 with the straight line).
+#: 200-frame limb occlusions, with the interpolating cubic: 43.7 mm against 36.4 with
+#: the straight line). The gap and its hidden stretches share one reference
+#: (:meth:`GapSolver._cubic_for`).
 CUBIC_BEND_MAX = 100
 #: The samples on each side the cubic is fitted to, by least squares: with 4 (the
 #: interpolating spline's own) it threads their noise, and on cmu_135_02 the single
@@ -498,8 +502,13 @@ class GapSolver:
         starts = windows(seen0[:, m], n, self.cv_windows, self.half, also=prefs,
                          gap=(s, s + n))
         left, right = context(seen0[:, m], s, n)
-        proxies = self._proxies(m, [s, *starts], n)
-        bend = self._bend(proxies, s, n) if proxies else None
+        # Proxies with the cubic's samples around every stretch where there are such,
+        # else measured throughout the stretches only (and the straight line).
+        proxies = self._proxies(m, [s, *starts], n, margin=CUBIC_CONTEXT)
+        if not self._cubic_for(proxies, [s, *starts], n):
+            proxies = self._proxies(m, [s, *starts], n)
+        cubic = self._cubic_for(proxies, [s, *starts], n)
+        bend = self._bend(proxies, s, n, cubic) if proxies else None
         for w in starts:
             seen = seen0.copy()
             seen[w:w + n, list(co)] &= pattern
@@ -518,7 +527,7 @@ class GapSolver:
             # stretch and in the real gap, and the ratio applied.
             scale = 1.0
             if bend is not None:
-                scale = float(bend / max(self._bend(proxies, w, n), 1e-6))
+                scale = float(bend / max(self._bend(proxies, w, n, cubic), 1e-6))
             count = len(scales)
             for name in set(raw) | set(cands):
                 e = (cands[name] - truth).ravel() if name in cands else np.full(3 * n, np.nan)
@@ -530,29 +539,45 @@ class GapSolver:
                 WINDOW: np.repeat(np.arange(len(scales)), 3 * n),
                 RATIO: np.repeat(np.array(scales), 3 * n)}
 
-    def _proxies(self, m, starts, n, count: int = 3) -> list[int]:
+    def _proxies(self, m, starts, n, count: int = 3, margin: int = 1) -> list[int]:
         """The first ``count`` markers (by distance stability to ``m``) measured
-        throughout every one of the stretches of ``n`` frames at ``starts``."""
+        throughout every one of the stretches of ``n`` frames at ``starts`` and
+        ``margin`` frames on each side."""
         ok = np.ones(self.M, dtype=bool)
         for a in starts:
-            ok &= self.seen[max(a - 1, 0):min(a + n + 1, self.T)].all(axis=0)
+            ok &= self.seen[max(a - margin, 0):min(a + n + margin, self.T)].all(axis=0)
         return [int(c) for c in self.ranking(m)[0] if ok[c]][:count]
 
-    def _bend(self, cols, a, n) -> float:
+    def _cubic_for(self, cols, starts, n) -> bool:
+        """Whether the departures of the stretches of ``n`` frames at ``starts`` (the
+        gap's and its hidden stretches') are all measured from the cubic: one reference
+        for all, or their ratio would compare a cubic's departure with a line's."""
+        return n < CUBIC_BEND_MAX and all(self._cubic_context(cols, a, n) is not None
+                                          for a in starts)
+
+    def _cubic_context(self, cols, a, n) -> np.ndarray | None:
+        """The frames the cubic of :meth:`_bend` is fitted to for frames [a, a + n):
+        :data:`CUBIC_CONTEXT` on each side, or None where the trial or the markers
+        ``cols`` do not measure them all."""
+        k, lo, hi = CUBIC_CONTEXT, a - 1, a + n
+        if lo - k + 1 < 0 or hi + k > self.T:
+            return None
+        ctx = np.r_[lo - k + 1:lo + 1, hi:hi + k]
+        return ctx if self.seen[np.ix_(ctx, cols)].all() else None
+
+    def _bend(self, cols, a, n, cubic: bool = False) -> float:
         """RMS departure [m] of the markers ``cols`` over frames [a, a + n) from what an
-        interpolation across them would draw: the cubic fitted to :data:`CUBIC_CONTEXT`
-        samples on each side (gaps shorter than :data:`CUBIC_BEND_MAX`, where those
-        are measured), else the straight line between the samples just before and
-        just after."""
+        interpolation across them would draw: with ``cubic`` (where
+        :meth:`_cubic_context` has the samples), the cubic fitted to
+        :data:`CUBIC_CONTEXT` samples on each side, else the straight line between the
+        samples just before and just after."""
+        ctx = self._cubic_context(cols, a, n) if cubic else None
+        if ctx is not None:
+            fit = np.einsum("nk,kmc->nmc", _cubic_across(CUBIC_CONTEXT, n),
+                            self.pos[ctx][:, cols])
+            d = self.pos[a:a + n][:, cols] - fit
+            return float(np.sqrt(np.mean(np.sum(d ** 2, axis=-1))))
         lo, hi = max(a - 1, 0), min(a + n, self.T - 1)
-        k = CUBIC_CONTEXT
-        if n < CUBIC_BEND_MAX and lo - k + 1 >= 0 and hi + k <= self.T:
-            ctx = np.r_[lo - k + 1:lo + 1, hi:hi + k]
-            if self.seen[np.ix_(ctx, cols)].all():
-                cubic = np.einsum("nk,kmc->nmc", _cubic_across(k, hi - lo - 1),
-                                  self.pos[ctx][:, cols])
-                d = self.pos[lo + 1:hi][:, cols] - cubic
-                return float(np.sqrt(np.mean(np.sum(d ** 2, axis=-1))))
         x = self.pos[lo:hi + 1][:, cols]
         lam = np.linspace(0.0, 1.0, x.shape[0])[:, None, None]
         line = (1 - lam) * x[0] + lam * x[-1]
@@ -620,9 +645,9 @@ def combine(cands: dict, weights: dict, backup: dict | None = None) -> np.ndarra
 def context(seen_m: np.ndarray, s: int, n: int) -> tuple[int, int]:
     """Measured frames next to gap [s, s + n) of a marker (``seen_m``, shape (T,)) on
     each side, up to :data:`MAX_CONTEXT`: a trial's end or another gap stops them."""
-    before = seen_m[max(s - MAX_CONTEXT, 0):s][::-1]
-    after = seen_m[s + n:s + n + MAX_CONTEXT]
-    return tuple(int(np.argmin(x)) if not x.all() else int(x.size) for x in (before, after))
+    idx = measured_context(seen_m, s, s + n, MAX_CONTEXT)
+    left = int(np.count_nonzero(idx < s))
+    return left, int(idx.size) - left
 
 
 def windows(seen_m: np.ndarray, n: int, k: int, half: int, also=(),
@@ -684,24 +709,30 @@ def best_weights(errors: np.ndarray) -> tuple[np.ndarray, float]:
 def shrunk_weights(cov: np.ndarray) -> tuple[np.ndarray, float]:
     """Non-negative weights summing to one that minimise ``w @ C @ w``, with ``C`` the
     candidates' error covariance ``cov`` shrunk by :data:`SHRINK` toward its diagonal,
-    and that minimum.
+    and the mean squared error of the weighted mean, ``w @ cov @ w``.
 
     Learned on four stretches, the full covariance fits their noise (NNLS on it: a
     noisy rigid head 1.8 mm against 1.3), and the diagonal alone gives correlated
     candidates (the three splines) too much weight together; halfway between pays on
-    both. Candidates whose optimal weight would be negative are dropped and the rest
-    solved again.
+    both. Candidates whose optimal weight comes out negative are dropped together and
+    the rest solved again (within 0.03 % of the exact constrained minimum on 20,000
+    random cases).
     """
     var = np.diag(cov).copy()
     if not (var > 0).all():  # an exact candidate takes it all
         w = (var <= 0) / max(int((var <= 0).sum()), 1)
         return w, 0.0
-    C = (1 - SHRINK) * cov + SHRINK * np.diag(var)
+    scale = float(var.mean())  # solved on a scale of one: no overflow at tiny errors
+    C = ((1 - SHRINK) * cov + SHRINK * np.diag(var)) / scale
     active = np.ones(var.size, dtype=bool)
-    while True:
+    while active.any():
         w = np.zeros(var.size)
         x = np.linalg.solve(C[np.ix_(active, active)], np.ones(int(active.sum())))
+        if not (np.isfinite(x).all() and x.sum() > 0):
+            break
         w[active] = x / x.sum()
         if (w >= 0).all():
-            return w, float(w @ C @ w)
+            return w, float(w @ cov @ w)
         active &= w > 0
+    w = (1.0 / var) / np.sum(1.0 / var)  # inverse-variance, which cannot fail
+    return w, float(w @ cov @ w)

@@ -133,8 +133,11 @@ class StretchScatter:
         self.weigh = weigh = S.GapSolver.weigh
 
         def recorded(solver, m, s, e, names, cands=None):
+            before = len(solver._cache)
             w, rmse = weigh(solver, m, s, e, names, cands)
-            cv = next((v for k, v in solver._cache.items()
+            # the gap's own cross-validation, made by this call (a second call, for the
+            # candidates complete over the gap, reuses it: not counted again)
+            cv = next((v for k, v in list(solver._cache.items())[before:]
                        if k[0] == "cv" and k[1][:2] == (m, s)), None)
             if cands is None or rmse is None or cv is None or not all(
                     k in cv[S.RAW] for k in names):

@@ -16,7 +16,8 @@ def test_two_candidates_match_the_closed_form():
     cs = (1 - SHRINK) * c
     w1 = (b - cs) / (a + b - 2 * cs)
     assert np.allclose(w, [w1, 1 - w1])
-    assert np.isclose(mse, w1 ** 2 * a + (1 - w1) ** 2 * b + 2 * w1 * (1 - w1) * cs)
+    # the weighted mean's error under the covariance itself, not the shrunk one
+    assert np.isclose(mse, w1 ** 2 * a + (1 - w1) ** 2 * b + 2 * w1 * (1 - w1) * c)
 
 
 def test_correlated_candidates_share_their_weight_and_the_mean_is_better():
@@ -59,20 +60,49 @@ def test_departure_is_from_the_cubic_on_short_gaps_and_the_line_on_long_ones():
     t = np.arange(T, dtype=float)
     coef = rng.normal(size=(4, 3, 3)) * np.array([1, 1e-2, 1e-4, 1e-6])[:, None, None]
     pos = sum(coef[p][None] * t[:, None, None] ** p for p in range(4))  # (T, 3 markers, 3)
-    solver = GapSolver(Markers(pos, ("A", "B", "C"), 100.0), None, wanted=(), degree=3,
-                       extrapolate=False, max_gap=None, max_donor_gap=None, cv_windows=4)
-    assert solver._bend([0, 1, 2], 200, 40) < 1e-9
-    n, a = CUBIC_BEND_MAX + 20, 200
-    x = pos[a - 1:a + n + 1]
-    lam = np.linspace(0, 1, n + 2)[:, None, None]
-    chord = np.sqrt(np.mean(np.sum((x - ((1 - lam) * x[0] + lam * x[-1])) ** 2, axis=-1)))
-    assert chord > 1e-3 and np.isclose(solver._bend([0, 1, 2], a, n), chord)
-    # where the cubic's samples are not all measured, the chord is used at any length
-    seen = pos.copy()
-    seen[a - 3, 1] = np.nan
-    gappy = GapSolver(Markers(seen, ("A", "B", "C"), 100.0), None, wanted=(), degree=3,
-                      extrapolate=False, max_gap=None, max_donor_gap=None, cv_windows=4)
-    x = pos[a - 1:a + 41]
-    lam = np.linspace(0, 1, 42)[:, None, None]
-    chord = np.sqrt(np.mean(np.sum((x - ((1 - lam) * x[0] + lam * x[-1])) ** 2, axis=-1)))
-    assert np.isclose(gappy._bend([0, 1, 2], a, 40), chord)
+
+    def solver(p):
+        return GapSolver(Markers(p, ("A", "B", "C"), 100.0), None, wanted=(), degree=3,
+                         extrapolate=False, max_gap=None, max_donor_gap=None, cv_windows=4)
+
+    def chord(a, n):
+        x = pos[a - 1:a + n + 1]
+        lam = np.linspace(0, 1, n + 2)[:, None, None]
+        return np.sqrt(np.mean(np.sum((x - ((1 - lam) * x[0] + lam * x[-1])) ** 2, axis=-1)))
+
+    cols, full = [0, 1, 2], solver(pos)
+    assert full._cubic_for(cols, [200, 300], 40)
+    assert full._bend(cols, 200, 40, cubic=True) < 1e-9 < chord(200, 40)
+    assert np.isclose(full._bend(cols, 200, 40), chord(200, 40))
+    assert not full._cubic_for(cols, [200], CUBIC_BEND_MAX)  # long: the chord
+    # one of the cubic's samples missing beside one stretch: the chord for every stretch
+    gappy = pos.copy()
+    gappy[300 - 3, 1] = np.nan
+    part = solver(gappy)
+    assert part._cubic_context(cols, 200, 40) is not None
+    assert part._cubic_context(cols, 300, 40) is None
+    assert not part._cubic_for(cols, [200, 300], 40)
+    assert np.isclose(part._bend(cols, 300, 40, cubic=True), chord(300, 40))
+    # and at a trial's end
+    assert full._cubic_context(cols, 3, 40) is None
+
+
+def test_tiny_and_disparate_errors_still_give_weights_summing_to_one():
+    for cov in (np.diag([1e-300, 1.0]), np.array([[4e-14, 3.9e-14], [3.9e-14, 4e-14]]),
+                np.diag([1e-12, 1e-6, 1.0])):
+        w, mse = shrunk_weights(cov)
+        assert np.isclose(w.sum(), 1.0) and (w >= 0).all() and np.isfinite(mse)
+        assert np.argmax(w) == np.argmin(np.diag(cov))
+
+
+def test_leave_one_out_error_is_the_geometric_mean_of_the_stretches():
+    """A candidate and a copy of it with twice its errors: each fold's weights go to the
+    first, so each stretch's error is the first's own, and the typical error their
+    geometric mean, in closed form."""
+    rng = np.random.default_rng(4)
+    win = np.repeat(np.arange(4), 30)
+    e = rng.normal(size=120) * np.repeat([0.5, 1.0, 2.0, 4.0], 30)
+    errors = np.c_[e, 2 * e]
+    each = [np.sqrt(3 * np.mean(e[win == j] ** 2)) for j in range(4)]
+    assert np.isclose(GapSolver._loo(errors, win, np.arange(4)),
+                      np.exp(np.mean(np.log(each))))
