@@ -46,6 +46,7 @@ from .arrow import (frame_transform_columns, point_columns, scalar_columns, send
 from .meshes import robot_meshes
 from .robot_view import (JOINTS, ROBOT_RATE, eye, joint_transforms, log_model, moving_joints,
                          poses, urdf_tree)
+from .scene import framing
 
 STAGES = ("ik", "smoothed", "scaled", "saturated", "filtered", "retimed")
 LIMIT_COLOUR, LIMIT_DOTS = (120, 120, 120), 120  # the limits: grey dots along the span
@@ -125,6 +126,7 @@ class Recording(ClosesOnExit):
         self.has_balance = False
         self.segments: list[str] = []
         self.scene = None
+        self.framing = None  # the markers-only view's camera (scene.framing)
         self._robot_capture = None
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
@@ -183,6 +185,7 @@ class Recording(ClosesOnExit):
                 points["/markers/rebuilt"] = {"pos": rebuilt.positions, "keep": code > 0,
                                                   "colors": colours, "radii": 0.012}
         points["/skeleton"] = {"pos": full.positions, "keep": full_keep, "class_ids": True}
+        self.framing = framing(full)
         self._points(idx, points)
         if cols:
             self.drivers(idx, names, edges, cols, full.positions, full_keep)
@@ -399,8 +402,11 @@ class Recording(ClosesOnExit):
         stage with the limits; the time panel on ``frame`` at the capture rate."""
         import rerun.blueprint as rrb
 
-        spatial = [rrb.Spatial3DView(origin="/", contents=["/markers/**", "/skeleton/**"],
-                                     name="markers")] if self.has_markers else []
+        spatial = [rrb.Spatial3DView(
+            origin="/", contents=["/markers/**", "/skeleton/**"], name="markers",
+            eye_controls=None if self.framing is None else rrb.EyeControls3D(
+                position=self.framing[0], look_target=self.framing[1],
+                eye_up=self.framing[2]))] if self.has_markers else []
         if self.has_markers and self.has_robot and self.scene is not None:
             spatial = [rrb.Spatial3DView(
                 origin="/", contents=["/markers/**", "/skeleton/**", "/drive/**",

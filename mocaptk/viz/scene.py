@@ -18,6 +18,10 @@ import numpy as np
 SIDE_STEP = 2.5
 #: Labels of the left and right shoulders in the marker sets mocaptk knows.
 SHOULDERS = (("LSHO", "RSHO"), ("left_shoulder", "right_shoulder"))
+#: The markers-only view's camera stands this many times the half-diagonal of the
+#: take's box back from its centre: the box within 25 degrees of its axis (the headless
+#: viewer shows ktk_tennis_serve and cmu_135_02 whole at every frame tried).
+FRAME_DISTANCE = 2.0
 
 
 class Placement(NamedTuple):
@@ -95,3 +99,34 @@ def placement(markers, robot, times) -> Placement | None:
     ahead = ahead / max(float(np.linalg.norm(ahead)), 1e-9)
     eye = centre + 1.1 * span * ahead + 0.25 * span * up
     return Placement(times, R, t, scale, eye.tolist(), centre.tolist(), up.tolist())
+
+
+def framing(markers) -> tuple[list, list, list] | None:
+    """A camera (eye, target, up) for the markers alone that sees the whole take: aimed
+    at the centre of the box their positions fill over every frame (the 0.5th to 99.5th
+    percentile on each axis, so that a stray sample does not push the person into a
+    corner), :data:`FRAME_DISTANCE` half-diagonals back, in front of the person where
+    their shoulders tell which way they face (else obliquely), a little above. None for
+    image-space landmarks or when no marker is measured."""
+    if markers is None or markers.space not in ("lab", "world"):
+        return None
+    pos = markers.positions.reshape(-1, 3)
+    pos = pos[np.isfinite(pos).all(axis=1)]
+    if not len(pos):
+        return None
+    lo, hi = np.percentile(pos, [0.5, 99.5], axis=0)
+    centre, radius = 0.5 * (lo + hi), max(0.5 * float(np.linalg.norm(hi - lo)), 0.1)
+    up = np.array([0.0, 0.0, 1.0]) if markers.space == "lab" else np.array([0.0, -1.0, 0.0])
+    ahead = np.array([1.0, -1.0, 0.0]) if markers.space == "lab" else np.array([1.0, 0, -1])
+    pair = next((p for p in SHOULDERS if all(s in markers.labels for s in p)), None)
+    if pair is not None:
+        across = markers.marker(pair[0]) - markers.marker(pair[1])
+        across = across[np.isfinite(across).all(axis=1)]
+        if len(across):
+            facing = np.cross(np.mean(across, axis=0), up)
+            if np.linalg.norm(facing) > 1e-6:
+                ahead = facing
+    ahead = ahead - (ahead @ up) * up
+    ahead = ahead / np.linalg.norm(ahead)
+    eye = centre + FRAME_DISTANCE * radius * (0.95 * ahead + 0.3 * up)
+    return eye.tolist(), centre.tolist(), up.tolist()

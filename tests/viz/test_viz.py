@@ -442,3 +442,29 @@ def test_the_segments_that_drive_the_robot_are_highlighted_on_both(wave_run):
     assert all(colour[e] == rgba for e in arm)
     assert all(colour[e] != rgba for e in body)
     assert not any("/visual_geometries/" in e for e in static)  # meshes replace them
+
+@pytest.mark.parametrize("name", ["ktk_tennis_serve", "cmu_135_02"])
+def test_the_markers_view_sees_the_whole_take_from_the_front(name):
+    """The markers-only view's camera: nearly every sample of the take (all but the
+    0.5 % beyond the box on each side) within 25 degrees of where it looks, well inside
+    the view, from in front of the person (their shoulders' facing)."""
+    from conftest import DATA
+
+    from mocaptk.viz.scene import framing
+
+    m = read_markers(DATA / "c3d" / f"{name}.c3d")
+    eye, target, up = (np.array(v) for v in framing(m))
+    pos = m.positions.reshape(-1, 3)
+    pos = pos[np.isfinite(pos).all(axis=1)]
+    look = (target - eye) / np.linalg.norm(target - eye)
+    ray = (pos - eye) / np.linalg.norm(pos - eye, axis=1, keepdims=True)
+    angle = np.degrees(np.arccos(np.clip(ray @ look, -1, 1)))
+    assert np.percentile(angle, 99) < 25.0
+    across = m.marker("LSHO") - m.marker("RSHO")
+    facing = np.cross(np.nanmean(across, axis=0), up)  # left x up: forward
+
+    def level(v):
+        return v - (v @ up) * up
+
+    back = level(eye - target)
+    assert back @ level(facing) > 0.9 * np.linalg.norm(back) * np.linalg.norm(level(facing))
