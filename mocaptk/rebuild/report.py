@@ -109,8 +109,9 @@ class RebuildReport:
                 lines.append(f"  {name:<24}{gaps:>6}{n:>9}")
         rm = self.expected_errors()
         if rm:
-            lines.append(f"expected error of the fills (cross-validated 3D RMSE): median "
-                         f"{1000 * rm[len(rm) // 2]:.1f} mm, worst {1000 * rm[-1]:.1f} mm")
+            lines.append(f"expected error of the fills (cross-validated 3D RMSE, typical "
+                         f"sizes, not bounds): median {1000 * rm[len(rm) // 2]:.1f} mm, "
+                         f"worst {1000 * rm[-1]:.1f} mm")
         for marker, n in self.distance_adjusted.items():
             lines.append(f"distance constraint moved {n} filled samples of {marker}")
         if self.rigidity:

@@ -136,6 +136,17 @@ def test_clean_writes_file_report_and_summary(tmp_path, capsys):
     assert out.read_bytes() == before
 
 
+def test_the_readme_clean_example_prints_what_clean_prints(tmp_path, capsys, monkeypatch):
+    """The README's worked example of ``mocaptk clean``, run: the same lines."""
+    text = (ROOT / "README.md").read_text()
+    command = "$ mocaptk clean sample_data/wave_figure8.c3d wave_clean.parquet --report report.json\n"
+    shown = text[text.index(command) + len(command):].split("```")[0].strip().splitlines()
+    monkeypatch.chdir(tmp_path)
+    assert main(["clean", str(ROOT / "sample_data" / "wave_figure8.c3d"), "wave_clean.parquet",
+                 "--report", "report.json"]) == 0
+    assert capsys.readouterr().err.strip().splitlines() == shown
+
+
 def test_clean_bad_options_are_one_line_errors(tmp_path, capsys):
     src = str(ROOT / "sample_data" / "wave_figure8.c3d")
     assert main(["clean", src, str(tmp_path / "a.csv"), "--markerset", "nope"]) == 2
