@@ -126,7 +126,7 @@ class Recording(ClosesOnExit):
         self.has_balance = False
         self.segments: list[str] = []
         self.scene = None
-        self.framing = None  # the markers-only view's camera (scene.framing)
+        self.shown = None  # the markers the skeleton shows (the view's camera frames them)
         self._robot_capture = None
         # the time panel's timeline and rate (a trajectory alone plays on the robot's)
         self.panel: tuple[str, float | None] = ("frame", None)
@@ -185,7 +185,7 @@ class Recording(ClosesOnExit):
                 points["/markers/rebuilt"] = {"pos": rebuilt.positions, "keep": code > 0,
                                                   "colors": colours, "radii": 0.012}
         points["/skeleton"] = {"pos": full.positions, "keep": full_keep, "class_ids": True}
-        self.framing = framing(full)
+        self.shown = full
         self._points(idx, points)
         if cols:
             self.drivers(idx, names, edges, cols, full.positions, full_keep)
@@ -402,19 +402,22 @@ class Recording(ClosesOnExit):
         stage with the limits; the time panel on ``frame`` at the capture rate."""
         import rerun.blueprint as rrb
 
-        spatial = [rrb.Spatial3DView(
-            origin="/", contents=["/markers/**", "/skeleton/**"], name="markers",
-            eye_controls=None if self.framing is None else rrb.EyeControls3D(
-                position=self.framing[0], look_target=self.framing[1],
-                eye_up=self.framing[2]))] if self.has_markers else []
-        if self.has_markers and self.has_robot and self.scene is not None:
+        spatial = []
+        together = self.has_markers and self.has_robot and self.scene is not None
+        if together:
             spatial = [rrb.Spatial3DView(
                 origin="/", contents=["/markers/**", "/skeleton/**", "/drive/**",
                                       "/robot/**"],
                 name="person and robot", eye_controls=rrb.EyeControls3D(
                     position=self.scene.eye, look_target=self.scene.target,
                     eye_up=self.scene.up))]
-        elif self.has_robot:
+        elif self.has_markers:  # the markers alone: a camera that frames the whole take
+            camera = framing(self.shown)
+            spatial = [rrb.Spatial3DView(
+                origin="/", contents=["/markers/**", "/skeleton/**"], name="markers",
+                eye_controls=None if camera is None else rrb.EyeControls3D(
+                    position=camera[0], look_target=camera[1], eye_up=camera[2]))]
+        if self.has_robot and not together:
             eye, target = self.robot_eye
             spatial.append(rrb.Spatial3DView(origin="/robot", name="robot",
                                              eye_controls=rrb.EyeControls3D(

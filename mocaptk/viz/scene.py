@@ -47,7 +47,7 @@ def placement(markers, robot, times) -> Placement | None:
 
     if markers is None or markers.space not in ("lab", "world") or not len(times):
         return None
-    pair = next((p for p in SHOULDERS if all(s in markers.labels for s in p)), None)
+    pair = _shoulders(markers)
     arms = robot.retarget.get("arms", {})
     if pair is None or not all(side in arms for side in ("left", "right")):
         return None
@@ -64,7 +64,7 @@ def placement(markers, robot, times) -> Placement | None:
     at = lambda x: np.stack([np.interp(times, markers.time[ok], x[ok, k])  # noqa: E731
                              for k in range(3)], axis=1)
     left_sh, right_sh = at(L), at(Rs)
-    up = np.array([0.0, 0.0, 1.0]) if markers.space == "lab" else np.array([0.0, -1.0, 0.0])
+    up = _up(markers)
     across = left_sh - right_sh
     left = across - (across @ up)[:, None] * up
     norm = np.linalg.norm(left, axis=1, keepdims=True)
@@ -116,9 +116,9 @@ def framing(markers) -> tuple[list, list, list] | None:
         return None
     lo, hi = np.percentile(pos, [0.5, 99.5], axis=0)
     centre, radius = 0.5 * (lo + hi), max(0.5 * float(np.linalg.norm(hi - lo)), 0.1)
-    up = np.array([0.0, 0.0, 1.0]) if markers.space == "lab" else np.array([0.0, -1.0, 0.0])
+    up = _up(markers)
     ahead = np.array([1.0, -1.0, 0.0]) if markers.space == "lab" else np.array([1.0, 0, -1])
-    pair = next((p for p in SHOULDERS if all(s in markers.labels for s in p)), None)
+    pair = _shoulders(markers)
     if pair is not None:
         across = markers.marker(pair[0]) - markers.marker(pair[1])
         across = across[np.isfinite(across).all(axis=1)]
@@ -130,3 +130,13 @@ def framing(markers) -> tuple[list, list, list] | None:
     ahead = ahead / np.linalg.norm(ahead)
     eye = centre + FRAME_DISTANCE * radius * (0.95 * ahead + 0.3 * up)
     return eye.tolist(), centre.tolist(), up.tolist()
+
+
+def _up(markers) -> np.ndarray:
+    """The vertical of ``markers``' space: z in a lab, -y in MediaPipe's world."""
+    return np.array([0.0, 0.0, 1.0]) if markers.space == "lab" else np.array([0.0, -1.0, 0.0])
+
+
+def _shoulders(markers) -> tuple[str, str] | None:
+    """The labels of the left and right shoulders (:data:`SHOULDERS`), if present."""
+    return next((p for p in SHOULDERS if all(s in markers.labels for s in p)), None)
