@@ -92,7 +92,7 @@ SHRINK = 0.5
 #: that turns. Over longer gaps that cubic swings wide and says little (hdm05's
 #: 200-frame limb occlusions, with the interpolating cubic: 43.7 mm against 36.4 with
 #: the straight line). The gap and its hidden stretches share one reference
-#: (:meth:`GapSolver._cubic_for`).
+#: (:meth:`GapSolver._cubic_contexts`).
 CUBIC_BEND_MAX = 100
 #: The samples on each side the cubic is fitted to, by least squares: with 4 (the
 #: interpolating spline's own) it threads their noise, and on cmu_135_02 the single
@@ -502,14 +502,15 @@ class GapSolver:
         starts = windows(seen0[:, m], n, self.cv_windows, self.half, also=prefs,
                          gap=(s, s + n))
         left, right = context(seen0[:, m], s, n)
-        # Proxies with the cubic's samples around every stretch where there are such,
-        # else measured throughout the stretches only (and the straight line).
-        proxies = self._proxies(m, [s, *starts], n, margin=CUBIC_CONTEXT)
-        if not self._cubic_for(proxies, [s, *starts], n):
-            proxies = self._proxies(m, [s, *starts], n)
-        cubic = self._cubic_for(proxies, [s, *starts], n)
-        bend = self._bend(proxies, s, n, cubic) if proxies else None
-        for w in starts:
+        # Proxies with the cubic's samples around the gap and every stretch where there
+        # are such, else measured throughout them only (and the straight line).
+        every = [s, *starts]
+        proxies = self._proxies(m, every, n, margin=CUBIC_CONTEXT)
+        fits = self._cubic_contexts(proxies, every, n) if proxies else None
+        if fits is None:
+            proxies, fits = self._proxies(m, every, n), [None] * len(every)
+        bend = self._bend(proxies, s, n, fits[0]) if proxies else None
+        for w, fit in zip(starts, fits[1:]):
             seen = seen0.copy()
             seen[w:w + n, list(co)] &= pattern
             seen[w:w + n, m] = False
@@ -527,7 +528,7 @@ class GapSolver:
             # stretch and in the real gap, and the ratio applied.
             scale = 1.0
             if bend is not None:
-                scale = float(bend / max(self._bend(proxies, w, n, cubic), 1e-6))
+                scale = float(bend / max(self._bend(proxies, w, n, fit), 1e-6))
             count = len(scales)
             for name in set(raw) | set(cands):
                 e = (cands[name] - truth).ravel() if name in cands else np.full(3 * n, np.nan)
@@ -548,34 +549,34 @@ class GapSolver:
             ok &= self.seen[max(a - margin, 0):min(a + n + margin, self.T)].all(axis=0)
         return [int(c) for c in self.ranking(m)[0] if ok[c]][:count]
 
-    def _cubic_for(self, cols, starts, n) -> bool:
-        """Whether the departures of the stretches of ``n`` frames at ``starts`` (the
-        gap's and its hidden stretches') are all measured from the cubic: one reference
-        for all, or their ratio would compare a cubic's departure with a line's."""
-        return n < CUBIC_BEND_MAX and all(self._cubic_context(cols, a, n) is not None
-                                          for a in starts)
-
-    def _cubic_context(self, cols, a, n) -> np.ndarray | None:
-        """The frames the cubic of :meth:`_bend` is fitted to for frames [a, a + n):
-        :data:`CUBIC_CONTEXT` on each side, or None where the trial or the markers
-        ``cols`` do not measure them all."""
-        k, lo, hi = CUBIC_CONTEXT, a - 1, a + n
-        if lo - k + 1 < 0 or hi + k > self.T:
+    def _cubic_contexts(self, cols, starts, n) -> list[np.ndarray] | None:
+        """The frames the cubic of :meth:`_bend` is fitted to, for each stretch of ``n``
+        frames at ``starts`` (the gap's and its hidden stretches'):
+        :data:`CUBIC_CONTEXT` on each side. None (the straight line for all) for gaps
+        of :data:`CUBIC_BEND_MAX` frames or more, or where the trial or the markers
+        ``cols`` do not measure them around every stretch: one reference for all, or
+        their ratio would compare a cubic's departure with a line's."""
+        if n >= CUBIC_BEND_MAX:
             return None
-        ctx = np.r_[lo - k + 1:lo + 1, hi:hi + k]
-        return ctx if self.seen[np.ix_(ctx, cols)].all() else None
+        k, out = CUBIC_CONTEXT, []
+        for a in starts:
+            if a - k < 0 or a + n + k > self.T:
+                return None
+            ctx = np.r_[a - k:a, a + n:a + n + k]
+            if not self.seen[np.ix_(ctx, cols)].all():
+                return None
+            out.append(ctx)
+        return out
 
-    def _bend(self, cols, a, n, cubic: bool = False) -> float:
+    def _bend(self, cols, a, n, fit: np.ndarray | None = None) -> float:
         """RMS departure [m] of the markers ``cols`` over frames [a, a + n) from what an
-        interpolation across them would draw: with ``cubic`` (where
-        :meth:`_cubic_context` has the samples), the cubic fitted to
-        :data:`CUBIC_CONTEXT` samples on each side, else the straight line between the
-        samples just before and just after."""
-        ctx = self._cubic_context(cols, a, n) if cubic else None
-        if ctx is not None:
-            fit = np.einsum("nk,kmc->nmc", _cubic_across(CUBIC_CONTEXT, n),
-                            self.pos[ctx][:, cols])
-            d = self.pos[a:a + n][:, cols] - fit
+        interpolation across them would draw: given the frames ``fit`` (from
+        :meth:`_cubic_contexts`), the cubic fitted to them, else the straight line
+        between the samples just before and just after."""
+        if fit is not None:
+            cubic = np.einsum("nk,kmc->nmc", _cubic_across(CUBIC_CONTEXT, n),
+                              self.pos[fit][:, cols])
+            d = self.pos[a:a + n][:, cols] - cubic
             return float(np.sqrt(np.mean(np.sum(d ** 2, axis=-1))))
         lo, hi = max(a - 1, 0), min(a + n, self.T - 1)
         x = self.pos[lo:hi + 1][:, cols]

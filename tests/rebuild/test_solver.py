@@ -71,20 +71,21 @@ def test_departure_is_from_the_cubic_on_short_gaps_and_the_line_on_long_ones():
         return np.sqrt(np.mean(np.sum((x - ((1 - lam) * x[0] + lam * x[-1])) ** 2, axis=-1)))
 
     cols, full = [0, 1, 2], solver(pos)
-    assert full._cubic_for(cols, [200, 300], 40)
-    assert full._bend(cols, 200, 40, cubic=True) < 1e-9 < chord(200, 40)
+    fits = full._cubic_contexts(cols, [200, 300], 40)
+    assert fits is not None
+    assert full._bend(cols, 200, 40, fits[0]) < 1e-9 < chord(200, 40)
     assert np.isclose(full._bend(cols, 200, 40), chord(200, 40))
-    assert not full._cubic_for(cols, [200], CUBIC_BEND_MAX)  # long: the chord
+    assert full._cubic_contexts(cols, [200], CUBIC_BEND_MAX) is None  # long: the chord
     # one of the cubic's samples missing beside one stretch: the chord for every stretch
     gappy = pos.copy()
     gappy[300 - 3, 1] = np.nan
     part = solver(gappy)
-    assert part._cubic_context(cols, 200, 40) is not None
-    assert part._cubic_context(cols, 300, 40) is None
-    assert not part._cubic_for(cols, [200, 300], 40)
-    assert np.isclose(part._bend(cols, 300, 40, cubic=True), chord(300, 40))
+    assert part._cubic_contexts(cols, [200], 40) is not None
+    assert part._cubic_contexts(cols, [300], 40) is None
+    assert part._cubic_contexts(cols, [200, 300], 40) is None
+    assert np.isclose(part._bend(cols, 300, 40, None), chord(300, 40))
     # and at a trial's end
-    assert full._cubic_context(cols, 3, 40) is None
+    assert full._cubic_contexts(cols, [3], 40) is None
 
 
 def test_tiny_and_disparate_errors_still_give_weights_summing_to_one():
